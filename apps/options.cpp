@@ -1,0 +1,84 @@
+#include "apps/options.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+
+#include "gmap/diagnostics.h"
+
+namespace faisceau::app {
+
+Options::Options(const Args& args, const std::set<std::string>& valued,
+                 const std::set<std::string>& flags) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.size() < 2 || a.compare(0, 2, "--") != 0) {
+      if (a.size() == 2 && a[0] == '-' && a[1] == 'o') {  // -o is --output
+        if (i + 1 >= args.size()) throw InputError("-o", "needs a value");
+        values_["--output"] = args[++i];
+        continue;
+      }
+      if (a.size() > 1 && a[0] == '-') throw InputError(a, "unknown option");
+      positional_.push_back(a);
+      continue;
+    }
+    std::string name = a, val;
+    const auto eq = a.find('=');
+    const bool inline_value = eq != std::string::npos;
+    if (inline_value) {
+      name = a.substr(0, eq);
+      val = a.substr(eq + 1);
+    }
+    if (valued.count(name)) {
+      if (!inline_value) {
+        if (i + 1 >= args.size()) throw InputError(name, "needs a value");
+        val = args[++i];
+      }
+      values_[name] = val;
+    } else if (flags.count(name) && !inline_value) {
+      flags_.insert(name);
+    } else {
+      throw InputError(name, "unknown option");
+    }
+  }
+}
+
+std::optional<std::string> Options::value(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+void Options::expect_positional(std::size_t n, const std::string& what) const {
+  if (positional_.size() < n) throw InputError(what, "missing argument");
+  if (positional_.size() > n)
+    throw InputError(positional_[n], "unexpected argument");
+}
+
+int Options::int_value(const std::string& name, int fallback) const {
+  const auto v = value(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const long x = std::strtol(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0' || errno != 0 || x < -1000000000L || x > 1000000000L)
+    throw InputError(name, "expected an integer, got '" + *v + "'");
+  return static_cast<int>(x);
+}
+
+double Options::double_value(const std::string& name, double fallback) const {
+  const auto v = value(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(v->c_str(), &end);
+  if (v->empty() || *end != '\0' || errno != 0)
+    throw InputError(name, "expected a number, got '" + *v + "'");
+  return x;
+}
+
+void print_warning(const std::string& where, const std::string& what) {
+  std::fprintf(stderr, "faisceau: warning: %s: %s\n", where.c_str(), what.c_str());
+}
+
+}  // namespace faisceau::app

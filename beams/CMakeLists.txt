@@ -1,0 +1,1 @@
+faisceau_library(beams PUBLIC faisceau_gmap PRIVATE CGAL::CGAL)

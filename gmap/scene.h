@@ -1,0 +1,95 @@
+// The scene as loaded (CONTRACT.md section 3): camera, lights, materials,
+// objects and their faces, every coordinate already transformed, in double
+// precision. Plain data, no CGAL: included widely.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "gmap/diagnostics.h"
+
+namespace faisceau {
+
+using Vec3 = glm::dvec3;
+
+struct Camera {
+  Vec3 eye{0, 0, 0};
+  Vec3 look_at{0, 0, -1};
+  Vec3 up{0, 1, 0};
+  bool orthographic = false;
+  double fov_y_deg = 40;   // perspective
+  double view_height = 2;  // orthographic
+  int width = 640;
+  int height = 480;
+  double near = 0.001;
+};
+
+struct PointLight {
+  Vec3 position{0, 0, 0};
+  Vec3 color{1, 1, 1};
+  double intensity = 1;
+};
+
+struct Material {
+  std::string name;
+  Vec3 color{0.8, 0.8, 0.8};
+  double reflect = 0;
+  double transmit = 0;
+  double ior = 1;
+};
+
+enum class Backfaces { visible, culled };
+
+struct Object {
+  std::string name;
+  int material = 0;
+  Backfaces backfaces = Backfaces::visible;
+  std::string mesh;         // path as written in the scene, empty for polygons
+  int first_source = 0;     // source face indices [first_source, +source_count)
+  int source_count = 0;
+};
+
+// One planar scene face: an input polygon, or a planar piece of a
+// non-planar one. Its corners index Scene::points, in input order (the
+// orientation `backfaces: culled` uses).
+struct Face {
+  int source = 0;  // source face index (CONTRACT.md "Source face index")
+  int object = 0;
+  std::uint32_t first_corner = 0;
+  std::uint32_t corner_count = 0;
+  Vec3 normal{0, 0, 0};  // unit Newell normal, right-hand rule on the corners
+  double offset = 0;     // plane: dot(normal, p) == offset
+};
+
+struct Scene {
+  std::string path;  // the scene file, for messages
+  Camera camera;
+  Vec3 background{0, 0, 0};
+  std::vector<PointLight> lights;
+  std::vector<Material> materials;
+  std::vector<Object> objects;
+  std::vector<Vec3> points;           // transformed vertices, not welded
+  std::vector<std::uint32_t> corners;  // Face::first_corner indexes this
+  std::vector<Face> faces;
+  int source_count = 0;          // number of source face indices used
+  std::vector<int> dropped;      // source indices of degenerate polygons
+  std::vector<int> split;        // source indices split into planar pieces
+  int max_depth = 4;
+
+  const Vec3& corner(const Face& f, std::uint32_t i) const {
+    return points[corners[f.first_corner + i]];
+  }
+};
+
+// Loads a scene file. Throws InputError on bad input; warnings (unknown
+// fields, dropped degenerate polygons) go to `warn`.
+Scene load_scene(const std::string& path, const WarningSink& warn);
+
+// Loads a scene from JSON text; mesh paths are relative to `base_dir`.
+Scene load_scene_text(const std::string& text, const std::string& display,
+                      const std::string& base_dir, const WarningSink& warn);
+
+}  // namespace faisceau

@@ -1,0 +1,265 @@
+// The scene loader: CONTRACT.md section 3, to the letter.
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "gmap/json_reader.h"
+#include "gmap/mesh_io.h"
+#include "gmap/polygon.h"
+#include "gmap/scene.h"
+#include "gmap/transform.h"
+
+namespace faisceau {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Degenerate-polygon warnings per object beyond this are summed up in one.
+constexpr int kMaxWarningsPerObject = 5;
+
+Camera read_camera(const JsonNode& node, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown({"eye", "look_at", "up", "fov_y_deg", "view_height", "width", "height",
+                     "near", "projection"},
+                    warn);
+  Camera c;
+  c.eye = node["eye"].vec3();
+  c.look_at = node["look_at"].vec3();
+  if (node.has("up")) c.up = node["up"].vec3();
+  const std::string projection = node.string("projection", "perspective");
+  if (projection != "perspective" && projection != "orthographic")
+    node["projection"].fail("expected \"perspective\" or \"orthographic\"");
+  c.orthographic = projection == "orthographic";
+  for (const char* key : {"width", "height"}) {
+    const JsonNode n = node[key];
+    const long v = n.integer();
+    if (v <= 0 || v > 1 << 16) n.fail("image size must be between 1 and 65536 pixels");
+    (key[0] == 'w' ? c.width : c.height) = int(v);
+  }
+  if (c.orthographic) {
+    c.view_height = node["view_height"].number();
+    if (!(c.view_height > 0)) node["view_height"].fail("must be positive");
+  } else {
+    c.fov_y_deg = node["fov_y_deg"].number();
+    if (!(c.fov_y_deg > 0 && c.fov_y_deg < 180))
+      node["fov_y_deg"].fail("field of view must be strictly between 0 and 180 degrees");
+  }
+  c.near = node.number("near", c.near);
+  if (!c.orthographic && !(c.near > 0)) node["near"].fail("must be positive");
+  const glm::dvec3 f = c.look_at - c.eye;
+  if (f == glm::dvec3(0.0)) node["look_at"].fail("look_at equals eye: no view direction");
+  if (c.up == glm::dvec3(0.0)) node["up"].fail("up is the zero vector");
+  // Scale-free test: the sine of the angle between f and up.
+  const double sine = glm::length(glm::cross(f / glm::length(f), c.up / glm::length(c.up)));
+  if (!(sine > 1e-9))
+    (node.has("up") ? node["up"] : node).fail("up is parallel to the view direction");
+  return c;
+}
+
+Material read_material(const std::string& name, const JsonNode& node, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown({"color", "reflect", "transmit", "ior"}, warn);
+  Material m;
+  m.name = name;
+  m.color = node["color"].vec3();
+  m.reflect = node.number("reflect", 0);
+  m.transmit = node.number("transmit", 0);
+  m.ior = node.number("ior", 1);
+  for (double v : {m.color.x, m.color.y, m.color.z})
+    if (v < 0) node["color"].fail("colour components must be non-negative");
+  if (m.reflect < 0 || m.reflect > 1) node["reflect"].fail("must be in [0, 1]");
+  if (m.transmit < 0 || m.transmit > 1) node["transmit"].fail("must be in [0, 1]");
+  if (m.reflect + m.transmit > 1) node.fail("reflect + transmit must not exceed 1");
+  if (!(m.ior > 0)) node["ior"].fail("must be positive");
+  return m;
+}
+
+PointLight read_light(const JsonNode& node, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown({"type", "position", "color", "intensity"}, warn);
+  if (node.string("type", "point") != "point")
+    node["type"].fail("only \"point\" lights are supported");
+  PointLight l;
+  l.position = node["position"].vec3();
+  if (node.has("color")) l.color = node["color"].vec3();
+  l.intensity = node.number("intensity", 1);
+  if (l.intensity < 0) node["intensity"].fail("must be non-negative");
+  return l;
+}
+
+Transform read_transform(const JsonNode& node, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown({"scale", "rotate_deg", "translate"}, warn);
+  Transform t;
+  if (node.has("scale")) {
+    const JsonNode s = node["scale"];
+    t.scale = s.value().is_array() ? s.vec3() : glm::dvec3(s.number());
+  }
+  if (node.has("rotate_deg")) t.rotate_deg = node["rotate_deg"].vec3();
+  if (node.has("translate")) t.translate = node["translate"].vec3();
+  return t;
+}
+
+// Adds one input polygon (already transformed) under `source`: a planar
+// face, planar triangles if it is not planar, or nothing if degenerate.
+// Returns false when dropped.
+bool add_polygon(Scene& scene, int object, int source, std::vector<glm::dvec3> points) {
+  remove_repeated_vertices(points);
+  const PolygonShape shape = classify_polygon(points);
+  if (shape.kind == PolygonKind::degenerate) {
+    scene.dropped.push_back(source);
+    return false;
+  }
+  auto add_face = [&](const std::vector<glm::dvec3>& corners, const PolygonShape& s) {
+    Face f;
+    f.source = source;
+    f.object = object;
+    f.first_corner = std::uint32_t(scene.corners.size());
+    f.corner_count = std::uint32_t(corners.size());
+    f.normal = s.normal;
+    f.offset = s.offset;
+    for (const auto& p : corners) {
+      scene.corners.push_back(std::uint32_t(scene.points.size()));
+      scene.points.push_back(p);
+    }
+    scene.faces.push_back(f);
+  };
+  if (shape.kind == PolygonKind::planar) {
+    add_face(points, shape);
+    return true;
+  }
+  scene.split.push_back(source);
+  for (const auto& t : triangulate_polygon(points, shape.normal)) {
+    const std::vector<glm::dvec3> tri{points[t[0]], points[t[1]], points[t[2]]};
+    const PolygonShape piece = classify_polygon(tri);
+    if (piece.kind != PolygonKind::degenerate) add_face(tri, piece);
+  }
+  return true;
+}
+
+void read_object(Scene& scene, const JsonNode& node, const std::map<std::string, int>& materials,
+                 const std::string& base_dir, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown({"name", "material", "polygons", "mesh", "transform", "backfaces"}, warn);
+  Object o;
+  o.name = node["name"].string();
+  for (const auto& other : scene.objects)
+    if (other.name == o.name) node["name"].fail("duplicate object name \"" + o.name + "\"");
+  const std::string material = node["material"].string();
+  const auto m = materials.find(material);
+  if (m == materials.end()) node["material"].fail("unknown material \"" + material + "\"");
+  o.material = m->second;
+  const std::string backfaces = node.string("backfaces", "visible");
+  if (backfaces != "visible" && backfaces != "culled")
+    node["backfaces"].fail("expected \"visible\" or \"culled\"");
+  o.backfaces = backfaces == "culled" ? Backfaces::culled : Backfaces::visible;
+  const Transform transform = node.has("transform") ? read_transform(node["transform"], warn)
+                                                    : Transform();
+  if (node.has("polygons") == node.has("mesh"))
+    node.fail("an object needs exactly one of \"polygons\" and \"mesh\"");
+
+  const int index = int(scene.objects.size());
+  o.first_source = scene.source_count;
+  int dropped = 0;
+  auto note_dropped = [&](const std::string& where, int source) {
+    if (++dropped <= kMaxWarningsPerObject && warn)
+      warn(where, "degenerate polygon (source face " + std::to_string(source) + ") dropped");
+  };
+  if (node.has("polygons")) {
+    const JsonNode polygons = node["polygons"];
+    polygons.expect_array();
+    for (std::size_t i = 0; i < polygons.size(); ++i) {
+      const JsonNode polygon = polygons.at(i);
+      polygon.expect_array();
+      if (polygon.size() < 3) polygon.fail("a polygon needs at least 3 vertices");
+      std::vector<glm::dvec3> points;
+      for (std::size_t k = 0; k < polygon.size(); ++k)
+        points.push_back(transform(polygon.at(k).vec3()));
+      const int source = scene.source_count++;
+      if (!add_polygon(scene, index, source, std::move(points))) note_dropped(polygon.where(), source);
+    }
+  } else {
+    o.mesh = node["mesh"].string();
+    const fs::path path = fs::path(base_dir) / o.mesh;
+    if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
+    const MeshData mesh = read_mesh(path.string(), path.string());
+    std::vector<glm::dvec3> transformed;
+    for (const auto& p : mesh.vertices) transformed.push_back(transform(p));
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+      std::vector<glm::dvec3> points;
+      for (std::uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k)
+        points.push_back(transformed[mesh.corners[k]]);
+      const int source = scene.source_count++;
+      if (!add_polygon(scene, index, source, std::move(points)))
+        note_dropped(path.string() + ": face " + std::to_string(f), source);
+    }
+  }
+  if (dropped > kMaxWarningsPerObject && warn)
+    warn(node.where(), std::to_string(dropped) + " degenerate polygons dropped in all");
+  o.source_count = scene.source_count - o.first_source;
+  scene.objects.push_back(o);
+}
+
+}  // namespace
+
+Scene load_scene_text(const std::string& text, const std::string& display,
+                      const std::string& base_dir, const WarningSink& warn) {
+  const nlohmann::json document = parse_json(text, display, warn);
+  const JsonNode root(document, display);
+  root.expect_object();
+  root.warn_unknown({"camera", "background", "lights", "materials", "objects", "render"}, warn);
+  Scene scene;
+  scene.path = display;
+  scene.camera = read_camera(root["camera"], warn);
+  if (root.has("background")) scene.background = root["background"].vec3();
+  if (root.has("lights")) {
+    const JsonNode lights = root["lights"];
+    lights.expect_array();
+    for (std::size_t i = 0; i < lights.size(); ++i) scene.lights.push_back(read_light(lights.at(i), warn));
+  }
+  std::map<std::string, int> materials;
+  if (root.has("materials")) {
+    const JsonNode node = root["materials"];
+    node.expect_object();
+    for (auto it = node.value().begin(); it != node.value().end(); ++it) {
+      materials[it.key()] = int(scene.materials.size());
+      scene.materials.push_back(read_material(it.key(), node[it.key().c_str()], warn));
+    }
+  }
+  if (root.has("render")) {
+    const JsonNode render = root["render"];
+    render.expect_object();
+    render.warn_unknown({"max_depth"}, warn);
+    if (render.has("max_depth")) {
+      const long depth = render["max_depth"].integer();
+      if (depth < 0 || depth > 64) render["max_depth"].fail("must be between 0 and 64");
+      scene.max_depth = int(depth);
+    }
+  }
+  if (root.has("objects")) {
+    const JsonNode objects = root["objects"];
+    objects.expect_array();
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      read_object(scene, objects.at(i), materials, base_dir, warn);
+  }
+  return scene;
+}
+
+Scene load_scene(const std::string& path, const WarningSink& warn) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || fs::is_directory(path))
+    throw InputError(path, std::string("cannot open scene file: ") +
+                               (fs::is_directory(path) ? "is a folder" : std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string dir = fs::path(path).parent_path().string();
+  return load_scene_text(text.str(), path, dir, warn);
+}
+
+}  // namespace faisceau

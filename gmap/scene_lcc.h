@@ -1,0 +1,53 @@
+// The CGAL type behind SceneMap. Include only where the G-map itself is
+// walked: it pulls CGAL's map templates into the translation unit.
+#pragma once
+
+#include <CGAL/Cell_attribute.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Linear_cell_complex_for_generalized_map.h>
+
+#include "gmap/scene_map.h"
+
+namespace faisceau {
+
+// 2-cell attribute: which scene face this is, and its geometry.
+struct SceneFaceInfo {
+  int face = -1;      // index in Scene::faces
+  int source = -1;    // source face index
+  int material = -1;
+  Vec3 normal{0, 0, 0};
+  double offset = 0;
+};
+
+struct SceneVolumeInfo {
+  int object = -1;
+};
+
+struct SceneLccItems {
+  template <class Refs>
+  struct Dart_wrapper {
+    // The scene corner the dart starts at (index in Scene::corners).
+    typedef std::uint32_t Dart_info;
+    typedef CGAL::Cell_attribute_with_point<Refs> Vertex_attribute;
+    typedef CGAL::Cell_attribute<Refs, SceneFaceInfo> Face_attribute;
+    typedef CGAL::Cell_attribute<Refs, SceneVolumeInfo> Volume_attribute;
+    typedef std::tuple<Vertex_attribute, void, Face_attribute, Volume_attribute> Attributes;
+  };
+};
+
+// Points in Epick: the map stores the scene's doubles as they are; exact
+// predicates are evaluated on them where needed.
+using SceneLcc = CGAL::Linear_cell_complex_for_generalized_map<
+    3, 3, CGAL::Linear_cell_complex_traits<3, CGAL::Epick>, SceneLccItems>;
+using SceneDart = SceneLcc::Dart_handle;  // CGAL 5.5 name, hidden here
+
+struct SceneMap::Impl {
+  Scene scene;
+  SceneLcc lcc;
+  std::vector<SceneDart> face_dart;        // per scene face: the dart at corner 0
+  std::vector<std::uint32_t> welded;       // per scene corner: welded vertex id
+  std::vector<Vec3> welded_points;         // per welded vertex
+  std::size_t edges = 0, boundary_edges = 0, non_manifold_edges = 0;
+};
+
+}  // namespace faisceau

@@ -1,0 +1,247 @@
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "gmap/polygon.h"
+#include "gmap/scene_lcc.h"
+
+namespace faisceau {
+namespace {
+
+// Exact-coordinate key for welding; -0.0 and 0.0 weld together.
+struct PointKey {
+  double x, y, z;
+  bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct PointKeyHash {
+  std::size_t operator()(const PointKey& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (double v : {k.x, k.y, k.z}) {
+      if (v == 0) v = 0;  // folds -0.0
+      std::uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = (h ^ bits) * 1099511628211ull;
+      h ^= h >> 29;
+    }
+    return std::size_t(h);
+  }
+};
+
+// One side of a scene edge: the dart at its first corner in face order.
+struct EdgeUse {
+  SceneDart dart;  // at corner k; alpha0(dart) is at corner k+1
+};
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(a) << 32) | b;
+}
+
+}  // namespace
+
+SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.scene = std::move(scene);
+  const Scene& s = m.scene;
+  SceneLcc& lcc = m.lcc;
+  m.face_dart.assign(s.faces.size(), SceneDart());
+  m.welded.assign(s.corners.size(), 0);
+
+  std::size_t first_face = 0;
+  for (int object = 0; object < int(s.objects.size()); ++object) {
+    // Faces of one object are consecutive in Scene::faces.
+    std::size_t end_face = first_face;
+    while (end_face < s.faces.size() && s.faces[end_face].object == object) ++end_face;
+
+    std::unordered_map<PointKey, std::uint32_t, PointKeyHash> weld;
+    std::unordered_map<std::uint64_t, std::vector<EdgeUse>> uses;
+    for (std::size_t f = first_face; f < end_face; ++f) {
+      const Face& face = s.faces[f];
+      const std::uint32_t n = face.corner_count;
+      std::vector<SceneDart> at(n), back(n);  // dart at corner k / at corner k+1 on edge k
+      for (std::uint32_t k = 0; k < n; ++k) {
+        const std::uint32_t c = face.first_corner + k;
+        const Vec3& p = s.points[s.corners[c]];
+        const auto [it, fresh] = weld.emplace(PointKey{p.x, p.y, p.z}, std::uint32_t(m.welded_points.size()));
+        if (fresh) m.welded_points.push_back(p);
+        m.welded[c] = it->second;
+        at[k] = lcc.create_dart();
+        back[k] = lcc.create_dart();
+        lcc.info(at[k]) = c;
+        lcc.info(back[k]) = face.first_corner + (k + 1) % n;
+        lcc.basic_link_alpha<0>(at[k], back[k]);
+      }
+      for (std::uint32_t k = 0; k < n; ++k) lcc.basic_link_alpha<1>(back[k], at[(k + 1) % n]);
+      SceneFaceInfo info;
+      info.face = int(f);
+      info.source = face.source;
+      info.material = s.objects[object].material;
+      info.normal = face.normal;
+      info.offset = face.offset;
+      lcc.set_attribute<2>(at[0], lcc.create_attribute<2>(info));
+      m.face_dart[f] = at[0];
+      for (std::uint32_t k = 0; k < n; ++k)
+        uses[edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n])]
+            .push_back({at[k]});
+    }
+    // 2-sew the manifold edges: dart meets the dart at the same vertex.
+    for (auto& [key, list] : uses) {
+      ++m.edges;
+      if (list.size() == 1) ++m.boundary_edges;
+      if (list.size() >= 3) ++m.non_manifold_edges;
+      if (list.size() != 2) continue;
+      SceneDart a = list[0].dart, b = list[1].dart;
+      if (m.welded[lcc.info(a)] != m.welded[lcc.info(b)]) b = lcc.alpha<0>(b);
+      lcc.basic_link_alpha<2>(a, b);
+      lcc.basic_link_alpha<2>(lcc.alpha<0>(a), lcc.alpha<0>(b));
+    }
+    first_face = end_face;
+  }
+
+  // One attribute per 0-cell (a welded vertex may split into several 0-cells
+  // at a non-manifold vertex: each gets its own attribute, same point), and
+  // per 3-cell.
+  for (auto d = lcc.darts().begin(); d != lcc.darts().end(); ++d) {
+    if (lcc.attribute<0>(d) == lcc.null_handle) {
+      const Vec3& p = m.welded_points[m.welded[lcc.info(d)]];
+      lcc.set_attribute<0>(d, lcc.create_vertex_attribute(SceneLcc::Point(p.x, p.y, p.z)));
+    }
+    if (lcc.attribute<3>(d) == lcc.null_handle) {
+      const int face = lcc.info_of_attribute<2>(lcc.attribute<2>(d)).face;
+      lcc.set_attribute<3>(d, lcc.create_attribute<3>(SceneVolumeInfo{s.faces[face].object}));
+    }
+  }
+}
+
+SceneMap::~SceneMap() = default;
+SceneMap::SceneMap(SceneMap&&) noexcept = default;
+SceneMap& SceneMap::operator=(SceneMap&&) noexcept = default;
+
+const Scene& SceneMap::scene() const { return impl_->scene; }
+
+SceneMapStats SceneMap::stats() const {
+  const Impl& m = *impl_;
+  SceneMapStats st;
+  st.darts = m.lcc.number_of_darts();
+  const std::vector<unsigned int> cells = m.lcc.count_all_cells();
+  for (int i = 0; i < 4; ++i) st.cells[i] = cells[i];
+  st.edges = m.edges;
+  st.boundary_edges = m.boundary_edges;
+  st.non_manifold_edges = m.non_manifold_edges;
+  // Boundary loops: from a 2-free dart, cross its edge (alpha0), then turn
+  // around that vertex inside the surface (alpha1, alpha2, ...) to the next
+  // 2-free dart. Each 2-free dart pair is one boundary edge.
+  const auto mark = m.lcc.get_new_mark();
+  for (auto d = m.lcc.darts().begin(); d != m.lcc.darts().end(); ++d) {
+    if (!m.lcc.is_free<2>(d) || m.lcc.is_marked(d, mark)) continue;
+    ++st.boundary_loops;
+    SceneLcc::Dart_const_handle c = d;
+    while (!m.lcc.is_marked(c, mark)) {
+      m.lcc.mark(c, mark);
+      c = m.lcc.alpha<0>(c);
+      m.lcc.mark(c, mark);
+      c = m.lcc.alpha<1>(c);
+      while (!m.lcc.is_free<2>(c)) c = m.lcc.alpha<2, 1>(c);
+    }
+  }
+  m.lcc.free_mark(mark);
+  return st;
+}
+
+std::vector<SceneVolume> SceneMap::volumes() const {
+  const SceneLcc& lcc = impl_->lcc;
+  std::vector<SceneVolume> out;
+  for (auto v = lcc.one_dart_per_cell<3>().begin(); v != lcc.one_dart_per_cell<3>().end(); ++v) {
+    SceneVolume vol;
+    vol.object = lcc.info<3>(v).object;
+    // Cells of the volume, each counted once through a mark per dimension.
+    for (int i = 0; i < 3; ++i) {
+      const auto mark = lcc.get_new_mark();
+      std::size_t count = 0, boundary = 0;
+      for (auto d = lcc.darts_of_cell<3>(v).begin(); d != lcc.darts_of_cell<3>(v).end(); ++d) {
+        if (lcc.is_marked(d, mark)) continue;
+        ++count;
+        if (i == 1 && lcc.is_free<2>(d)) ++boundary;
+        if (i == 0) lcc.mark_cell<0, 2>(d, mark);       // vertex inside the volume
+        if (i == 1) lcc.mark_cell<1, 2>(d, mark);
+        if (i == 2) lcc.mark_cell<2, 2>(d, mark);
+      }
+      (i == 0 ? vol.vertices : i == 1 ? vol.edges : vol.faces) = count;
+      if (i == 1) vol.boundary_edges = boundary;
+      lcc.unmark_all(mark);
+      lcc.free_mark(mark);
+    }
+    out.push_back(vol);
+  }
+  return out;
+}
+
+std::uint32_t SceneMap::vertex(int face, std::uint32_t k) const {
+  return impl_->welded[impl_->scene.faces[face].first_corner + k];
+}
+
+int SceneMap::neighbour(int face, std::uint32_t k) const {
+  const SceneLcc& lcc = impl_->lcc;
+  SceneLcc::Dart_const_handle d = impl_->face_dart[face];
+  for (std::uint32_t i = 0; i < k; ++i) d = lcc.alpha<0, 1>(d);
+  if (lcc.is_free<2>(d)) return -1;
+  return lcc.info<2>(lcc.alpha<2>(d)).face;
+}
+
+bool SceneMap::is_valid(std::vector<std::string>* problems) const {
+  const Impl& m = *impl_;
+  const SceneLcc& lcc = m.lcc;
+  bool ok = true;
+  auto fail = [&](const std::string& what) {
+    ok = false;
+    if (problems) problems->push_back(what);
+  };
+  if (!lcc.is_valid()) fail("CGAL is_valid() is false");
+  std::size_t faces_seen = 0;
+  for (auto d = lcc.darts().begin(); d != lcc.darts().end(); ++d) {
+    if (lcc.attribute<0>(d) == lcc.null_handle || lcc.attribute<2>(d) == lcc.null_handle ||
+        lcc.attribute<3>(d) == lcc.null_handle) {
+      fail("a dart lacks a vertex, face or volume attribute");
+      break;
+    }
+    if (lcc.is_free<0>(d) || lcc.is_free<1>(d)) {
+      fail("a face is not a closed ring");
+      break;
+    }
+    if (!lcc.is_free<3>(d)) {
+      fail("a dart is 3-sewn: distinct input polygons must stay unsewn");
+      break;
+    }
+    if (!lcc.is_free<2>(d) && m.welded[lcc.info(d)] != m.welded[lcc.info(lcc.alpha<2>(d))]) {
+      fail("2-sewn darts are at different vertices");
+      break;
+    }
+    const Vec3& p = m.welded_points[m.welded[lcc.info(d)]];
+    const auto& q = lcc.point(d);
+    if (q.x() != p.x || q.y() != p.y || q.z() != p.z) {
+      fail("a dart's point is not its scene vertex");
+      break;
+    }
+  }
+  for (auto f = lcc.one_dart_per_cell<2>().begin(); f != lcc.one_dart_per_cell<2>().end(); ++f) {
+    ++faces_seen;
+    const SceneFaceInfo& info = lcc.info<2>(f);
+    const Face& face = m.scene.faces[info.face];
+    if (lcc.darts_of_cell<2>(f).size() != 2 * face.corner_count) {
+      fail("face " + std::to_string(info.face) + " has the wrong number of darts");
+      continue;
+    }
+    // The face is planar by the contract's rule, on the plane its attribute gives.
+    std::vector<Vec3> corners;
+    for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(m.scene.corner(face, k));
+    const PolygonShape shape = classify_polygon(corners);
+    if (shape.kind != PolygonKind::planar || shape.normal != info.normal)
+      fail("face " + std::to_string(info.face) + " is not planar on its plane");
+  }
+  if (faces_seen != m.scene.faces.size()) fail("the map does not have one 2-cell per scene face");
+  return ok;
+}
+
+}  // namespace faisceau

@@ -1,0 +1,70 @@
+// The scene as a 3-dimensional generalized map (CGAL
+// Linear_cell_complex_for_generalized_map<3,3>), behind a firewall: this
+// header has no CGAL in it; gmap/scene_lcc.h has the map type itself.
+//
+// Built from a loaded Scene, which it then owns:
+// - coincident vertices of an object (equal doubles) are welded;
+// - every scene face is its own 2-cell whose attribute gives its scene face,
+//   source index, supporting plane and material;
+// - faces of one object sharing an edge (its two welded endpoints) are
+//   2-sewn when exactly two faces use it; edges used by one face are
+//   boundary edges, by three or more non-manifold edges: kept, counted,
+//   left unsewn;
+// - nothing is 3-sewn: one 3-cell per connected component of an object's
+//   faces, its attribute naming the object.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gmap/scene.h"
+
+namespace faisceau {
+
+struct SceneMapStats {
+  std::size_t darts = 0;
+  std::size_t cells[4] = {0, 0, 0, 0};  // 0-cells .. 3-cells of the G-map
+  std::size_t edges = 0;                // distinct welded edges of the scene
+  std::size_t boundary_edges = 0;       // used by one face
+  std::size_t non_manifold_edges = 0;   // used by three faces or more
+  std::size_t boundary_loops = 0;       // cycles of boundary edges
+};
+
+// Counts for one 3-cell (connected component of an object's faces).
+struct SceneVolume {
+  int object = 0;
+  std::size_t vertices = 0, edges = 0, faces = 0, boundary_edges = 0;
+  long euler() const { return long(vertices) - long(edges) + long(faces); }
+};
+
+class SceneMap {
+ public:
+  explicit SceneMap(Scene scene);  // the map owns the scene
+  ~SceneMap();
+  SceneMap(SceneMap&&) noexcept;
+  SceneMap& operator=(SceneMap&&) noexcept;
+
+  const Scene& scene() const;
+  SceneMapStats stats() const;
+  std::vector<SceneVolume> volumes() const;
+
+  // CGAL's is_valid() plus our invariants; each broken one is a line in
+  // `problems` (if given).
+  bool is_valid(std::vector<std::string>* problems = nullptr) const;
+
+  // The welded vertex at corner k of scene face f.
+  std::uint32_t vertex(int face, std::uint32_t k) const;
+  // The scene face across edge k (corner k to k+1) of face f, or -1 on a
+  // boundary or non-manifold edge.
+  int neighbour(int face, std::uint32_t k) const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace faisceau

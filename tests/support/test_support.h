@@ -1,0 +1,27 @@
+// Shared helpers for the test programs: where the data and the executable
+// are, scratch folders, and running the CLI.
+#pragma once
+
+#include <string>
+
+namespace faisceau::test {
+
+std::string data_path(const std::string& relative);  // data/<relative>
+
+// A fresh empty folder under the system temp folder, unique per call.
+std::string scratch_dir();
+
+// Writes `text` to `path` (creating folders).
+void write_file(const std::string& path, const std::string& text);
+std::string read_file(const std::string& path);
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs build/.../faisceau with `args` (a shell-quoted string).
+RunResult run_faisceau(const std::string& args);
+
+}  // namespace faisceau::test
