@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iterator>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
@@ -322,7 +321,6 @@ void read_off(string_view text, const std::string& display, MeshData& mesh) {
   const long long nf = in.integer(in.needed_word("a face count"));
   if (nv < 0 || nf < 0) in.fail("negative count");
 
-
   for (long long v = 0; v < nv; ++v) {
     const string_view x = in.first_word();
     if (x.empty()) in.fail(end_of_file(v, nv, "vertices"));
@@ -420,7 +418,10 @@ PlyHeader read_ply_header(TextReader& in) {
       PlyProperty p;
       string_view t = in.needed_word("a property type");
       p.list = t == "list";
-      if (p.list) p.count_type = type(in.needed_word("a list count type")), t = in.needed_word("a list item type");
+      if (p.list) {
+        p.count_type = type(in.needed_word("a list count type"));
+        t = in.needed_word("a list item type");
+      }
       p.type = type(t);
       const string_view name = in.needed_word("a property name");
       if (e.name == "vertex" && !p.list && name.size() == 1 && name[0] >= 'x' && name[0] <= 'z')
@@ -615,13 +616,7 @@ void append(std::string& out, double v) {
   out.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17).ptr);
 }
 
-void append(std::string& out, float v) {  // shortest text that reads back as this float
-  char buf[32];
-  out.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
-
-template <class T>
-void append_xyz(std::string& out, const char* prefix, const T& p) {
+void append_xyz(std::string& out, const char* prefix, const glm::dvec3& p) {
   out += prefix;
   for (int k = 0; k < 3; ++k) {
     if (k > 0) out += ' ';
@@ -691,26 +686,24 @@ std::string stl_data(const MeshData& mesh, bool binary) {
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     if (mesh.face_size(f) != 3) throw std::invalid_argument("STL holds triangles only");
-    glm::vec3 v[3];
+    glm::dvec3 v[3];  // rounded to float, as STL stores them
     for (int k = 0; k < 3; ++k) {
-      const glm::dvec3& p = mesh.vertices[mesh.corners[mesh.face_offsets[f] + k]];
-      v[k] = glm::vec3(p);
+      v[k] = glm::vec3(mesh.vertices[mesh.corners[mesh.face_offsets[f] + k]]);
       if (!std::isfinite(v[k].x) || !std::isfinite(v[k].y) || !std::isfinite(v[k].z))
         throw std::invalid_argument("STL coordinate beyond float range");
     }
-    const glm::dvec3 a(v[0]), b(v[1]), c(v[2]);
-    const glm::dvec3 cross = glm::cross(b - a, c - a);
+    const glm::dvec3 cross = glm::cross(v[1] - v[0], v[2] - v[0]);
     const double length = glm::length(cross);
-    const glm::vec3 normal = length > 0 ? glm::vec3(cross / length) : glm::vec3(0);
+    const glm::dvec3 normal = length > 0 ? glm::dvec3(glm::vec3(cross / length)) : glm::dvec3(0);
     if (binary) {
-      for (int k = 0; k < 3; ++k) put(out, normal[k]);
-      for (const glm::vec3& p : v)
-        for (int k = 0; k < 3; ++k) put(out, p[k]);
+      for (int k = 0; k < 3; ++k) put(out, static_cast<float>(normal[k]));
+      for (const glm::dvec3& p : v)
+        for (int k = 0; k < 3; ++k) put(out, static_cast<float>(p[k]));
       put(out, std::uint16_t{0});
-    } else {
+    } else {  // 17 digits: the ASCII file reads back as the same floats
       append_xyz(out, "facet normal ", normal);
       out += "  outer loop\n";
-      for (const glm::vec3& p : v) append_xyz(out, "    vertex ", p);
+      for (const glm::dvec3& p : v) append_xyz(out, "    vertex ", p);
       out += "  endloop\nendfacet\n";
     }
   }
@@ -740,8 +733,13 @@ MeshData read_mesh(const std::string& path, const std::string& display_name) {
   errno = 0;
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(display, std::string("cannot open file: ") + std::strerror(errno));
-  const std::string data{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
-  if (file.bad()) throw InputError(display, "cannot read file");
+  std::string data;
+  try {  // libstdc++ throws here on read errors (a folder, say) even without exceptions()
+    data.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  } catch (const std::exception&) {
+    file.setstate(std::ios::badbit);
+  }
+  if (file.bad()) throw InputError(display, std::string("cannot read file: ") + std::strerror(errno));
   MeshData mesh;
   read(data, display, mesh);
   return mesh;

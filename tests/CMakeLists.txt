@@ -16,3 +16,8 @@ foreach(folder gmap beams visibility render cli)
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# find_package(faisceau) from an installed tree works for a C++ user.
+add_test(NAME install_and_find_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -21,8 +22,25 @@
 namespace faisceau {
 namespace {
 
-using test::scratch_dir;
 using test::write_file;
+
+// One scratch folder for this file's tests, removed when they end.
+class ScratchFolder : public ::testing::Environment {
+ public:
+  const std::string& path() {
+    if (path_.empty()) path_ = test::scratch_dir();
+    return path_;
+  }
+  void TearDown() override {
+    if (!path_.empty()) std::filesystem::remove_all(path_);
+  }
+
+ private:
+  std::string path_;
+};
+ScratchFolder* const scratch = static_cast<ScratchFolder*>(
+    ::testing::AddGlobalTestEnvironment(new ScratchFolder));
+std::string scratch_dir() { return scratch->path(); }
 using Faces = std::vector<std::vector<std::uint32_t>>;
 
 Faces faces_of(const MeshData& m) {
@@ -135,6 +153,15 @@ TEST(MeshIo, FileErrors) {
     EXPECT_EQ(std::string(e.what()).rfind("cannot open file", 0), 0u) << e.what();
   }
   EXPECT_INPUT_ERROR("m.xyz", "", "m.xyz", "unknown mesh format");
+  const std::string folder = scratch_dir() + "/folder.obj";
+  std::filesystem::create_directories(folder);
+  try {
+    read_mesh(folder, "folder.obj");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "folder.obj");
+    EXPECT_NE(std::string(e.what()).find("cannot"), std::string::npos) << e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -161,8 +188,7 @@ TEST(MeshIo, PlyUsesIntCountsForFacesOver255Corners) {
   MeshData m;
   std::vector<std::uint32_t> big;
   for (int i = 0; i < 300; ++i) {
-    const double a = 2 * M_PI * i / 300;
-    m.vertices.push_back({std::cos(a), std::sin(a), 0});
+    m.vertices.push_back({i, 0.5 * i * i, -i});
     big.push_back(i);
   }
   m.add_face(big);
@@ -289,7 +315,8 @@ TEST(MeshIo, NumbersAreParsedExactlyAndUnderflowIsZero) {
   EXPECT_EQ(m.vertices[1].x, 1e-5);
   EXPECT_EQ(m.vertices[1].y, 0.5);
   EXPECT_EQ(m.vertices[1].z, std::numeric_limits<double>::denorm_min());
-  EXPECT_INPUT_ERROR("m.obj", "v 1 1 -0.000000000000000000001e310\n", "m.obj:1", "non-finite");
+  EXPECT_INPUT_ERROR("m.obj", "v 1 1 -0.001e312\n", "m.obj:1", "non-finite");  // -1e309
+  EXPECT_EQ(read_text("m.obj", "v 1000e-330 0 0\n").vertices[0].x, 0.0);      // 1e-327
   EXPECT_INPUT_ERROR("m.obj", "v 1 1 0x10\n", "m.obj:1", "malformed number");
 }
 
@@ -400,9 +427,9 @@ const char* kPlyExtras =
     "property int vertex2\n"
     "end_header\n"                      // line 22
     "255 0.5 2 9 9 -1.25 3 0.0\n"       // 23
-    "0 1 0 1 0.5\n"
-    "1 0 1 7 1 0.5\n"
-    "2 2.5 0 -4 0.5\n"
+    "0 1 0 1 0 0.5\n"                 // 24
+    "1 0 1 9 1 7 0.5\n"
+    "2 2.5 0 0 -4 0.5\n"
     "3 1 2 3 0.5\n"                     // material 0
     "0 0.5\n"
     "1 3 0 1 2 2 0.1 0.2\n"             // face 0
@@ -429,8 +456,8 @@ TEST(MeshIo, PlyAsciiErrorsNameTheLine) {
   EXPECT_INPUT_ERROR("m.ply", replaced("1 4 0 1 3 2 0\n", "1 4 0 1 4 2 0\n"), "m.ply:30",
                      "face index 4 out of range (4 vertices)");
   EXPECT_INPUT_ERROR("m.ply", replaced("1 4 0 1 3 2 0\n", "1 2 0 1 0\n"), "m.ply:30", "fewer than 3 corners");
-  EXPECT_INPUT_ERROR("m.ply", replaced("0 1 0 1 0.5\n", "0 1 0 1e999 0.5\n"), "m.ply:24", "non-finite coordinate");
-  EXPECT_INPUT_ERROR("m.ply", replaced("0 1 0 1 0.5\n", "0 1 0 1,5 0.5\n"), "m.ply:24", "malformed number '1,5'");
+  EXPECT_INPUT_ERROR("m.ply", replaced("0 1 0 1 0 0.5\n", "0 1 0 1e999 0 0.5\n"), "m.ply:24", "non-finite coordinate");
+  EXPECT_INPUT_ERROR("m.ply", replaced("0 1 0 1 0 0.5\n", "0 1 0 1,5 0 0.5\n"), "m.ply:24", "malformed number '1,5'");
   EXPECT_INPUT_ERROR("m.ply", replaced("1 4 0 1 3 2 0\n", "1 4 0 1 x 2 0\n"), "m.ply:30", "malformed integer 'x'");
   EXPECT_INPUT_ERROR("m.ply", text.substr(0, text.find("1 4 0 1 3")), "m.ply:30", "unexpected end of file");
   EXPECT_INPUT_ERROR("m.ply", replaced("property int16 z\n", "property int16 w\n"), "m.ply:5",
@@ -591,9 +618,10 @@ void expect_same_as_cgal(const MeshData& m, const CgalSoup& soup) {
   ASSERT_EQ(m.vertices.size(), soup.points.size());
   for (std::size_t i = 0; i < m.vertices.size(); ++i)
     EXPECT_EQ(m.vertices[i], glm::dvec3(soup.points[i].x(), soup.points[i].y(), soup.points[i].z())) << i;
-  ASSERT_EQ(m.face_count(), soup.polygons.size());
-  for (std::size_t f = 0; f < m.face_count(); ++f)
-    EXPECT_EQ(faces_of(m)[f], std::vector<std::uint32_t>(soup.polygons[f].begin(), soup.polygons[f].end())) << f;
+  const Faces faces = faces_of(m);
+  ASSERT_EQ(faces.size(), soup.polygons.size());
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    EXPECT_EQ(faces[f], std::vector<std::uint32_t>(soup.polygons[f].begin(), soup.polygons[f].end())) << f;
 }
 
 // CGAL's STL reader merges equal points: compare the triangles' geometry.
@@ -637,7 +665,8 @@ TEST(MeshIoCgal, SameAsCgalForHandMadeFiles) {
       {"slashes.obj", std::string(kTriangle) + "v 1 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2//1 -1/1\nf -4 -2 -1\n"},
       {"colours.off", "COFF\n4 2 0\n0 0 0 1 0 0 1\n1 0 0 0 1 0 1\n0 1 0 0 0 1 1\n1 1 0 1 1 1 1\n"
                       "3 0 1 2 255 0 0\n3 1 3 2\n"},
-      {"extras.ply", std::string(kPlyExtras).replace(std::string(kPlyExtras).find("uint vertex_index"), 4, "int ")},
+      // CGAL's PLY reader asserts on integer coordinates: z as float here.
+      {"extras.ply", std::string(kPlyExtras).replace(std::string(kPlyExtras).find("int16 z"), 5, "float")},
   };
   for (const auto& [name, text] : files) {
     SCOPED_TRACE(name);
@@ -651,13 +680,19 @@ TEST(MeshIoCgal, SameAsCgalForHandMadeFiles) {
 }
 
 TEST(MeshIoCgal, BinaryOffAgainstCgal) {
-  // Without face colours CGAL's polygon-soup reader agrees with ours.
+  // CGAL 5.5's polygon-soup reader does not consume the per-face colour
+  // count of binary OFF, so it misreads every face after the first: compare
+  // the vertices and the first face only.
   const std::string path = scratch_dir() + "/m.off";
   write_file(path, binary_off(0).s);
   bool ok = false;
   const CgalSoup soup = cgal_read(path, &ok);
-  if (ok) expect_same_as_cgal(read_mesh(path), soup);
-  else GTEST_SKIP() << "CGAL's read_polygon_soup rejects binary OFF";
+  const MeshData m = read_mesh(path);
+  ASSERT_EQ(soup.points.size(), m.vertices.size());
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    EXPECT_EQ(m.vertices[i], glm::dvec3(soup.points[i].x(), soup.points[i].y(), soup.points[i].z()));
+  ASSERT_FALSE(soup.polygons.empty());
+  EXPECT_EQ(faces_of(m)[0], std::vector<std::uint32_t>(soup.polygons[0].begin(), soup.polygons[0].end()));
 }
 
 TEST(MeshIoCgal, CgalAcceptsAnOutOfRangeObjIndexThatWeReject) {

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs the build tree into a scratch prefix, builds examples/scene_stats
+# against it with find_package(faisceau), and runs it on the Cornell box.
+set -euo pipefail
+build=$1 source=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+cmake -S "$source/examples/scene_stats" -B "$work/example" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$work/example" -j2 >/dev/null
+out=$("$work/example/scene_stats" "$source/data/scenes/cornell-box.json")
+echo "$out"
+[ "$out" = "17 faces, 132 darts, 32 boundary edges, valid: true" ]
