@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
 
 #include "gmap/diagnostics.h"
@@ -75,6 +76,27 @@ double Options::double_value(const std::string& name, double fallback) const {
   if (v->empty() || *end != '\0' || errno != 0)
     throw InputError(name, "expected a number, got '" + *v + "'");
   return x;
+}
+
+void image_size(const Options& options, int& width, int& height) {
+  const auto size = options.value("--size");
+  if (!size) return;
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(size->c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 1 || h < 1 || w > 1 << 16 || h > 1 << 16)
+    throw InputError("--size", "expected WxH with 1 <= W, H <= 65536, got '" + *size + "'");
+  width = w;
+  height = h;
+}
+
+std::string extension_of(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 void print_warning(const std::string& where, const std::string& what) {

@@ -35,6 +35,12 @@ class Options {
   std::vector<std::string> positional_;
 };
 
+// `--size WxH` if given, else the defaults.
+void image_size(const Options& options, int& width, int& height);
+
+// The extension of an output path, lower case, with its dot (".svg").
+std::string extension_of(const std::string& path);
+
 // Standard warning printer for the CLI.
 void print_warning(const std::string& where, const std::string& what);
 

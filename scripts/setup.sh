@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 packages=(cmake g++ make pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev
           libglm-dev nlohmann-json3-dev libcairo2-dev)
 if [ "${1:-}" = "--tests" ]; then
-  packages+=(libgtest-dev googletest)
+  packages+=(libgtest-dev googletest librsvg2-bin poppler-utils)
 fi
 
 missing=()

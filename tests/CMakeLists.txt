@@ -8,7 +8,7 @@ foreach(folder gmap beams visibility render cli)
     add_executable(test_${folder} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${folder} PRIVATE faisceau_visibility faisceau_render
-      faisceau_beams faisceau_gmap CGAL::CGAL nlohmann_json::nlohmann_json GTest::gtest_main)
+      faisceau_beams faisceau_gmap CGAL::CGAL nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
     target_compile_definitions(test_${folder} PRIVATE
       FAISCEAU_DATA="${PROJECT_SOURCE_DIR}/data"
       FAISCEAU_BIN="$<TARGET_FILE:faisceau>")

@@ -1,0 +1,37 @@
+// faisceau map SCENE -o MAP.json: the exact image map (CONTRACT.md section 5).
+#include <chrono>
+#include <cstdio>
+
+#include "apps/command.h"
+#include "apps/scene_map_job.h"
+#include "gmap/atomic_file.h"
+#include "gmap/map_file.h"
+
+namespace faisceau::app {
+namespace {
+
+int run_map(const Args& args) {
+  const Options options(args, kSceneOptions, {"--help"});
+  if (options.flag("--help")) {
+    std::printf(
+        "usage: faisceau map SCENE.json -o MAP.json [--size WxH] [--max-depth N]\n"
+        "Computes the exact image 2-G-map of what the camera sees and writes it as\n"
+        "JSON (regions with their visibility path, colour and rings; visible edges;\n"
+        "the pipeline's counters in \"stats\").\n");
+    return 0;
+  }
+  const auto output = options.value("--output");
+  if (!output) throw InputError("-o", "an output file is required");
+  const auto start = std::chrono::steady_clock::now();
+  SceneMapJob job = run_scene_map(options);
+  job.map.stats.push_back(
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  write_file_atomically(*output, [&](std::ostream& out) { write_map_json(job.map, out); });
+  return 0;
+}
+
+}  // namespace
+
+FAISCEAU_COMMAND(map, "map", "the exact image 2-G-map, as JSON", run_map);
+
+}  // namespace faisceau::app

@@ -1,0 +1,49 @@
+// faisceau visible SCENE [-o OUT.csv]: the directly visible screen area of
+// every source face (CONTRACT.md section 2).
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "apps/command.h"
+#include "apps/scene_map_job.h"
+#include "gmap/atomic_file.h"
+
+namespace faisceau::app {
+namespace {
+
+int run_visible(const Args& args) {
+  const Options options(args, kSceneOptions, {"--help"});
+  if (options.flag("--help")) {
+    std::printf(
+        "usage: faisceau visible SCENE.json [-o OUT.csv] [--size WxH]\n"
+        "Writes face,object,area: per source face index in order, the screen area in\n"
+        "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n");
+    return 0;
+  }
+  const SceneMapJob job = run_scene_map(options);
+  std::vector<double> area(std::size_t(job.scene.source_count), 0.0);
+  for (const auto& region : job.map.regions) {
+    if (region.path.empty()) continue;
+    double a = 0;
+    for (const auto& ring : region.rings) a += ring_area(ring);
+    area[std::size_t(region.path.front().face)] += a;
+  }
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "face,object,area\n";
+  for (const auto& object : job.scene.objects)
+    for (int s = object.first_source; s < object.first_source + object.source_count; ++s)
+      csv << s << "," << object.name << "," << area[std::size_t(s)] << "\n";
+  const auto output = options.value("--output");
+  if (output)
+    write_file_atomically(*output, [&](std::ostream& out) { out << csv.str(); });
+  else
+    std::cout << csv.str();
+  return 0;
+}
+
+}  // namespace
+
+FAISCEAU_COMMAND(visible, "visible", "direct visible screen area per source face (CSV)", run_visible);
+
+}  // namespace faisceau::app

@@ -1,0 +1,26 @@
+// What `map`, `render` and `visible` share: load the scene, apply the
+// common options, compute the direct visibility map.
+#pragma once
+
+#include <string>
+
+#include "apps/options.h"
+#include "gmap/map_data.h"
+#include "gmap/scene.h"
+
+namespace faisceau::app {
+
+// Valued options every scene command accepts.
+extern const std::set<std::string> kSceneOptions;
+
+struct SceneMapJob {
+  Scene scene;
+  int width = 0, height = 0;
+  MapData map;
+};
+
+// Loads SCENE (the one positional argument), applies --size and
+// --max-depth, and computes the exact image map.
+SceneMapJob run_scene_map(const Options& options);
+
+}  // namespace faisceau::app

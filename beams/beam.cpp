@@ -1,0 +1,105 @@
+#include "beams/beam.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <glm/geometric.hpp>
+
+namespace faisceau {
+namespace {
+
+using Point3 = CGAL::Epick::Point_3;
+
+Point3 point(const Vec3& p) { return Point3(p.x, p.y, p.z); }
+
+int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return int(CGAL::orientation(point(a), point(b), point(c), point(d)));
+}
+
+// sign of det[b - a, dir, q - a]: the side of q against the plane through a
+// and b parallel to dir, exactly.
+int orientation_along(const Vec3& a, const Vec3& b, const ExactVector3& dir, const Vec3& q) {
+  const ExactVector3 ab = exact(b) - exact(a), aq = exact(q) - exact(a);
+  return int(CGAL::sign(CGAL::determinant(ab, dir, aq)));
+}
+
+}  // namespace
+
+Beam::Beam(const CameraFrame& camera, const std::vector<Vec3>& corners)
+    : camera_(&camera), corners_(corners) {
+  const std::size_t n = corners_.size();
+  // The face plane through the three corners spanning the largest triangle
+  // with corner 0 (doubles only choose; the predicates stay exact).
+  double best = -1;
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double area = glm::length(glm::cross(corners_[i] - corners_[0], corners_[j] - corners_[0]));
+      if (area > best) {
+        best = area;
+        b_ = i;
+        c_ = j;
+      }
+    }
+  a_ = 0;
+  const Vec3& eye = camera.camera().eye;
+  front_sign_ = camera.orthographic()
+                    // the apex side is a - f: orientation(a, b, c, a - f) = det[b-a, f, c-a]
+                    ? orientation_along(corners_[a_], corners_[b_], exact_vector(camera.f()), corners_[c_])
+                    : orientation(corners_[a_], corners_[b_], corners_[c_], eye);
+  degenerate_ = front_sign_ == 0;
+  if (degenerate_) return;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& p = corners_[k];
+    const Vec3& q = corners_[(k + 1) % n];
+    // Inner side: that of another corner off the edge's plane.
+    int sign = 0;
+    for (std::size_t j = 0; j < n && sign == 0; ++j)
+      if (j != k && j != (k + 1) % n)
+        sign = camera.orthographic() ? orientation_along(p, q, exact_vector(camera.f()), corners_[j])
+                                     : orientation(eye, p, q, corners_[j]);
+    if (sign == 0) continue;  // apex on the edge's line: no plane to test
+    planes_.push_back(k);
+    inside_sign_.push_back(sign);
+  }
+}
+
+int Beam::side(std::size_t i, const Vec3& q) const {
+  const std::size_t k = planes_[i], n = corners_.size();
+  const Vec3& p = corners_[k];
+  const Vec3& r = corners_[(k + 1) % n];
+  const int s = camera_->orthographic() ? orientation_along(p, r, exact_vector(camera_->f()), q)
+                                        : orientation(camera_->camera().eye, p, r, q);
+  return s * inside_sign_[i];
+}
+
+int Beam::depth_side(const Vec3& q) const {
+  return orientation(corners_[a_], corners_[b_], corners_[c_], q) * front_sign_;
+}
+
+BeamClass Beam::classify(const Vec3* corners, std::uint32_t count) const {
+  BeamClass out{BeamSide::inside, DepthSide::on};
+  // Rule 1 with the beam's side planes: one plane leaving the whole face
+  // outside (or on it) separates it from the beam.
+  for (std::size_t i = 0; i < planes_.size() && out.beam != BeamSide::outside; ++i) {
+    bool all_out = true, all_in = true;
+    for (std::uint32_t v = 0; v < count; ++v) {
+      const int s = side(i, corners[v]);
+      all_out &= s <= 0;
+      all_in &= s >= 0;
+    }
+    if (all_out) out.beam = BeamSide::outside;
+    else if (!all_in) out.beam = BeamSide::crossing;
+  }
+  bool front = false, back = false;
+  for (std::uint32_t v = 0; v < count; ++v) {
+    const int s = depth_side(corners[v]);
+    front |= s > 0;
+    back |= s < 0;
+  }
+  out.depth = front && back ? DepthSide::straddles
+              : front       ? DepthSide::front
+              : back        ? DepthSide::back
+                            : DepthSide::on;
+  return out;
+}
+
+}  // namespace faisceau

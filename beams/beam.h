@@ -1,0 +1,62 @@
+// A convex beam (SEED-NOTES section 3, thesis §4.2.1.4): all sight lines
+// from an apex (perspective) or along a direction (orthographic) through a
+// convex scene face, with one side plane per edge of the face; the face's
+// plane splits it into a front part (the apex side) and a back part.
+//
+// Classification uses exact predicates on the scene's doubles: with an
+// apex, every plane goes through three input points and CGAL's Epick
+// orientation is exact; along a direction, the planes are evaluated in
+// Epeck. No tolerance anywhere: a vertex on a plane is on it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "beams/camera_frame.h"
+#include "gmap/scene.h"
+
+namespace faisceau {
+
+// Where a convex face lies against a beam's side planes.
+enum class BeamSide {
+  outside,   // some side plane has the whole face on its outer side (or on it)
+  inside,    // every vertex is inside the closed beam
+  crossing,  // neither could be shown
+};
+
+// Where a face lies against the beam face's plane.
+enum class DepthSide {
+  front,      // every vertex on the apex side or on the plane, one strictly
+  back,       // every vertex on the far side or on the plane, one strictly
+  on,         // coplanar
+  straddles,  // vertices strictly on both sides
+};
+
+struct BeamClass {
+  BeamSide beam;
+  DepthSide depth;
+};
+
+class Beam {
+ public:
+  // `corners`: the convex face (at least 3 points, planar). A beam is
+  // degenerate when the apex (or the direction) lies in the face's plane.
+  Beam(const CameraFrame& camera, const std::vector<Vec3>& corners);
+
+  bool degenerate() const { return degenerate_; }
+  BeamClass classify(const Vec3* corners, std::uint32_t count) const;
+
+ private:
+  int side(std::size_t plane, const Vec3& q) const;  // +1 inside, 0 on, -1 outside
+  int depth_side(const Vec3& q) const;               // +1 apex side, 0 on, -1 beyond
+
+  const CameraFrame* camera_;
+  std::vector<Vec3> corners_;
+  std::vector<std::size_t> planes_;  // edges k with a proper side plane
+  std::vector<int> inside_sign_;     // per planes_ entry
+  std::size_t a_ = 0, b_ = 1, c_ = 2;  // the three corners spanning the face plane
+  int front_sign_ = 0;
+  bool degenerate_ = false;
+};
+
+}  // namespace faisceau

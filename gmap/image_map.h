@@ -1,0 +1,86 @@
+// The image map under construction: a planar subdivision of the screen
+// [0, W] x [0, H] in exact arithmetic whose faces carry a label (the scene
+// face seen there, or kBackground), painted front to back.
+//
+// It offers the two operations of the thesis (SEED-NOTES section 3):
+// *cut* and *corefine*. `paint` corefines a projected face with the map:
+// the face's boundary cuts the map, then each part of the map inside the
+// face takes the face's label where the face is nearer, the nearer-ness
+// being given by the caller as a comparison per existing label (an affine
+// function on the screen: one exact line splits the part where the two
+// faces cross). Edges that end up with the same label on both sides are
+// removed, so faces stay maximal.
+//
+// Implemented with CGAL's Arrangement_2 over Epeck segments, kept out of
+// this header (gmap/image_gmap.h carries the result into a CGAL 2-G-map).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "gmap/exact.h"
+
+namespace faisceau {
+
+class ImageMap {
+ public:
+  static constexpr int kBackground = -1;
+
+  ImageMap(int width, int height);
+  ~ImageMap();
+  ImageMap(ImageMap&&) noexcept;
+  ImageMap& operator=(ImageMap&&) noexcept;
+
+  // How the face being painted compares with what a part of the map shows.
+  struct Comparison {
+    enum Kind { nearer, farther, crossing } kind = nearer;
+    ScreenAffine nearer_where;  // crossing: > 0 where the new face is nearer
+  };
+  using Compare = std::function<Comparison(int existing_label)>;
+
+  // Paints the convex polygon `polygon` (screen coordinates, either
+  // orientation, at least 3 vertices, inside the screen, no three
+  // consecutive vertices collinear) with `label` wherever `compare` says it
+  // is nearer. Returns true when some part of the map changed label.
+  bool paint(const std::vector<ExactPoint2>& polygon, int label, const Compare& compare);
+
+  // Removes the edges between faces whose labels have the same key (e.g.
+  // the same visibility path), so that the final faces are maximal.
+  void merge_equal(const std::function<long(int)>& key);
+
+  struct Counters {
+    std::size_t paints = 0;          // paint() calls
+    std::size_t cut_segments = 0;    // polygon edges inserted
+    std::size_t depth_splits = 0;    // crossing lines inserted
+    std::size_t faces_relabelled = 0;
+    std::size_t edges_removed = 0;   // merged after painting
+  };
+  const Counters& counters() const { return counters_; }
+
+  std::size_t face_count() const;
+  std::size_t edge_count() const;
+  std::size_t vertex_count() const;
+
+  // Faces of the map: label and boundary (outer ring then holes), exact;
+  // every ring simple (split where a boundary passes a vertex twice).
+  struct Face {
+    int label;
+    std::vector<std::vector<ExactPoint2>> rings;
+  };
+  std::vector<Face> faces() const;
+
+  // Checks the arrangement's own validity (CGAL is_valid) and that labels
+  // are consistent: the region outside the screen is unlabelled, no edge
+  // separates two faces of the same label.
+  bool is_valid() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  Counters counters_;
+};
+
+}  // namespace faisceau

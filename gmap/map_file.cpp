@@ -1,0 +1,487 @@
+#include "gmap/map_file.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "gmap/json_reader.h"
+
+namespace faisceau {
+namespace {
+
+using json = nlohmann::json;
+
+// ---------------------------------------------------------------------------
+// Writing: text is produced directly (no DOM), in 64 KiB chunks.
+
+class Writer {
+ public:
+  explicit Writer(std::ostream& out) : out_(out) { buf_.reserve(kChunk + 1024); }
+  ~Writer() = default;
+
+  void raw(const char* s) {
+    buf_ += s;
+    maybe_flush();
+  }
+  void raw(char c) { buf_ += c; }
+
+  // The shortest decimal form that reads back as the same double
+  // (std::to_chars: locale-independent, integers without a fraction).
+  // Negative zero keeps its sign through a reader that parses "-0" as the
+  // integer 0.
+  void number(double x) {
+    if (x == 0 && std::signbit(x)) {
+      buf_ += "-0.0";
+      return;
+    }
+    if (!std::isfinite(x)) throw std::runtime_error("map writer: non-finite number");
+    char tmp[32];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, x);
+    buf_.append(tmp, r.ptr);
+    maybe_flush();
+  }
+  void integer(long x) {
+    char tmp[24];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, x);
+    buf_.append(tmp, r.ptr);
+  }
+  void string(const std::string& s) {
+    buf_ += '"';
+    for (const char c : s) {
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"') buf_ += "\\\"";
+      else if (c == '\\') buf_ += "\\\\";
+      else if (c == '\n') buf_ += "\\n";
+      else if (c == '\t') buf_ += "\\t";
+      else if (c == '\r') buf_ += "\\r";
+      else if (u < 0x20) {
+        static const char* hex = "0123456789abcdef";
+        buf_ += "\\u00";
+        buf_ += hex[u >> 4];
+        buf_ += hex[u & 15];
+      } else {
+        buf_ += c;
+      }
+    }
+    buf_ += '"';
+    maybe_flush();
+  }
+  void point(const glm::dvec2& p) {
+    raw('[');
+    number(p.x);
+    raw(", ");
+    number(p.y);
+    raw(']');
+  }
+  void vec3(const glm::dvec3& v) {
+    raw('[');
+    number(v.x);
+    raw(", ");
+    number(v.y);
+    raw(", ");
+    number(v.z);
+    raw(']');
+  }
+  void finish() {
+    out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    buf_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kChunk = 1 << 16;
+  void maybe_flush() {
+    if (buf_.size() >= kChunk) finish();
+  }
+  std::ostream& out_;
+  std::string buf_;
+};
+
+const char* event_name(PathEvent e) {
+  switch (e) {
+    case PathEvent::eye: return "eye";
+    case PathEvent::reflect: return "reflect";
+    case PathEvent::refract: return "refract";
+  }
+  return "eye";
+}
+
+void write_path(Writer& w, const std::vector<PathElement>& path) {
+  w.raw('[');
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PathElement& e = path[i];
+    if (i) w.raw(", ");
+    w.raw("{\"face\": ");
+    w.integer(e.face);
+    w.raw(", \"object\": ");
+    w.string(e.object);
+    w.raw(", \"event\": \"");
+    w.raw(event_name(e.event));
+    w.raw('"');
+    if (e.lit) {
+      w.raw(", \"lit\": [");
+      for (std::size_t k = 0; k < e.lit->size(); ++k) {
+        if (k) w.raw(", ");
+        w.number((*e.lit)[k]);
+      }
+      w.raw(']');
+    }
+    if (e.truncated) w.raw(", \"truncated\": true");
+    if (!e.transmitted.empty()) {
+      w.raw(", \"transmitted\": ");
+      write_path(w, e.transmitted);
+    }
+    w.raw('}');
+  }
+  w.raw(']');
+}
+
+void write_region(Writer& w, const Region& r) {
+  w.raw("    {\"id\": ");
+  w.integer(r.id);
+  w.raw(", \"path\": ");
+  write_path(w, r.path);
+  w.raw(", \"color\": ");
+  w.vec3(r.color);
+  w.raw(", \"rings\": [");
+  for (std::size_t k = 0; k < r.rings.size(); ++k) {
+    if (k) w.raw(", ");
+    w.raw('[');
+    const Ring& ring = r.rings[k];
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      if (i) w.raw(", ");
+      w.point(ring[i]);
+    }
+    w.raw(']');
+  }
+  w.raw("]}");
+}
+
+void write_region_ref(Writer& w, int id) {
+  if (id < 0) w.raw("null");
+  else w.integer(id);
+}
+
+// ---------------------------------------------------------------------------
+// Reading.
+
+const std::set<std::string> kTopFields{"format", "version", "width",  "height", "background",
+                                       "lights", "regions", "edges", "stats"};
+const std::set<std::string> kRegionFields{"id", "path", "color", "rings"};
+const std::set<std::string> kElementFields{"face", "object", "event", "lit", "truncated", "transmitted"};
+const std::set<std::string> kEdgeFields{"a", "b", "left", "right", "kind"};
+
+int int_of(const JsonNode& node) {
+  const long v = node.integer();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    node.fail("integer out of range");
+  return static_cast<int>(v);
+}
+
+bool bool_of(const JsonNode& node) {
+  if (!node.value().is_boolean())
+    node.fail(std::string("expected a boolean, got ") +
+              (node.value().is_number() ? "a number" : node.value().is_string() ? "a string" : "another type"));
+  return node.value().get<bool>();
+}
+
+glm::dvec2 point_of(const JsonNode& node) {
+  // Fast path without building pointers; the slow path names what is wrong.
+  const json& v = node.value();
+  if (v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number()) {
+    const double x = v[0].get<double>(), y = v[1].get<double>();
+    if (std::isfinite(x) && std::isfinite(y)) return {x, y};
+  }
+  if (!v.is_array() || v.size() != 2)
+    node.fail("expected [x, y], got " + (v.is_array() ? "an array of " + std::to_string(v.size())
+                                                       : std::string("something else")));
+  return {node.at(0).number(), node.at(1).number()};
+}
+
+PathEvent event_of(const JsonNode& node) {
+  const std::string s = node.string();
+  if (s == "eye") return PathEvent::eye;
+  if (s == "reflect") return PathEvent::reflect;
+  if (s == "refract") return PathEvent::refract;
+  node.fail("unknown event \"" + s + "\" (expected \"eye\", \"reflect\" or \"refract\")");
+}
+
+std::vector<PathElement> path_of(const JsonNode& node, const WarningSink& warn) {
+  node.expect_array();
+  std::vector<PathElement> path;
+  path.reserve(node.size());
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const JsonNode e = node.at(i);
+    e.expect_object();
+    e.warn_unknown(kElementFields, warn);
+    PathElement el;
+    el.face = int_of(e["face"]);
+    el.object = e["object"].string();
+    el.event = event_of(e["event"]);
+    if (e.has("lit")) {
+      const JsonNode lit = e["lit"];
+      lit.expect_array();
+      std::vector<double> values(lit.size());
+      for (std::size_t k = 0; k < lit.size(); ++k) values[k] = lit.at(k).number();
+      el.lit = std::move(values);
+    }
+    if (e.has("truncated")) el.truncated = bool_of(e["truncated"]);
+    if (e.has("transmitted")) el.transmitted = path_of(e["transmitted"], warn);
+    path.push_back(std::move(el));
+  }
+  return path;
+}
+
+Region region_of(const JsonNode& node, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown(kRegionFields, warn);
+  Region r;
+  r.id = int_of(node["id"]);
+  r.path = path_of(node["path"], warn);
+  r.color = node["color"].vec3();
+  const JsonNode rings = node["rings"];
+  rings.expect_array();
+  r.rings.resize(rings.size());
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    const JsonNode ring = rings.at(k);
+    ring.expect_array();
+    const std::size_t n = ring.size();
+    Ring& out = r.rings[k];
+    out.resize(n);
+    const json& raw = ring.value();
+    for (std::size_t i = 0; i < n; ++i) {
+      const json& v = raw[i];
+      if (v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number()) {
+        const double x = v[0].get<double>(), y = v[1].get<double>();
+        if (std::isfinite(x) && std::isfinite(y)) {
+          out[i] = {x, y};
+          continue;
+        }
+      }
+      out[i] = point_of(ring.at(i));
+    }
+  }
+  return r;
+}
+
+MapEdge edge_of(const JsonNode& node) {
+  node.expect_object();
+  MapEdge e;
+  e.a = point_of(node["a"]);
+  e.b = point_of(node["b"]);
+  const auto side = [&](const char* key) {
+    const JsonNode s = node[key];
+    if (s.value().is_null()) return -1;
+    const int id = int_of(s);
+    if (id < 0) s.fail("expected a region id (a non-negative integer) or null");
+    return id;
+  };
+  e.left = side("left");
+  e.right = side("right");
+  const JsonNode kind = node["kind"];
+  const auto k = edge_kind_from_name(kind.string());
+  if (!k) kind.fail("unknown edge kind \"" + kind.string() + "\"");
+  e.kind = *k;
+  return e;
+}
+
+// nlohmann::json keeps object members sorted by key; the order of the
+// `stats` members is taken from a second, SAX-only pass over the text (no
+// DOM) so that a map reads back and writes out byte for byte.
+class StatsOrder {
+ public:
+  std::vector<std::string> keys;
+
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const std::string&) { return value(); }
+  bool string(std::string&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool start_object(std::size_t) {
+    if (depth_ == 1 && pending_stats_) in_stats_ = true;
+    pending_stats_ = false;
+    ++depth_;
+    return true;
+  }
+  bool key(std::string& k) {
+    if (depth_ == 1) pending_stats_ = (k == "stats");
+    if (depth_ == 2 && in_stats_) {
+      bool seen = false;
+      for (const auto& s : keys) seen = seen || s == k;
+      if (!seen) keys.push_back(k);
+    }
+    return true;
+  }
+  bool end_object() {
+    --depth_;
+    if (depth_ == 1 && in_stats_) {
+      in_stats_ = false;
+      done_ = true;
+      return false;  // stop: nothing more to learn
+    }
+    return true;
+  }
+  bool start_array(std::size_t) {
+    pending_stats_ = false;
+    ++depth_;
+    return true;
+  }
+  bool end_array() {
+    --depth_;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) { return false; }
+
+ private:
+  bool value() {
+    pending_stats_ = false;
+    return true;
+  }
+  int depth_ = 0;
+  bool pending_stats_ = false, in_stats_ = false, done_ = false;
+};
+
+}  // namespace
+
+void write_map_json(const MapData& map, std::ostream& out) {
+  Writer w(out);
+  w.raw("{\n  \"format\": \"faisceau-map\", \"version\": 1,\n  \"width\": ");
+  w.integer(map.width);
+  w.raw(", \"height\": ");
+  w.integer(map.height);
+  w.raw(",\n  \"background\": ");
+  w.vec3(map.background);
+  w.raw(",\n  \"lights\": ");
+  w.integer(map.lights);
+  w.raw(",\n  \"regions\": [");
+  for (std::size_t i = 0; i < map.regions.size(); ++i) {
+    w.raw(i ? ",\n" : "\n");
+    write_region(w, map.regions[i]);
+  }
+  w.raw(map.regions.empty() ? "]" : "\n  ]");
+  if (map.edges) {
+    w.raw(",\n  \"edges\": [");
+    for (std::size_t i = 0; i < map.edges->size(); ++i) {
+      const MapEdge& e = (*map.edges)[i];
+      w.raw(i ? ",\n    {\"a\": " : "\n    {\"a\": ");
+      w.point(e.a);
+      w.raw(", \"b\": ");
+      w.point(e.b);
+      w.raw(", \"left\": ");
+      write_region_ref(w, e.left);
+      w.raw(", \"right\": ");
+      write_region_ref(w, e.right);
+      w.raw(", \"kind\": \"");
+      w.raw(edge_kind_name(e.kind));
+      w.raw("\"}");
+    }
+    w.raw(map.edges->empty() ? "]" : "\n  ]");
+  }
+  w.raw(",\n  \"stats\": {");
+  bool first = true;
+  for (const auto& [name, value] : map.stats) {
+    w.raw(first ? "" : ", ");
+    first = false;
+    w.string(name);
+    w.raw(": ");
+    w.number(value);
+  }
+  for (const auto& [name, value] : map.flags) {
+    w.raw(first ? "" : ", ");
+    first = false;
+    w.string(name);
+    w.raw(value ? ": true" : ": false");
+  }
+  w.raw("}\n}\n");
+  w.finish();
+}
+
+MapData read_map_json(const std::string& text, const std::string& display, const WarningSink& warn) {
+  const json doc = parse_json(text, display, warn);
+  const JsonNode root(doc, display);
+  root.expect_object();
+  root.warn_unknown(kTopFields, warn);
+
+  const JsonNode format = root["format"];
+  if (format.string() != "faisceau-map")
+    format.fail("expected \"faisceau-map\", got \"" + format.string() + "\"");
+  const JsonNode version = root["version"];
+  if (version.integer() != 1)
+    version.fail("unsupported version " + std::to_string(version.integer()) + " (this program reads version 1)");
+
+  MapData map;
+  const JsonNode width = root["width"], height = root["height"];
+  map.width = int_of(width);
+  map.height = int_of(height);
+  if (map.width <= 0) width.fail("expected a positive integer");
+  if (map.height <= 0) height.fail("expected a positive integer");
+  map.background = root["background"].vec3();
+  const JsonNode lights = root["lights"];
+  map.lights = int_of(lights);
+  if (map.lights < 0) lights.fail("expected a non-negative integer");
+
+  const JsonNode regions = root["regions"];
+  regions.expect_array();
+  map.regions.reserve(regions.size());
+  for (std::size_t i = 0; i < regions.size(); ++i) map.regions.push_back(region_of(regions.at(i), warn));
+
+  if (root.has("edges")) {
+    const JsonNode edges = root["edges"];
+    edges.expect_array();
+    std::vector<MapEdge> list;
+    list.reserve(edges.size());
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const JsonNode e = edges.at(i);
+      e.expect_object();
+      e.warn_unknown(kEdgeFields, warn);
+      list.push_back(edge_of(e));
+    }
+    map.edges = std::move(list);
+  }
+
+  if (root.has("stats")) {
+    const JsonNode stats = root["stats"];
+    stats.expect_object();
+    std::vector<std::string> order;
+    if (stats.size() > 1) {
+      StatsOrder handler;
+      json::sax_parse(text, &handler);
+      order = std::move(handler.keys);
+    }
+    // Members the SAX pass missed (it cannot, but stay safe) come after.
+    for (auto it = stats.value().begin(); it != stats.value().end(); ++it) {
+      bool seen = false;
+      for (const auto& k : order) seen = seen || k == it.key();
+      if (!seen) order.push_back(it.key());
+    }
+    for (const auto& key : order) {
+      if (!stats.has(key.c_str())) continue;
+      const JsonNode v = stats[key.c_str()];
+      if (v.value().is_boolean()) map.flags.emplace_back(key, v.value().get<bool>());
+      else if (v.value().is_number()) map.stats.emplace_back(key, v.number());
+      else if (warn) warn(v.where(), "stats value is not a number or a boolean: ignored");
+    }
+  }
+  return map;
+}
+
+MapData read_map_file(const std::string& path, const WarningSink& warn) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "cannot open map file: is a folder");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::string("cannot open map file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, "cannot read map file");
+  return read_map_json(text.str(), path, warn);
+}
+
+}  // namespace faisceau

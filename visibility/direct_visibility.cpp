@@ -1,0 +1,444 @@
+#include "visibility/direct_visibility.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "beams/beam.h"
+#include "beams/camera_frame.h"
+#include "gmap/polygon.h"
+
+namespace faisceau {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A convex piece of a scene face, the unit of the pipeline.
+struct Piece {
+  int face = -1;
+  std::vector<Vec3> corners;         // 3D, convex
+  std::vector<ExactPoint2> screen;   // its visible projection, convex, on screen
+  double x0, y0, x1, y1;             // screen bounding box (rounded outwards)
+  double nearest = 0;                // depth of the nearest corner (ordering only)
+  bool occludes = false;             // wholly beyond the near plane: a valid occluder
+};
+
+// The exact supporting plane of a scene face: through three of its corners.
+struct FacePlane {
+  CameraFrame::Hit hit;  // t = a(s) / b(s) along the sight line through s
+};
+
+// Keeps the part of the polygon where `value` >= 0 (value affine along
+// edges), exactly.
+template <class P, class Value, class Lerp>
+std::vector<P> clip(const std::vector<P>& polygon, const Value& value, const Lerp& lerp) {
+  std::vector<P> out;
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const P& a = polygon[k];
+    const P& b = polygon[(k + 1) % n];
+    const ExactFT va = value(a), vb = value(b);
+    if (va >= 0) out.push_back(a);
+    if ((va > 0 && vb < 0) || (va < 0 && vb > 0)) out.push_back(lerp(a, b, va / (va - vb)));
+  }
+  return out;
+}
+
+// Drops repeated and collinear consecutive vertices; empty if no area left.
+std::vector<ExactPoint2> clean(std::vector<ExactPoint2> p) {
+  bool changed = true;
+  while (changed && p.size() >= 3) {
+    changed = false;
+    for (std::size_t k = 0; k < p.size() && p.size() >= 3; ++k) {
+      const ExactPoint2& a = p[(k + p.size() - 1) % p.size()];
+      const ExactPoint2& c = p[(k + 1) % p.size()];
+      if (p[k] == c || CGAL::collinear(a, p[k], c)) {
+        p.erase(p.begin() + long(k));
+        changed = true;
+      }
+    }
+  }
+  if (p.size() < 3) p.clear();
+  return p;
+}
+
+bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
+  const std::size_t n = corners.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 e1 = corners[(k + 1) % n] - corners[k], e2 = corners[(k + 2) % n] - corners[(k + 1) % n];
+    if (glm::dot(glm::cross(e1, e2), normal) < 0) return false;
+  }
+  return true;
+}
+
+class Pipeline {
+ public:
+  Pipeline(const Scene& scene, int width, int height)
+      : scene_(scene), camera_(scene.camera, width, height), map_(width, height) {}
+
+  DirectVisibility run() {
+    auto t = Clock::now();
+    prepare();
+    stats_.seconds_prepare = since(t);
+    t = Clock::now();
+    order();
+    stats_.seconds_order = since(t);
+    t = Clock::now();
+    paint_all();
+    stats_.seconds_paint = since(t);
+    return DirectVisibility{std::move(map_), stats_};
+  }
+
+ private:
+  // Step 1: the backfaces rule, convex pieces, near cut, projection, screen cut.
+  void prepare() {
+    stats_.faces = scene_.faces.size();
+    planes_.resize(scene_.faces.size());
+    for (int f = 0; f < int(scene_.faces.size()); ++f) {
+      const Face& face = scene_.faces[f];
+      std::vector<Vec3> corners;
+      for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(scene_.corner(face, k));
+      const Beam beam(camera_, corners);  // also tells which side the eye is on
+      if (beam.degenerate()) {  // seen edge-on: covers no area
+        ++stats_.backfaces;
+        continue;
+      }
+      if (scene_.objects[face.object].backfaces == Backfaces::culled && !front_facing(corners)) {
+        ++stats_.backfaces;
+        continue;
+      }
+      planes_[f] = plane_of(corners);
+      std::vector<std::vector<Vec3>> pieces;
+      if (convex(corners, face.normal)) {
+        pieces.push_back(corners);
+      } else {
+        for (const auto& tri : triangulate_polygon(corners, face.normal))
+          pieces.push_back({corners[tri[0]], corners[tri[1]], corners[tri[2]]});
+      }
+      bool visible = false;
+      for (auto& corners3 : pieces) visible |= add_piece(f, std::move(corners3));
+      if (!visible) ++stats_.culled_by_frustum;
+    }
+  }
+
+  // The `backfaces: culled` rule: the eye on the side of the normal (right-
+  // hand rule on the vertex order), the normal being the exact sum of the
+  // fan's cross products (twice the vector area).
+  bool front_facing(const std::vector<Vec3>& corners) const {
+    ExactVector3 sum(0, 0, 0);
+    for (std::size_t k = 1; k + 1 < corners.size(); ++k)
+      sum = sum + CGAL::cross_product(exact(corners[k]) - exact(corners[0]),
+                                      exact(corners[k + 1]) - exact(corners[0]));
+    const ExactFT side = camera_.orthographic() ? -(sum * exact_vector(camera_.f()))
+                                                : sum * (camera_.eye_exact() - exact(corners[0]));
+    return side > 0;
+  }
+
+  FacePlane plane_of(const std::vector<Vec3>& c) const {
+    std::size_t b = 1, d = 2;
+    double best = -1;
+    for (std::size_t i = 1; i + 1 < c.size(); ++i)
+      for (std::size_t j = i + 1; j < c.size(); ++j) {
+        const double area = glm::length(glm::cross(c[i] - c[0], c[j] - c[0]));
+        if (area > best) best = area, b = i, d = j;
+      }
+    const ExactVector3 n = CGAL::cross_product(exact(c[b]) - exact(c[0]), exact(c[d]) - exact(c[0]));
+    return FacePlane{camera_.hit(n, exact(c[0]))};
+  }
+
+  bool add_piece(int face, std::vector<Vec3> corners) {
+    // Near cut in 3D (z >= near), then projection and the screen cut.
+    std::vector<ExactPoint3> p3;
+    for (const auto& c : corners) p3.push_back(exact(c));
+    const ExactFT near(scene_.camera.near);
+    bool all_beyond = true;
+    for (const auto& p : p3) all_beyond &= camera_.depth(p) >= near;
+    if (!all_beyond)
+      p3 = clip(p3, [&](const ExactPoint3& p) { return camera_.depth(p) - near; },
+                [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
+    if (p3.size() < 3) return false;
+    std::vector<ExactPoint2> screen;
+    for (const auto& p : p3) screen.push_back(camera_.project(p));
+    const ExactFT w(camera_.width()), h(camera_.height());
+    auto lerp2 = [](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return a + (b - a) * t; };
+    screen = clip(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
+    screen = clip(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
+    screen = clip(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
+    screen = clip(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
+    screen = clean(std::move(screen));
+    if (screen.empty()) return false;
+    Piece piece;
+    piece.face = face;
+    piece.occludes = all_beyond;
+    piece.x0 = piece.y0 = INFINITY;
+    piece.x1 = piece.y1 = -INFINITY;
+    for (const auto& p : screen) {
+      const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
+      piece.x0 = std::min(piece.x0, ix.first);
+      piece.x1 = std::max(piece.x1, ix.second);
+      piece.y0 = std::min(piece.y0, iy.first);
+      piece.y1 = std::max(piece.y1, iy.second);
+    }
+    piece.nearest = INFINITY;
+    for (const auto& c : corners)
+      piece.nearest = std::min(piece.nearest, glm::dot(c - scene_.camera.eye, camera_.f()));
+    piece.corners = std::move(corners);
+    piece.screen = std::move(screen);
+    pieces_.push_back(std::move(piece));
+    return true;
+  }
+
+  // Step 2: depth order, and a screen-space index of the pieces.
+  void order() {
+    stats_.pieces = pieces_.size();
+    order_.resize(pieces_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = int(i);
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](int a, int b) { return pieces_[a].nearest < pieces_[b].nearest; });
+    alive_.assign(pieces_.size(), true);
+    // Bins of about sqrt(pieces) per axis, at least one pixel each.
+    const int per_axis = std::max(1, std::min(256, int(std::sqrt(double(pieces_.size())) / 2)));
+    bins_x_ = bins_y_ = per_axis;
+    bin_w_ = double(camera_.width()) / bins_x_;
+    bin_h_ = double(camera_.height()) / bins_y_;
+    bins_.assign(std::size_t(bins_x_) * bins_y_, {});
+    for (int i : order_) {
+      int bx0, by0, bx1, by1;
+      bin_range(pieces_[i], bx0, by0, bx1, by1);
+      for (int by = by0; by <= by1; ++by)
+        for (int bx = bx0; bx <= bx1; ++bx) bins_[std::size_t(by) * bins_x_ + bx].push_back(i);
+    }
+    mailbox_.assign(pieces_.size(), -1);
+  }
+
+  void bin_range(const Piece& p, int& bx0, int& by0, int& bx1, int& by1) const {
+    auto clamp = [](double v, int n) { return std::max(0, std::min(n - 1, int(std::floor(v)))); };
+    bx0 = clamp(p.x0 / bin_w_, bins_x_);
+    bx1 = clamp(p.x1 / bin_w_, bins_x_);
+    by0 = clamp(p.y0 / bin_h_, bins_y_);
+    by1 = clamp(p.y1 / bin_h_, bins_y_);
+  }
+
+  // Alive pieces whose screen boxes overlap piece i's.
+  std::vector<int> neighbours(int i) {
+    std::vector<int> out;
+    ++stamp_;
+    int bx0, by0, bx1, by1;
+    const Piece& p = pieces_[i];
+    bin_range(p, bx0, by0, bx1, by1);
+    for (int by = by0; by <= by1; ++by)
+      for (int bx = bx0; bx <= bx1; ++bx)
+        for (int j : bins_[std::size_t(by) * bins_x_ + bx]) {
+          if (j == i || !alive_[j] || mailbox_[j] == stamp_) continue;
+          mailbox_[j] = stamp_;
+          const Piece& q = pieces_[j];
+          if (q.x1 < p.x0 || q.x0 > p.x1 || q.y1 < p.y0 || q.y0 > p.y1) continue;
+          out.push_back(j);
+        }
+    return out;
+  }
+
+  int source(int piece) const { return scene_.faces[pieces_[piece].face].source; }
+
+  // Step 3: the beam through piece i. Returns a piece in front of it, or
+  // -1; removes the pieces it hides.
+  int classify_against(int i) {
+    const Piece& p = pieces_[i];
+    const Beam beam(camera_, p.corners);
+    ++stats_.beams_built;
+    int front = -1;
+    for (int j : neighbours(i)) {
+      const Piece& q = pieces_[j];
+      ++stats_.faces_classified;
+      if (q.face == p.face) continue;  // pieces of one face do not overlap
+      const BeamClass c = beam.classify(q.corners.data(), std::uint32_t(q.corners.size()));
+      if (c.beam == BeamSide::outside) continue;
+      const bool tie_lost = c.depth == DepthSide::on && source(j) > source(i);
+      if (p.occludes && c.beam == BeamSide::inside && (c.depth == DepthSide::back || tie_lost)) {
+        alive_[j] = false;
+        ++stats_.culled_by_beams;
+        continue;
+      }
+      const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
+      if (front < 0 && (c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won))
+        front = j;
+    }
+    return front;
+  }
+
+  void paint_all() {
+    for (std::size_t k = 0; k < order_.size(); ++k) {
+      const int first = order_[k];
+      while (alive_[first]) {
+        std::vector<int> chain{first};
+        for (;;) {
+          const int front = classify_against(chain.back());
+          if (front < 0) break;
+          if (std::find(chain.begin(), chain.end(), front) != chain.end()) {
+            ++stats_.cycles;
+            break;
+          }
+          ++stats_.swaps;
+          chain.push_back(front);
+        }
+        paint(chain.back());
+      }
+    }
+  }
+
+  // Step 4: paint a piece, comparing depths exactly along sight lines.
+  void paint(int i) {
+    const Piece& p = pieces_[i];
+    alive_[i] = false;
+    ++stats_.painted;
+    const FacePlane& mine = planes_[p.face];
+    const int my_source = source(i);
+    map_.paint(p.screen, p.face, [&](int existing) {
+      ImageMap::Comparison c;
+      if (existing == ImageMap::kBackground) return c;  // nearer
+      const FacePlane& other = planes_[existing];
+      // t_mine < t_other  <=>  D > 0, D = sign(b_m b_o) (a_o b_m - a_m b_o).
+      const ScreenAffine& am = mine.hit.a;
+      const ScreenAffine& bm = mine.hit.b;
+      const ScreenAffine& ao = other.hit.a;
+      const ScreenAffine& bo = other.hit.b;
+      ScreenAffine d;
+      CGAL::Sign sign_b;
+      if (camera_.orthographic()) {  // b constant, a affine
+        d = {ao.a * bm.c - am.a * bo.c, ao.b * bm.c - am.b * bo.c, ao.c * bm.c - am.c * bo.c};
+        sign_b = CGAL::sign(bm.c) * CGAL::sign(bo.c);
+      } else {  // a constant, b affine; along visible sight lines sign(b) = sign(a)
+        d = {ao.c * bm.a - am.c * bo.a, ao.c * bm.b - am.c * bo.b, ao.c * bm.c - am.c * bo.c};
+        sign_b = CGAL::sign(am.c) * CGAL::sign(ao.c);
+      }
+      if (sign_b == CGAL::NEGATIVE) d = {-d.a, -d.b, -d.c};
+      if (CGAL::is_zero(d.a) && CGAL::is_zero(d.b) && CGAL::is_zero(d.c)) {
+        // Same plane: the contract's tie rule, lowest source index.
+        c.kind = my_source < scene_.faces[existing].source ? ImageMap::Comparison::nearer
+                                                           : ImageMap::Comparison::farther;
+        return c;
+      }
+      bool positive = false, negative = false;
+      for (const auto& v : p.screen) {
+        const CGAL::Sign s = CGAL::sign(d(v));
+        positive |= s == CGAL::POSITIVE;
+        negative |= s == CGAL::NEGATIVE;
+      }
+      c.kind = positive && negative ? ImageMap::Comparison::crossing
+               : positive           ? ImageMap::Comparison::nearer
+                                    : ImageMap::Comparison::farther;
+      c.nearer_where = d;
+      return c;
+    });
+  }
+
+  const Scene& scene_;
+  CameraFrame camera_;
+  ImageMap map_;
+  VisibilityStats stats_;
+  std::vector<FacePlane> planes_;
+  std::vector<Piece> pieces_;
+  std::vector<int> order_;
+  std::vector<bool> alive_;
+  std::vector<std::vector<int>> bins_;
+  int bins_x_ = 1, bins_y_ = 1;
+  double bin_w_ = 1, bin_h_ = 1;
+  std::vector<int> mailbox_;
+  int stamp_ = 0;
+};
+
+// A path element per scene face label.
+std::vector<PathElement> path_of(const Scene& scene, int label) {
+  if (label == ImageMap::kBackground) return {};
+  const Face& face = scene.faces[label];
+  const Object& object = scene.objects[face.object];
+  const Material& material = scene.materials[object.material];
+  PathElement e;
+  e.face = face.source;
+  e.object = object.name;
+  e.event = PathEvent::eye;
+  // Secondary sight lines are not followed yet: mirrors and glass end here.
+  e.truncated = material.reflect > 0 || material.transmit > 0;
+  return {e};
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const ImageMap::Counters& map) const {
+  return {{"scene_faces", double(faces)},
+          {"backfaces_culled", double(backfaces)},
+          {"culled_by_frustum", double(culled_by_frustum)},
+          {"pieces", double(pieces)},
+          {"beams_built", double(beams_built)},
+          {"faces_classified", double(faces_classified)},
+          {"culled_by_beams", double(culled_by_beams)},
+          {"swaps", double(swaps)},
+          {"cycles", double(cycles)},
+          {"painted", double(painted)},
+          {"cut_segments", double(map.cut_segments)},
+          {"depth_splits", double(map.depth_splits)},
+          {"faces_relabelled", double(map.faces_relabelled)},
+          {"edges_removed", double(map.edges_removed)},
+          {"seconds_prepare", seconds_prepare},
+          {"seconds_order", seconds_order},
+          {"seconds_paint", seconds_paint},
+          {"seconds_output", seconds_output}};
+}
+
+DirectVisibility compute_direct_visibility(const Scene& scene, int width, int height) {
+  return Pipeline(scene, width, height).run();
+}
+
+MapData direct_map_data(const Scene& scene, DirectVisibility& visibility, int width, int height) {
+  const auto start = Clock::now();
+  ImageMap& map = visibility.map;
+  // Regions are maximal: faces with the same path merge (pieces of a split
+  // non-planar polygon share a source index).
+  map.merge_equal([&](int label) { return label < 0 ? -1L : long(scene.faces[label].source); });
+  MapData out;
+  out.width = width;
+  out.height = height;
+  out.background = scene.background;
+  out.lights = int(scene.lights.size());
+  std::vector<ImageMap::Face> faces = map.faces();
+  // Ids in reading order of each region's lowest-leftmost vertex (the
+  // pipeline is deterministic, so ties keep a deterministic order too).
+  auto lowest = [](const ImageMap::Face& f) {
+    return *std::min_element(f.rings[0].begin(), f.rings[0].end(), [](const auto& p, const auto& q) {
+      return CGAL::compare_xy(p, q) == CGAL::SMALLER;
+    });
+  };
+  std::vector<std::pair<ExactPoint2, std::size_t>> keys;
+  for (std::size_t i = 0; i < faces.size(); ++i) keys.push_back({lowest(faces[i]), i});
+  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+    return CGAL::compare_xy(a.first, b.first) == CGAL::SMALLER;
+  });
+  std::vector<ImageMap::Face> sorted;
+  for (const auto& k : keys) sorted.push_back(std::move(faces[k.second]));
+  faces = std::move(sorted);
+  for (const auto& face : faces) {
+    Region r;
+    r.id = int(out.regions.size());
+    r.path = path_of(scene, face.label);
+    r.color = face.label < 0 ? scene.background
+                             : scene.materials[scene.objects[scene.faces[face.label].object].material].color;
+    for (const auto& ring : face.rings) {
+      Ring rounded;
+      for (const auto& p : ring) rounded.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
+      r.rings.push_back(std::move(rounded));
+    }
+    out.regions.push_back(std::move(r));
+  }
+  visibility.stats.seconds_output = since(start);
+  out.stats = visibility.stats.as_list(map.counters());
+  out.stats.insert(out.stats.begin(), {{"vertices", double(map.vertex_count())},
+                                       {"edges", double(map.edge_count())},
+                                       {"faces", double(map.face_count())}});
+  out.flags.push_back({"valid", map.is_valid()});
+  return out;
+}
+
+}  // namespace faisceau

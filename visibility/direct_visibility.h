@@ -1,0 +1,54 @@
+// Direct visibility (thesis §4.2.1.1, SEED-NOTES section 3): the exact image
+// map of what the eye sees, built front to back with beams.
+//
+// 1. Candidates: faces the `backfaces` rule keeps, cut by the near plane
+//    and projected (exactly) onto the screen; what falls off the screen is
+//    culled by the primary beam.
+// 2. Faces in order of their nearest vertex.
+// 3. The first face P1 gets its beam; every candidate whose projection may
+//    overlap P1's is classified against it: those inside the beam and
+//    behind P1 are hidden (removed); one in front of P1 is swapped with it.
+//    A swap back to a face already in the chain is a cyclic overlap (or an
+//    interpenetration): it is broken by painting, which splits along the
+//    exact line of equal depth.
+// 4. P1 is painted into the image map: its projection cuts the map and
+//    corefines with it, each part keeping the nearer face.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gmap/image_map.h"
+#include "gmap/map_data.h"
+#include "gmap/scene.h"
+
+namespace faisceau {
+
+struct VisibilityStats {
+  std::size_t faces = 0;              // scene faces
+  std::size_t backfaces = 0;          // dropped by the backfaces rule or seen edge-on
+  std::size_t culled_by_frustum = 0;  // nothing in front of the near plane and on screen
+  std::size_t pieces = 0;             // convex pieces painted or culled
+  std::size_t beams_built = 0;
+  std::size_t faces_classified = 0;
+  std::size_t culled_by_beams = 0;    // hidden: inside a beam, behind its face
+  std::size_t swaps = 0;
+  std::size_t cycles = 0;             // swap chains closed on themselves
+  std::size_t painted = 0;
+  double seconds_prepare = 0, seconds_order = 0, seconds_paint = 0, seconds_output = 0;
+
+  std::vector<std::pair<std::string, double>> as_list(const ImageMap::Counters& map) const;
+};
+
+struct DirectVisibility {
+  ImageMap map;  // labels: scene face indices, or ImageMap::kBackground
+  VisibilityStats stats;
+};
+
+DirectVisibility compute_direct_visibility(const Scene& scene, int width, int height);
+
+// The map file's content: regions merged by path, rings rounded to doubles.
+MapData direct_map_data(const Scene& scene, DirectVisibility& visibility, int width, int height);
+
+}  // namespace faisceau
