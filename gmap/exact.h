@@ -8,6 +8,8 @@
 // Only the kernel header: cheap next to CGAL's map and arrangement headers.
 #pragma once
 
+#include <vector>
+
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 
 namespace faisceau {
@@ -23,5 +25,34 @@ struct ScreenAffine {
   ExactFT a, b, c;
   ExactFT operator()(const ExactPoint2& p) const { return a * p.x() + b * p.y() + c; }
 };
+
+// The sign of f(p), from the interval approximation when it decides, else
+// exactly (a zero is always exact: no filter can certify it).
+inline CGAL::Sign sign_at(const ScreenAffine& f, const ExactPoint2& p) {
+  const ExactFT v = f(p);
+  const auto i = CGAL::to_interval(v);
+  if (i.first > 0) return CGAL::POSITIVE;
+  if (i.second < 0) return CGAL::NEGATIVE;
+  return CGAL::sign(v);
+}
+
+// Keeps the part of a convex polygon where value(p) >= 0, for a `value`
+// affine along edges (Sutherland-Hodgman, exact). `lerp(a, b, t)` is the
+// point a + t (b - a).
+template <class P, class Value, class Lerp>
+std::vector<P> clip_polygon(const std::vector<P>& polygon, const Value& value, const Lerp& lerp) {
+  std::vector<P> out;
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const P& a = polygon[k];
+    const P& b = polygon[(k + 1) % n];
+    const ExactFT va = value(a), vb = value(b);
+    if (va >= 0) out.push_back(a);
+    if ((va > 0 && vb < 0) || (va < 0 && vb > 0)) out.push_back(lerp(a, b, va / (va - vb)));
+  }
+  return out;
+}
+
+inline ExactPoint2 lerp2(const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return a + (b - a) * t; }
 
 }  // namespace faisceau

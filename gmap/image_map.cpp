@@ -1,14 +1,14 @@
 #include "gmap/image_map.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
+#include <unordered_map>
 #include <unordered_set>
 
-#include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arr_observer.h>
-#include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arr_walk_along_line_point_location.h>
-#include <CGAL/Arrangement_2.h>
+#include <CGAL/Interval_nt.h>
 #include <CGAL/Polygon_2_algorithms.h>
 
 #include "gmap/image_arrangement.h"
@@ -16,25 +16,114 @@
 namespace faisceau {
 namespace {
 
-// Faces created by a split keep the label of the face they came from.
-class LabelKeeper : public CGAL::Arr_observer<Arrangement> {
- public:
-  explicit LabelKeeper(Arrangement& arr) : CGAL::Arr_observer<Arrangement>(arr) {}
-  void after_split_face(Face_handle f, Face_handle new_f, bool) override { new_f->set_data(f->data()); }
+using Interval = CGAL::Interval_nt<false>;
+
+Interval approx(const ExactFT& x) { return Interval(CGAL::to_interval(x)); }
+
+// The orientation of (a, b, c) when intervals decide it, else ZERO meaning
+// "undecided" (`exact` says whether an exact answer followed).
+CGAL::Sign filtered_orientation(const ExactPoint2& a, const ExactPoint2& b, const ExactPoint2& c) {
+  const Interval ax = approx(a.x()), ay = approx(a.y());
+  const Interval o = (approx(b.x()) - ax) * (approx(c.y()) - ay) - (approx(b.y()) - ay) * (approx(c.x()) - ax);
+  if (o.inf() > 0) return CGAL::POSITIVE;
+  if (o.sup() < 0) return CGAL::NEGATIVE;
+  return CGAL::ZERO;
+}
+
+struct ApproxKeyHash {
+  std::size_t operator()(const std::pair<double, double>& k) const {
+    return std::hash<double>()(k.first) * 31 + std::hash<double>()(k.second);
+  }
 };
+
+std::pair<double, double> approx_key(const ExactPoint2& p) {
+  return {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
+}
+
+// Faces created by a split keep the label of the face they came from, and
+// new vertices enter an index by their approximate position, so that a
+// point the caller passes again (the same exact object, e.g. a mesh vertex
+// shared by neighbouring faces) is found without an exact comparison.
+class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
+ public:
+  explicit Bookkeeper(Arrangement& arr) : CGAL::Arr_observer<Arrangement>(arr) {}
+  void after_split_face(Face_handle f, Face_handle new_f, bool) override { new_f->set_data(f->data()); }
+  void after_create_vertex(Vertex_handle v) override { vertices.emplace(approx_key(v->point()), v); }
+
+  Vertex_handle identical(const ExactPoint2& p) const {
+    const auto range = vertices.equal_range(approx_key(p));
+    for (auto it = range.first; it != range.second; ++it)
+      if (it->second->point().rep().identical(p.rep())) return it->second;
+    return Vertex_handle();
+  }
+  void forget(Vertex_handle v) {
+    const auto range = vertices.equal_range(approx_key(v->point()));
+    for (auto it = range.first; it != range.second; ++it)
+      if (it->second == v) {
+        vertices.erase(it);
+        return;
+      }
+  }
+
+ private:
+  std::unordered_multimap<std::pair<double, double>, Vertex_handle, ApproxKeyHash> vertices;
+};
+
+// The outgoing halfedge of v whose target is the identical point `b`.
+Halfedge_handle edge_to(Vertex_handle v, const ExactPoint2& b) {
+  if (v->is_isolated()) return Halfedge_handle();
+  auto around = v->incident_halfedges();  // halfedges whose target is v
+  const auto first = around;
+  do
+    if (around->source()->point().rep().identical(b.rep())) return around->twin();
+  while (++around != first);
+  return Halfedge_handle();
+}
 
 }  // namespace
 
 struct ImageMap::Impl {
   Arrangement arr;
-  LabelKeeper keeper{arr};
+  Bookkeeper book{arr};
   CGAL::Arr_walk_along_line_point_location<Arrangement> locator{arr};
 
   Vertex_handle vertex_at(const ExactPoint2& p) {
+    const Vertex_handle v = book.identical(p);
+    if (v != Vertex_handle()) return v;
     const auto located = locator.locate(p);
-    const Vertex_const_handle* v = boost::get<Vertex_const_handle>(&located);
-    CGAL_assertion(v != nullptr);
-    return arr.non_const_handle(*v);
+    const Vertex_const_handle* found = boost::get<Vertex_const_handle>(&located);
+    CGAL_assertion(found != nullptr);
+    return arr.non_const_handle(*found);
+  }
+
+  // Inserts segment a-b unless it is already an edge between these very
+  // points (the common case of an edge shared by two mesh faces).
+  void insert(const ExactPoint2& a, const ExactPoint2& b) {
+    const Vertex_handle u = book.identical(a);
+    if (u != Vertex_handle() && edge_to(u, b) != Halfedge_handle()) return;
+    CGAL::insert(arr, Segment(a, b), locator);
+  }
+
+  // The next halfedge from v along the segment a -> b (b not reached yet).
+  Halfedge_handle next_along(Vertex_handle v, const ExactPoint2& a, const ExactPoint2& b) {
+    const Halfedge_handle direct = edge_to(v, b);
+    if (direct != Halfedge_handle()) return direct;
+    // Candidates: outgoing edges that intervals cannot show off the line.
+    std::vector<Halfedge_handle> maybe;
+    auto around = v->incident_halfedges();
+    const auto first = around;
+    do {
+      const Halfedge_handle out = around->twin();
+      if (filtered_orientation(a, b, out->target()->point()) == CGAL::ZERO) maybe.push_back(out);
+    } while (++around != first);
+    for (const Halfedge_handle out : maybe) {
+      const ExactPoint2& t = out->target()->point();
+      if (CGAL::collinear(a, b, t) && CGAL::collinear_are_ordered_along_line(v->point(), t, b) &&
+          t != v->point())
+        return out;
+    }
+    CGAL_assertion(false);
+    return Halfedge_handle();
   }
 
   // The halfedges along the polygon's boundary, each directed so that the
@@ -46,57 +135,14 @@ struct ImageMap::Impl {
       const ExactPoint2& a = polygon[k];
       const ExactPoint2& b = polygon[(k + 1) % n];
       Vertex_handle v = vertex_at(a);
-      while (v->point() != b) {
-        Halfedge_handle next;
-        auto around = v->incident_halfedges();  // halfedges whose target is v
-        const auto first = around;
-        do {
-          const Halfedge_handle out_edge = around->twin();
-          const ExactPoint2& t = out_edge->target()->point();
-          // The next vertex along a -> b: t in (v, b].
-          if (t != v->point() && CGAL::collinear(a, b, t) &&
-              CGAL::collinear_are_ordered_along_line(v->point(), t, b)) {
-            next = out_edge;
-            break;
-          }
-        } while (++around != first);
-        CGAL_assertion(next != Halfedge_handle());
-        out.push_back(next);
-        v = next->target();
+      for (;;) {
+        const Halfedge_handle h = next_along(v, a, b);
+        out.push_back(h);
+        v = h->target();
+        if (v->point().rep().identical(b.rep()) || v->point() == b) break;
       }
     }
     return out;
-  }
-
-  // Removes the edges among `edges` whose two faces are `same`, then the
-  // vertices left isolated or in the middle of a straight edge. Returns the
-  // number of edges removed.
-  template <class Same>
-  std::size_t remove_redundant(const std::vector<Halfedge_handle>& edges, const Same& same) {
-    std::set<const void*> seen;
-    std::vector<Halfedge_handle> redundant;
-    for (const Halfedge_handle h : edges) {
-      if (!seen.insert(&*h).second || !seen.insert(&*h->twin()).second) continue;
-      if (same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
-    }
-    std::set<const void*> touched_set;
-    std::vector<Vertex_handle> touched;
-    for (const Halfedge_handle h : redundant)
-      for (const Vertex_handle v : {h->source(), h->target()})
-        if (touched_set.insert(&*v).second) touched.push_back(v);
-    for (const Halfedge_handle h : redundant) arr.remove_edge(h, false, false);
-    for (const Vertex_handle v : touched) {
-      if (v->is_isolated()) {
-        arr.remove_isolated_vertex(v);
-      } else if (v->degree() == 2) {
-        const Halfedge_handle e1 = v->incident_halfedges();                     // ends at v
-        const Halfedge_handle e2 = std::next(v->incident_halfedges())->twin();  // starts at v
-        const ExactPoint2& a = e1->source()->point();
-        const ExactPoint2& c = e2->target()->point();
-        if (CGAL::collinear(a, v->point(), c)) arr.merge_edge(e1, e2, Segment(a, c));
-      }
-    }
-    return redundant.size();
   }
 
   // Faces inside the polygon: those left of its boundary and all reachable
@@ -108,7 +154,7 @@ struct ImageMap::Impl {
       wall.insert(&*h->twin());
     }
     std::vector<Face_handle> faces;
-    std::set<const void*> seen;
+    std::unordered_set<const void*> seen;
     for (const auto& h : boundary)
       if (seen.insert(&*h->face()).second) faces.push_back(h->face());
     for (std::size_t i = 0; i < faces.size(); ++i) {
@@ -122,17 +168,67 @@ struct ImageMap::Impl {
           }
         } while (++c != first);
       };
-      if (!f->is_unbounded()) visit_ccb(f->outer_ccb());
+      visit_ccb(f->outer_ccb());
       for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit_ccb(*hole);
     }
     return faces;
+  }
+
+  // Removes the edges among `edges` whose two faces are `same`, then the
+  // vertices left isolated or in the middle of a straight edge. Returns the
+  // number of edges removed.
+  template <class Same>
+  std::size_t remove_redundant(const std::vector<Halfedge_handle>& edges, const Same& same) {
+    std::unordered_set<const void*> seen;
+    std::vector<Halfedge_handle> redundant;
+    for (const Halfedge_handle h : edges) {
+      if (!seen.insert(&*h).second || !seen.insert(&*h->twin()).second) continue;
+      if (same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
+    }
+    std::unordered_set<const void*> touched_set;
+    std::vector<Vertex_handle> touched;
+    for (const Halfedge_handle h : redundant)
+      for (const Vertex_handle v : {h->source(), h->target()})
+        if (touched_set.insert(&*v).second) touched.push_back(v);
+    for (const Halfedge_handle h : redundant) arr.remove_edge(h, false, false);
+    for (const Vertex_handle v : touched) {
+      if (v->is_isolated()) {
+        book.forget(v);
+        arr.remove_isolated_vertex(v);
+      } else if (v->degree() == 2) {
+        const Halfedge_handle e1 = v->incident_halfedges();                     // ends at v
+        const Halfedge_handle e2 = std::next(v->incident_halfedges())->twin();  // starts at v
+        const ExactPoint2& a = e1->source()->point();
+        const ExactPoint2& c = e2->target()->point();
+        if (filtered_orientation(a, v->point(), c) == CGAL::ZERO && CGAL::collinear(a, v->point(), c)) {
+          book.forget(v);
+          arr.merge_edge(e1, e2, Segment(a, c));
+        }
+      }
+    }
+    return redundant.size();
   }
 };
 
 namespace {
 
-// The two points where the line {d = 0} crosses the convex polygon, if it
-// cuts its interior.
+// The sign of d over face f, from its outer boundary's vertices: POSITIVE
+// or NEGATIVE when all nonzero values agree, ZERO when they differ (the
+// line d = 0 crosses f) or all vanish.
+CGAL::Sign sign_over(Face_handle f, const ScreenAffine& d) {
+  bool positive = false, negative = false;
+  auto c = f->outer_ccb();
+  const auto first = c;
+  do {
+    const CGAL::Sign s = sign_at(d, c->target()->point());
+    positive |= s == CGAL::POSITIVE;
+    negative |= s == CGAL::NEGATIVE;
+  } while (++c != first);
+  return positive == negative ? CGAL::ZERO : positive ? CGAL::POSITIVE : CGAL::NEGATIVE;
+}
+
+// The segment where the line d = 0 crosses the convex polygon, if it cuts
+// its interior.
 bool clip_line(const std::vector<ExactPoint2>& polygon, const ScreenAffine& d, ExactPoint2& p,
                ExactPoint2& q) {
   std::vector<ExactPoint2> hits;
@@ -141,18 +237,42 @@ bool clip_line(const std::vector<ExactPoint2>& polygon, const ScreenAffine& d, E
     const ExactPoint2& a = polygon[k];
     const ExactPoint2& b = polygon[(k + 1) % n];
     const ExactFT da = d(a), db = d(b);
-    const CGAL::Sign sa = CGAL::sign(da), sb = CGAL::sign(db);
+    const CGAL::Sign sa = sign_at(d, a), sb = sign_at(d, b);
     if (sa == CGAL::ZERO) {
       if (hits.empty() || hits.back() != a) hits.push_back(a);
     } else if (sb != CGAL::ZERO && sa != sb) {
-      const ExactFT t = da / (da - db);
-      hits.push_back(ExactPoint2(a.x() + t * (b.x() - a.x()), a.y() + t * (b.y() - a.y())));
+      hits.push_back(lerp2(a, b, da / (da - db)));
     }
   }
   if (hits.size() < 2 || hits[0] == hits[1]) return false;
   p = hits[0];
   q = hits[1];
   return true;
+}
+
+// The polygon cut down to the box around the outer boundaries of `faces`
+// (box corners are doubles: exact, and outside the faces).
+std::vector<ExactPoint2> clip_to_faces(const std::vector<ExactPoint2>& polygon,
+                                       const std::vector<Face_handle>& faces) {
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const Face_handle f : faces) {
+    auto c = f->outer_ccb();
+    const auto first = c;
+    do {
+      const auto ix = CGAL::to_interval(c->target()->point().x());
+      const auto iy = CGAL::to_interval(c->target()->point().y());
+      x0 = std::min(x0, ix.first);
+      x1 = std::max(x1, ix.second);
+      y0 = std::min(y0, iy.first);
+      y1 = std::max(y1, iy.second);
+    } while (++c != first);
+  }
+  std::vector<ExactPoint2> out = polygon;
+  out = clip_polygon(out, [&](const ExactPoint2& p) { return p.x() - x0; }, lerp2);
+  out = clip_polygon(out, [&](const ExactPoint2& p) { return x1 - p.x(); }, lerp2);
+  out = clip_polygon(out, [&](const ExactPoint2& p) { return p.y() - y0; }, lerp2);
+  out = clip_polygon(out, [&](const ExactPoint2& p) { return y1 - p.y(); }, lerp2);
+  return out;
 }
 
 // A closed loop of a face boundary: the outer ring if it turns
@@ -163,17 +283,6 @@ void emit(const std::vector<ExactPoint2>& loop, bool outer, std::vector<std::vec
   if (loop.size() < 3) return;
   const bool positive = CGAL::orientation_2(loop.begin(), loop.end(), Exact()) == CGAL::COUNTERCLOCKWISE;
   (outer && positive ? rings : holes).push_back(loop);
-}
-
-// Is some vertex of f's outer boundary on the positive side of d?
-CGAL::Sign side_of(Face_handle f, const ScreenAffine& d) {
-  auto c = f->outer_ccb();
-  const auto first = c;
-  do {
-    const CGAL::Sign s = CGAL::sign(d(c->target()->point()));
-    if (s != CGAL::ZERO) return s;
-  } while (++c != first);
-  return CGAL::ZERO;
 }
 
 }  // namespace
@@ -195,11 +304,10 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
   Impl& m = *impl_;
   ++counters_.paints;
   std::vector<ExactPoint2> polygon = input;
-  if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
+  if (CGAL::orientation_2(polygon.begin(), polygon.end(), Exact()) == CGAL::CLOCKWISE)
     std::reverse(polygon.begin(), polygon.end());
   const std::size_t n = polygon.size();
-  for (std::size_t k = 0; k < n; ++k)
-    CGAL::insert(m.arr, Segment(polygon[k], polygon[(k + 1) % n]), m.locator);
+  for (std::size_t k = 0; k < n; ++k) m.insert(polygon[k], polygon[(k + 1) % n]);
   counters_.cut_segments += n;
 
   std::map<int, Comparison> verdicts;
@@ -209,21 +317,28 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
     return it->second;
   };
 
-  // Where the new face crosses a face it overlaps, the exact line of
-  // equal depth splits the map first.
-  std::vector<Face_handle> faces = m.inside(m.boundary(polygon));
-  std::set<int> crossing;
-  for (const Face_handle f : faces)
-    if (f->data() != label && verdict(f->data()).kind == Comparison::crossing) crossing.insert(f->data());
-  for (const int other : crossing) {
+  // Where the new face crosses a face it overlaps, the exact line of equal
+  // depth splits the map first, only across the faces it crosses.
+  std::vector<Halfedge_handle> wall = m.boundary(polygon);
+  std::vector<Face_handle> faces = m.inside(wall);
+  std::map<int, std::vector<Face_handle>> crossed;
+  for (const Face_handle f : faces) {
+    if (f->data() == label) continue;
+    const Comparison& c = verdict(f->data());
+    if (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::ZERO)
+      crossed[f->data()].push_back(f);
+  }
+  for (const auto& [other, where] : crossed) {
     ExactPoint2 p, q;
-    if (clip_line(polygon, verdicts[other].nearer_where, p, q)) {
-      CGAL::insert(m.arr, Segment(p, q), m.locator);
+    if (clip_line(clip_to_faces(polygon, where), verdicts[other].nearer_where, p, q)) {
+      m.insert(p, q);
       ++counters_.depth_splits;
     }
   }
-  std::vector<Halfedge_handle> wall = m.boundary(polygon);
-  if (!crossing.empty()) faces = m.inside(wall);
+  if (!crossed.empty()) {
+    wall = m.boundary(polygon);
+    faces = m.inside(wall);
+  }
 
   bool changed = false;
   for (const Face_handle f : faces) {
@@ -231,7 +346,7 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
     if (existing == label) continue;
     const Comparison& c = verdict(existing);
     const bool wins = c.kind == Comparison::nearer ||
-                      (c.kind == Comparison::crossing && side_of(f, c.nearer_where) == CGAL::POSITIVE);
+                      (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::POSITIVE);
     if (!wins) continue;
     f->set_data(label);
     ++counters_.faces_relabelled;

@@ -79,13 +79,15 @@ class Problems {
  public:
   Problems(std::vector<std::string>& out, std::size_t max) : out_(out), max_(max) {}
   void add(const std::string& s) {
-    if (!seen_.insert(s).second) return;
+    // Identical messages count once (up to a bound on the memory spent).
+    if (seen_.size() < kMaxSeen ? !seen_.insert(s).second : seen_.count(s) > 0) return;
     ++count_;
     if (out_.size() < max_) out_.push_back(s);
   }
   std::size_t count() const { return count_; }
 
  private:
+  static constexpr std::size_t kMaxSeen = 100000;
   std::vector<std::string>& out_;
   std::size_t max_;
   std::size_t count_ = 0;
@@ -271,9 +273,7 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
   // Rings: size, repeated vertices, screen, area and orientation.
   std::vector<RingInfo> rings;
   std::vector<glm::dvec2> points;
-  std::vector<int> first_ring(map.regions.size() + 1, 0);
   for (std::size_t r = 0; r < map.regions.size(); ++r) {
-    first_ring[r] = int(rings.size());
     const Region& reg = map.regions[r];
     for (std::size_t k = 0; k < reg.rings.size(); ++k) {
       const Ring& ring = reg.rings[k];
@@ -287,14 +287,18 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
       info.first = points.size();
       std::size_t outside = 0;
       glm::dvec2 first_outside{0, 0};
+      bool finite = true;
+      std::size_t repeats = 0;
       for (std::size_t i = 0; i < ring.size(); ++i) {
         const glm::dvec2 p = ring[i];
+        finite = finite && std::isfinite(p.x) && std::isfinite(p.y);
         if (!(p.x >= 0 && p.x <= W && p.y >= 0 && p.y <= H)) {
           if (!outside++) first_outside = p;
         }
         if (ring.size() >= 2 && p == ring[(i + 1) % ring.size()]) {
-          problems.add(w + ": vertex " + std::to_string((i + 1) % ring.size()) + " " + pt(p) +
-                       " repeats the previous one");
+          if (!repeats++)
+            problems.add(w + ": vertex " + std::to_string((i + 1) % ring.size()) + " " + pt(p) +
+                         " repeats the previous one");
           continue;
         }
         points.push_back(p);
@@ -303,7 +307,9 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
         problems.add(w + ": " + std::to_string(outside) + " vertex(es) outside the screen [0, " + num(W) +
                      "] x [0, " + num(H) + "], the first " + pt(first_outside));
       info.size = points.size() - info.first;
-      if (ring.size() < 3) {
+      if (!finite) {
+        problems.add(w + ": a coordinate is not a finite number");
+      } else if (ring.size() < 3) {
         problems.add(w + ": " + std::to_string(ring.size()) + " vertices (a ring needs at least 3)");
       } else if (info.size < 3) {
         problems.add(w + ": fewer than 3 distinct vertices");
@@ -325,7 +331,6 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
       rings.push_back(info);
     }
   }
-  first_ring[map.regions.size()] = int(rings.size());
 
   // Edges list (optional in the file): light sanity checks.
   if (map.edges) {
@@ -475,7 +480,7 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
     bool operator==(const OnEdge& o) const { return region == o.region && ring == o.ring; }
   };
   std::vector<OnEdge> on;
-  std::set<std::pair<int, int>> same_path_warned;
+  std::set<std::pair<int, int>> same_path_warned, touching_reported;
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
     on.clear();
     for (const int g : e->curve().data()) {
@@ -485,25 +490,27 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
     }
     if (on.size() < 2) continue;
     std::sort(on.begin(), on.end());
-    const std::string along = pt(e->source()->point()) + " - " + pt(e->target()->point());
+    const auto along = [&] { return pt(e->source()->point()) + " - " + pt(e->target()->point()); };
     for (std::size_t i = 0; i + 1 < on.size(); ++i) {
       if (on[i] == on[i + 1]) {
         RingInfo& info = rings[std::size_t(on[i].ring)];
         info.clean = false;
         if (!info.self_reported) {
           info.self_reported = true;
-          problems.add(ring_where(info.region, info.index) + ": not simple: two of its edges overlap along " + along);
+          problems.add(ring_where(info.region, info.index) + ": not simple: two of its edges overlap along " + along());
         }
-      } else if (on[i].region == on[i + 1].region) {
+      } else if (on[i].region == on[i + 1].region && touching_reported.insert({on[i].ring, on[i + 1].ring}).second) {
         const RingInfo &a = rings[std::size_t(on[i].ring)], &b = rings[std::size_t(on[i + 1].ring)];
         problems.add(region_where(a.region) + ": " +
                      (a.index == 0 ? "hole " + std::to_string(b.index) + " touches the outer ring"
                                    : "holes " + std::to_string(a.index) + " and " + std::to_string(b.index) +
                                          " touch each other") +
-                     " along an edge (" + along + "); rings of a region may only touch at points");
+                     " along an edge (" + along() + "); rings of a region may only touch at points");
       }
     }
-    // Distinct regions on this edge with the same path.
+    // Distinct regions on this edge with the same path (a valid map has at
+    // most two; many more only in a map invalid anyway: not worth O(n^2)).
+    if (on.size() > 8) continue;
     for (std::size_t i = 0; i < on.size(); ++i)
       for (std::size_t j = i + 1; j < on.size(); ++j) {
         const int a = on[i].region, b = on[j].region;
@@ -584,8 +591,10 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
                      " is covered by no region");
       } else if (covering.size() >= 2) {
         const FaceStats st = face_stats(f);
-        for (std::size_t a = 0; a < covering.size(); ++a)
-          for (std::size_t b = a + 1; b < covering.size(); ++b) {
+        // The first pairs only: hundreds of regions piled up on one face
+        // need not make tens of thousands of pairs.
+        for (std::size_t a = 0; a < std::min<std::size_t>(covering.size(), 4); ++a)
+          for (std::size_t b = a + 1; b < std::min<std::size_t>(covering.size(), 4); ++b) {
             auto [it, fresh] = overlaps.try_emplace({covering[a], covering[b]}, FaceStats{0, st.sample});
             it->second.area += st.area;
           }

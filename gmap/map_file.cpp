@@ -417,10 +417,11 @@ MapData read_map_json(const std::string& text, const std::string& display, const
     version.fail("unsupported version " + std::to_string(version.integer()) + " (this program reads version 1)");
 
   MapData map;
-  const JsonNode width = root["width"], height = root["height"];
+  const JsonNode width = root["width"];
   map.width = int_of(width);
-  map.height = int_of(height);
   if (map.width <= 0) width.fail("expected a positive integer");
+  const JsonNode height = root["height"];
+  map.height = int_of(height);
   if (map.height <= 0) height.fail("expected a positive integer");
   map.background = root["background"].vec3();
   const JsonNode lights = root["lights"];

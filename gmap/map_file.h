@@ -1,6 +1,7 @@
-// Map files (CONTRACT.md section 5): writing with 17 significant digits so
-// that doubles round-trip, and strict reading for `check`, `zoom` and
-// `inspect` (errors name the JSON pointer; exit code 2).
+// Map files (CONTRACT.md section 5): writing numbers in the shortest form
+// that reads back as the same double (at most 17 significant digits), and
+// strict reading for `check`, `zoom` and `inspect` (errors name the JSON
+// pointer; exit code 2).
 #pragma once
 
 #include <ostream>

@@ -4,30 +4,12 @@
 
 #include <glm/geometric.hpp>
 
+#include "gmap/point_key.h"
 #include "gmap/polygon.h"
 #include "gmap/scene_lcc.h"
 
 namespace faisceau {
 namespace {
-
-// Exact-coordinate key for welding; -0.0 and 0.0 weld together.
-struct PointKey {
-  double x, y, z;
-  bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct PointKeyHash {
-  std::size_t operator()(const PointKey& k) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (double v : {k.x, k.y, k.z}) {
-      if (v == 0) v = 0;  // folds -0.0
-      std::uint64_t bits;
-      std::memcpy(&bits, &v, sizeof bits);
-      h = (h ^ bits) * 1099511628211ull;
-      h ^= h >> 29;
-    }
-    return std::size_t(h);
-  }
-};
 
 // One side of a scene edge: the dart at its first corner in face order.
 struct EdgeUse {
@@ -64,7 +46,7 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
       for (std::uint32_t k = 0; k < n; ++k) {
         const std::uint32_t c = face.first_corner + k;
         const Vec3& p = s.points[s.corners[c]];
-        const auto [it, fresh] = weld.emplace(PointKey{p.x, p.y, p.z}, std::uint32_t(m.welded_points.size()));
+        const auto [it, fresh] = weld.emplace(PointKey(p), std::uint32_t(m.welded_points.size()));
         if (fresh) m.welded_points.push_back(p);
         m.welded[c] = it->second;
         at[k] = lcc.create_dart();

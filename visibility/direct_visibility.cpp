@@ -8,7 +8,9 @@
 
 #include "beams/beam.h"
 #include "beams/camera_frame.h"
+#include "gmap/point_key.h"
 #include "gmap/polygon.h"
+#include <unordered_map>
 
 namespace faisceau {
 namespace {
@@ -30,22 +32,6 @@ struct Piece {
 struct FacePlane {
   CameraFrame::Hit hit;  // t = a(s) / b(s) along the sight line through s
 };
-
-// Keeps the part of the polygon where `value` >= 0 (value affine along
-// edges), exactly.
-template <class P, class Value, class Lerp>
-std::vector<P> clip(const std::vector<P>& polygon, const Value& value, const Lerp& lerp) {
-  std::vector<P> out;
-  const std::size_t n = polygon.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const P& a = polygon[k];
-    const P& b = polygon[(k + 1) % n];
-    const ExactFT va = value(a), vb = value(b);
-    if (va >= 0) out.push_back(a);
-    if ((va > 0 && vb < 0) || (va < 0 && vb > 0)) out.push_back(lerp(a, b, va / (va - vb)));
-  }
-  return out;
-}
 
 // Drops repeated and collinear consecutive vertices; empty if no area left.
 std::vector<ExactPoint2> clean(std::vector<ExactPoint2> p) {
@@ -157,17 +143,20 @@ class Pipeline {
     bool all_beyond = true;
     for (const auto& p : p3) all_beyond &= camera_.depth(p) >= near;
     if (!all_beyond)
-      p3 = clip(p3, [&](const ExactPoint3& p) { return camera_.depth(p) - near; },
+      p3 = clip_polygon(p3, [&](const ExactPoint3& p) { return camera_.depth(p) - near; },
                 [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
     if (p3.size() < 3) return false;
     std::vector<ExactPoint2> screen;
-    for (const auto& p : p3) screen.push_back(camera_.project(p));
+    if (all_beyond) {
+      for (const auto& c : corners) screen.push_back(projected(c));
+    } else {
+      for (const auto& p : p3) screen.push_back(camera_.project(p));
+    }
     const ExactFT w(camera_.width()), h(camera_.height());
-    auto lerp2 = [](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return a + (b - a) * t; };
-    screen = clip(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
-    screen = clip(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
-    screen = clip(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
-    screen = clip(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
+    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
+    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
+    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
+    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
     screen = clean(std::move(screen));
     if (screen.empty()) return false;
     Piece piece;
@@ -189,6 +178,19 @@ class Pipeline {
     piece.screen = std::move(screen);
     pieces_.push_back(std::move(piece));
     return true;
+  }
+
+  // A scene point's projection, computed once: the pieces sharing a
+  // vertex share one exact value, so that comparing them (an equality,
+  // which no filter can decide) costs one exact evaluation, not one per use.
+  const ExactPoint2& projected(const Vec3& p) {
+    auto it = projections_.find(PointKey(p));
+    if (it == projections_.end()) {
+      ExactPoint2 q = camera_.project(exact(p));
+      q.exact();
+      it = projections_.emplace(PointKey(p), q).first;
+    }
+    return it->second;
   }
 
   // Step 2: depth order, and a screen-space index of the pieces.
@@ -323,7 +325,7 @@ class Pipeline {
       }
       bool positive = false, negative = false;
       for (const auto& v : p.screen) {
-        const CGAL::Sign s = CGAL::sign(d(v));
+        const CGAL::Sign s = sign_at(d, v);
         positive |= s == CGAL::POSITIVE;
         negative |= s == CGAL::NEGATIVE;
       }
@@ -348,6 +350,7 @@ class Pipeline {
   double bin_w_ = 1, bin_h_ = 1;
   std::vector<int> mailbox_;
   int stamp_ = 0;
+  std::unordered_map<PointKey, ExactPoint2, PointKeyHash> projections_;
 };
 
 // A path element per scene face label.
