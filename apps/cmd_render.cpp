@@ -33,7 +33,7 @@ int run_render(const Args& args) {
   if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit");
   const SceneMapJob job = run_scene_map(options);
   VectorStyle style;
-  style.fill = region_colors(job.map, &job.scene, shading == "lit" ? ShadingMode::lit : ShadingMode::flat,
+  style.fill = region_colors(job.map, &job.scene->scene(), shading == "lit" ? ShadingMode::lit : ShadingMode::flat,
                              print_warning);
   style.edges = options.flag("--edges");
   write_file_atomically(*output, [&](std::ostream& out) {

@@ -21,7 +21,7 @@ int run_visible(const Args& args) {
     return 0;
   }
   const SceneMapJob job = run_scene_map(options);
-  std::vector<double> area(std::size_t(job.scene.source_count), 0.0);
+  std::vector<double> area(std::size_t(job.scene->scene().source_count), 0.0);
   for (const auto& region : job.map.regions) {
     if (region.path.empty()) continue;
     double a = 0;
@@ -31,7 +31,7 @@ int run_visible(const Args& args) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "face,object,area\n";
-  for (const auto& object : job.scene.objects)
+  for (const auto& object : job.scene->scene().objects)
     for (int s = object.first_source; s < object.first_source + object.source_count; ++s)
       csv << s << "," << object.name << "," << area[std::size_t(s)] << "\n";
   const auto output = options.value("--output");

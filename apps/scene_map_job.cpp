@@ -9,15 +9,16 @@ const std::set<std::string> kSceneOptions = {"--size", "--max-depth", "--output"
 SceneMapJob run_scene_map(const Options& options) {
   options.expect_positional(1, "SCENE");
   SceneMapJob job;
-  job.scene = load_scene(options.positional()[0], print_warning);
-  job.width = job.scene.camera.width;
-  job.height = job.scene.camera.height;
+  Scene scene = load_scene(options.positional()[0], print_warning);
+  job.width = scene.camera.width;
+  job.height = scene.camera.height;
   image_size(options, job.width, job.height);
-  const int depth = options.int_value("--max-depth", job.scene.max_depth);
+  const int depth = options.int_value("--max-depth", scene.max_depth);
   if (depth < 0 || depth > 64) throw InputError("--max-depth", "must be between 0 and 64");
-  job.scene.max_depth = depth;
-  DirectVisibility visibility = compute_direct_visibility(job.scene, job.width, job.height);
-  job.map = direct_map_data(job.scene, visibility, job.width, job.height);
+  scene.max_depth = depth;
+  job.scene = std::make_unique<SceneMap>(std::move(scene));
+  DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height);
+  job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   return job;
 }
 

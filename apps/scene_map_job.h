@@ -6,7 +6,10 @@
 
 #include "apps/options.h"
 #include "gmap/map_data.h"
+#include <memory>
+
 #include "gmap/scene.h"
+#include "gmap/scene_map.h"
 
 namespace faisceau::app {
 
@@ -14,7 +17,7 @@ namespace faisceau::app {
 extern const std::set<std::string> kSceneOptions;
 
 struct SceneMapJob {
-  Scene scene;
+  std::unique_ptr<SceneMap> scene;  // the scene's 3-G-map, owning the scene
   int width = 0, height = 0;
   MapData map;
 };

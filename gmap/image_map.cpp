@@ -1,13 +1,14 @@
 #include "gmap/image_map.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
 
 #include <CGAL/Arr_observer.h>
-#include <CGAL/Arr_walk_along_line_point_location.h>
+#include <CGAL/Arr_point_location_result.h>
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Polygon_2_algorithms.h>
 
@@ -16,18 +17,14 @@
 namespace faisceau {
 namespace {
 
-using Interval = CGAL::Interval_nt<false>;
-
-Interval approx(const ExactFT& x) { return Interval(CGAL::to_interval(x)); }
-
-// The orientation of (a, b, c) when intervals decide it, else ZERO meaning
-// "undecided" (`exact` says whether an exact answer followed).
+// The orientation of (a, b, c) when the interval approximations decide it,
+// else ZERO meaning "undecided" -- never an exact evaluation, which a true
+// zero (collinear points) would force.
 CGAL::Sign filtered_orientation(const ExactPoint2& a, const ExactPoint2& b, const ExactPoint2& c) {
-  const Interval ax = approx(a.x()), ay = approx(a.y());
-  const Interval o = (approx(b.x()) - ax) * (approx(c.y()) - ay) - (approx(b.y()) - ay) * (approx(c.x()) - ax);
-  if (o.inf() > 0) return CGAL::POSITIVE;
-  if (o.sup() < 0) return CGAL::NEGATIVE;
-  return CGAL::ZERO;
+  CGAL::Protect_FPU_rounding<true> upward;  // sound interval bounds
+  const CGAL::Uncertain<CGAL::Orientation> o =
+      CGAL::orientation(CGAL::approx(a), CGAL::approx(b), CGAL::approx(c));
+  return CGAL::is_certain(o) ? CGAL::Sign(CGAL::get_certain(o)) : CGAL::ZERO;
 }
 
 struct ApproxKeyHash {
@@ -48,6 +45,14 @@ class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
  public:
   explicit Bookkeeper(Arrangement& arr) : CGAL::Arr_observer<Arrangement>(arr) {}
   void after_split_face(Face_handle f, Face_handle new_f, bool) override { new_f->set_data(f->data()); }
+  void after_create_edge(Halfedge_handle e) override {
+    e->set_data(false);
+    e->twin()->set_data(false);
+  }
+  void after_split_edge(Halfedge_handle e1, Halfedge_handle e2) override {
+    e2->set_data(e1->data());
+    e2->twin()->set_data(e1->data());
+  }
   void after_create_vertex(Vertex_handle v) override { vertices.emplace(approx_key(v->point()), v); }
 
   Vertex_handle identical(const ExactPoint2& p) const {
@@ -69,6 +74,121 @@ class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
   std::unordered_multimap<std::pair<double, double>, Vertex_handle, ApproxKeyHash> vertices;
 };
 
+// Where p lies against a ring of halfedges: the crossing number of a ray
+// to +x (exact), or the edge or vertex p is on.
+struct RingHit {
+  bool inside = false;
+  Halfedge_handle on_edge;
+  Vertex_handle on_vertex;
+};
+RingHit locate_in_ccb(Ccb_halfedge_circulator c, const ExactPoint2& p) {
+  RingHit hit;
+  const auto first = c;
+  do {
+    const ExactPoint2& a = c->source()->point();
+    const ExactPoint2& b = c->target()->point();
+    const bool a_above = CGAL::compare_y(a, p) == CGAL::LARGER;
+    const bool b_above = CGAL::compare_y(b, p) == CGAL::LARGER;
+    const CGAL::Orientation o = CGAL::orientation(a, b, p);
+    if (o == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, p, b)) {
+      if (p == a) hit.on_vertex = c->source();
+      else if (p == b) hit.on_vertex = c->target();
+      else hit.on_edge = c;
+      return hit;
+    }
+    // Edge crossing the horizontal line through p, to the right of p.
+    if (a_above != b_above && ((o == CGAL::LEFT_TURN) == b_above)) hit.inside = !hit.inside;
+  } while (++c != first);
+  return hit;
+}
+
+// Point location from the construction grid: starts at the faces around
+// the grid corner nearest to p (a vertex never removed) and searches
+// breadth-first over neighbouring faces, which the grid keeps small, with
+// exact point-in-ring tests. CGAL's own strategies were tried: the walk
+// along a vertical line loops on this map (vertical grid edges), the
+// landmarks walk misplaced points, the trapezoidal map crashed.
+class GridLocator {
+ public:
+  using Point_2 = ExactPoint2;
+  using result_type = CGAL::Arr_point_location_result<Arrangement>::Type;
+
+  GridLocator(Arrangement& arr, const Bookkeeper& book) : arr_(&arr), book_(&book) {}
+
+  // Grid lines at i·cell for 0 <= i < nx, and the border at i = nx.
+  void reset(double cell, int nx, int ny, int width, int height) {
+    cell_ = cell;
+    nx_ = nx;
+    ny_ = ny;
+    corners_.assign(std::size_t(nx + 1) * (ny + 1), Vertex_handle());
+    auto index = [&](const ExactFT& c, int n, int size) {
+      if (c == ExactFT(size)) return n;
+      const int i = int(std::lround(CGAL::to_double(c) / cell));
+      return i >= 0 && i < n && ExactFT(i * cell) == c ? i : -1;
+    };
+    for (auto v = arr_->vertices_begin(); v != arr_->vertices_end(); ++v) {
+      const int i = index(v->point().x(), nx, width), j = index(v->point().y(), ny, height);
+      if (i >= 0 && j >= 0) corners_[std::size_t(j) * (nx + 1) + i] = v;
+    }
+    CGAL_assertion(std::find(corners_.begin(), corners_.end(), Vertex_handle()) == corners_.end());
+  }
+
+  result_type locate(const ExactPoint2& p) const {
+    using R = CGAL::Arr_point_location_result<Arrangement>;
+    const Vertex_handle known = book_->identical(p);
+    if (known != Vertex_handle()) return R::make_result(Vertex_const_handle(known));
+    const Vertex_handle start = corner(p);
+    std::vector<Face_handle> queue;
+    std::unordered_set<const void*> seen;
+    auto push = [&](Face_handle f) {
+      if (!f->is_unbounded() && seen.insert(&*f).second) queue.push_back(f);
+    };
+    auto around = start->incident_halfedges();
+    const auto first = around;
+    do push(around->face());
+    while (++around != first);
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      const Face_handle f = queue[i];
+      const RingHit outer = locate_in_ccb(f->outer_ccb(), p);
+      if (outer.on_vertex != Vertex_handle()) return R::make_result(Vertex_const_handle(outer.on_vertex));
+      if (outer.on_edge != Halfedge_handle()) return R::make_result(Halfedge_const_handle(outer.on_edge));
+      bool in_hole = false;
+      if (outer.inside) {
+        for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end() && !in_hole; ++hole) {
+          const RingHit h = locate_in_ccb(*hole, p);
+          if (h.on_vertex != Vertex_handle()) return R::make_result(Vertex_const_handle(h.on_vertex));
+          if (h.on_edge != Halfedge_handle()) return R::make_result(Halfedge_const_handle(h.on_edge));
+          in_hole = h.inside;
+        }
+        if (!in_hole) return R::make_result(Face_const_handle(f));
+      }
+      // Not here: try the neighbours (through holes too).
+      auto visit = [&](Ccb_halfedge_circulator c) {
+        const auto c0 = c;
+        do push(c->twin()->face());
+        while (++c != c0);
+      };
+      visit(f->outer_ccb());
+      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit(*hole);
+    }
+    CGAL_assertion(false);
+    return R::make_result(Face_const_handle(arr_->unbounded_face()));
+  }
+
+ private:
+  Vertex_handle corner(const ExactPoint2& p) const {
+    const int i = std::clamp(int(std::lround(CGAL::to_double(p.x()) / cell_)), 0, nx_);
+    const int j = std::clamp(int(std::lround(CGAL::to_double(p.y()) / cell_)), 0, ny_);
+    return corners_[std::size_t(j) * (nx_ + 1) + i];
+  }
+
+  Arrangement* arr_;
+  const Bookkeeper* book_;
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<Vertex_handle> corners_;
+};
+
 // The outgoing halfedge of v whose target is the identical point `b`.
 Halfedge_handle edge_to(Vertex_handle v, const ExactPoint2& b) {
   if (v->is_isolated()) return Halfedge_handle();
@@ -85,7 +205,7 @@ Halfedge_handle edge_to(Vertex_handle v, const ExactPoint2& b) {
 struct ImageMap::Impl {
   Arrangement arr;
   Bookkeeper book{arr};
-  CGAL::Arr_walk_along_line_point_location<Arrangement> locator{arr};
+  GridLocator locator{arr, book};
 
   Vertex_handle vertex_at(const ExactPoint2& p) {
     const Vertex_handle v = book.identical(p);
@@ -168,7 +288,8 @@ struct ImageMap::Impl {
           }
         } while (++c != first);
       };
-      visit_ccb(f->outer_ccb());
+      CGAL_assertion(!f->is_unbounded());  // the polygon is inside the screen
+      if (!f->is_unbounded()) visit_ccb(f->outer_ccb());
       for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit_ccb(*hole);
     }
     return faces;
@@ -183,7 +304,7 @@ struct ImageMap::Impl {
     std::vector<Halfedge_handle> redundant;
     for (const Halfedge_handle h : edges) {
       if (!seen.insert(&*h).second || !seen.insert(&*h->twin()).second) continue;
-      if (same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
+      if (!h->data() && same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
     }
     std::unordered_set<const void*> touched_set;
     std::vector<Vertex_handle> touched;
@@ -287,13 +408,27 @@ void emit(const std::vector<ExactPoint2>& loop, bool outer, std::vector<std::vec
 
 }  // namespace
 
-ImageMap::ImageMap(int width, int height) : impl_(std::make_unique<Impl>()) {
+ImageMap::ImageMap(int width, int height, double cell) : impl_(std::make_unique<Impl>()) {
   Arrangement& arr = impl_->arr;
   arr.unbounded_face()->set_data(kOutside);
-  const ExactPoint2 corners[4] = {{0, 0}, {width, 0}, {width, height}, {0, height}};
-  for (int k = 0; k < 4; ++k) CGAL::insert(arr, Segment(corners[k], corners[(k + 1) % 4]), impl_->locator);
+  // The screen border and the construction grid, by one sweep. Grid lines
+  // sit at integer multiples of the cell size (exact doubles).
+  const int nx = std::max(1, int(std::ceil(width / cell))), ny = std::max(1, int(std::ceil(height / cell)));
+  std::vector<Segment> lines;
+  const ExactFT w(width), h(height);
+  lines.emplace_back(ExactPoint2(0, 0), ExactPoint2(w, 0));
+  lines.emplace_back(ExactPoint2(w, 0), ExactPoint2(w, h));
+  lines.emplace_back(ExactPoint2(w, h), ExactPoint2(0, h));
+  lines.emplace_back(ExactPoint2(0, h), ExactPoint2(0, 0));
+  for (int i = 1; i < nx; ++i)
+    if (i * cell < width) lines.emplace_back(ExactPoint2(i * cell, 0), ExactPoint2(i * cell, h));
+  for (int j = 1; j < ny; ++j)
+    if (j * cell < height) lines.emplace_back(ExactPoint2(0, j * cell), ExactPoint2(w, j * cell));
+  CGAL::insert(arr, lines.begin(), lines.end());
+  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data(true);
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if (!f->is_unbounded()) f->set_data(kBackground);
+  impl_->locator.reset(cell, nx, ny, width, height);
 }
 
 ImageMap::~ImageMap() = default;
@@ -333,6 +468,7 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
     if (clip_line(clip_to_faces(polygon, where), verdicts[other].nearer_where, p, q)) {
       m.insert(p, q);
       ++counters_.depth_splits;
+      crossings_.insert({label, other});
     }
   }
   if (!crossed.empty()) {
@@ -372,7 +508,14 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
 void ImageMap::merge_equal(const std::function<long(int)>& key) {
   Impl& m = *impl_;
   std::vector<Halfedge_handle> edges;
-  for (auto e = m.arr.edges_begin(); e != m.arr.edges_end(); ++e) edges.push_back(e);
+  for (auto e = m.arr.edges_begin(); e != m.arr.edges_end(); ++e) {
+    // The grid has done its work: only the screen border stays fixed.
+    if (e->data() && e->face()->data() != kOutside && e->twin()->face()->data() != kOutside) {
+      e->set_data(false);
+      e->twin()->set_data(false);
+    }
+    edges.push_back(e);
+  }
   auto same = [&](int a, int b) { return a != kOutside && b != kOutside && key(a) == key(b); };
   counters_.edges_removed += m.remove_redundant(edges, same);
 }
@@ -419,13 +562,20 @@ std::vector<ImageMap::Face> ImageMap::faces() const {
   return out;
 }
 
+std::vector<ImageMap::Edge> ImageMap::edges() const {
+  std::vector<Edge> out;
+  for (auto e = impl_->arr.edges_begin(); e != impl_->arr.edges_end(); ++e)
+    out.push_back({e->source()->point(), e->target()->point(), e->face()->data(), e->twin()->face()->data()});
+  return out;
+}
+
 bool ImageMap::is_valid() const {
   const Arrangement& arr = impl_->arr;
   if (!arr.is_valid()) return false;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if ((f->data() == kOutside) != (&*f == &*arr.unbounded_face())) return false;
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-    if (e->face()->data() == e->twin()->face()->data()) return false;
+    if (!e->data() && e->face()->data() == e->twin()->face()->data()) return false;
   return true;
 }
 

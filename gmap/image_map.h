@@ -18,6 +18,8 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "gmap/exact.h"
@@ -28,7 +30,12 @@ class ImageMap {
  public:
   static constexpr int kBackground = -1;
 
-  ImageMap(int width, int height);
+  // The map starts as the screen cut by a construction grid of `cell`
+  // pixels: its edges keep every face small (CGAL's walks and zone
+  // computations scan whole face boundaries, holes included) and its
+  // corners are the landmarks point location walks from. The grid goes
+  // away in merge_equal(), after which the map takes no more paint.
+  ImageMap(int width, int height, double cell = 32);
   ~ImageMap();
   ImageMap(ImageMap&&) noexcept;
   ImageMap& operator=(ImageMap&&) noexcept;
@@ -47,7 +54,8 @@ class ImageMap {
   bool paint(const std::vector<ExactPoint2>& polygon, int label, const Compare& compare);
 
   // Removes the edges between faces whose labels have the same key (e.g.
-  // the same visibility path), so that the final faces are maximal.
+  // the same visibility path), so that the final faces are maximal, and the
+  // construction grid. Call once, after the last paint.
   void merge_equal(const std::function<long(int)>& key);
 
   struct Counters {
@@ -58,6 +66,9 @@ class ImageMap {
     std::size_t edges_removed = 0;   // merged after painting
   };
   const Counters& counters() const { return counters_; }
+  // Pairs of labels (new, existing) split along their line of equal depth:
+  // where two faces interpenetrate or overlap cyclically.
+  const std::set<std::pair<int, int>>& crossings() const { return crossings_; }
 
   std::size_t face_count() const;
   std::size_t edge_count() const;
@@ -71,6 +82,16 @@ class ImageMap {
   };
   std::vector<Face> faces() const;
 
+  // Every edge of the map with the labels of the faces on its left and
+  // right (looking from a to b, in the usual x-right y-up sense of "left";
+  // kOutside beyond the screen border).
+  struct Edge {
+    ExactPoint2 a, b;
+    int left, right;
+  };
+  std::vector<Edge> edges() const;
+  static constexpr int kOutside = -2;
+
   // Checks the arrangement's own validity (CGAL is_valid) and that labels
   // are consistent: the region outside the screen is unlabelled, no edge
   // separates two faces of the same label.
@@ -81,6 +102,7 @@ class ImageMap {
  private:
   std::unique_ptr<Impl> impl_;
   Counters counters_;
+  std::set<std::pair<int, int>> crossings_;
 };
 
 }  // namespace faisceau

@@ -8,8 +8,12 @@
 
 #include "beams/beam.h"
 #include "beams/camera_frame.h"
+#include "gmap/image_gmap.h"
 #include "gmap/point_key.h"
+#include "gmap/snap_rounding.h"
+#include "visibility/visible_edges.h"
 #include "gmap/polygon.h"
+#include <map>
 #include <unordered_map>
 
 namespace faisceau {
@@ -186,9 +190,7 @@ class Pipeline {
   const ExactPoint2& projected(const Vec3& p) {
     auto it = projections_.find(PointKey(p));
     if (it == projections_.end()) {
-      ExactPoint2 q = camera_.project(exact(p));
-      q.exact();
-      it = projections_.emplace(PointKey(p), q).first;
+      it = projections_.emplace(PointKey(p), camera_.project(exact(p))).first;
     }
     return it->second;
   }
@@ -265,7 +267,8 @@ class Pipeline {
         continue;
       }
       const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
-      if (front < 0 && (c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won))
+      if (front < 0 && (c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) &&
+          in_front(q, p))
         front = j;
     }
     return front;
@@ -296,28 +299,13 @@ class Pipeline {
     const Piece& p = pieces_[i];
     alive_[i] = false;
     ++stats_.painted;
-    const FacePlane& mine = planes_[p.face];
     const int my_source = source(i);
     map_.paint(p.screen, p.face, [&](int existing) {
       ImageMap::Comparison c;
       if (existing == ImageMap::kBackground) return c;  // nearer
-      const FacePlane& other = planes_[existing];
-      // t_mine < t_other  <=>  D > 0, D = sign(b_m b_o) (a_o b_m - a_m b_o).
-      const ScreenAffine& am = mine.hit.a;
-      const ScreenAffine& bm = mine.hit.b;
-      const ScreenAffine& ao = other.hit.a;
-      const ScreenAffine& bo = other.hit.b;
-      ScreenAffine d;
-      CGAL::Sign sign_b;
-      if (camera_.orthographic()) {  // b constant, a affine
-        d = {ao.a * bm.c - am.a * bo.c, ao.b * bm.c - am.b * bo.c, ao.c * bm.c - am.c * bo.c};
-        sign_b = CGAL::sign(bm.c) * CGAL::sign(bo.c);
-      } else {  // a constant, b affine; along visible sight lines sign(b) = sign(a)
-        d = {ao.c * bm.a - am.c * bo.a, ao.c * bm.b - am.c * bo.b, ao.c * bm.c - am.c * bo.c};
-        sign_b = CGAL::sign(am.c) * CGAL::sign(ao.c);
-      }
-      if (sign_b == CGAL::NEGATIVE) d = {-d.a, -d.b, -d.c};
-      if (CGAL::is_zero(d.a) && CGAL::is_zero(d.b) && CGAL::is_zero(d.c)) {
+      bool coplanar = false;
+      c.nearer_where = nearer_where(p.face, existing, coplanar);
+      if (coplanar) {
         // Same plane: the contract's tie rule, lowest source index.
         c.kind = my_source < scene_.faces[existing].source ? ImageMap::Comparison::nearer
                                                            : ImageMap::Comparison::farther;
@@ -325,16 +313,61 @@ class Pipeline {
       }
       bool positive = false, negative = false;
       for (const auto& v : p.screen) {
-        const CGAL::Sign s = sign_at(d, v);
+        const CGAL::Sign s = sign_at(c.nearer_where, v);
         positive |= s == CGAL::POSITIVE;
         negative |= s == CGAL::NEGATIVE;
       }
       c.kind = positive && negative ? ImageMap::Comparison::crossing
                : positive           ? ImageMap::Comparison::nearer
                                     : ImageMap::Comparison::farther;
-      c.nearer_where = d;
       return c;
     });
+  }
+
+  // D(s) > 0 where face `mine` is nearer than face `other` along the sight
+  // line through screen point s: t_mine < t_other with t = a(s) / b(s),
+  // D = sign(b_m b_o) (a_o b_m - a_m b_o), affine in s because one of a, b
+  // is constant (a for perspective, b for orthographic). `coplanar`: D = 0.
+  ScreenAffine nearer_where(int mine_face, int other_face, bool& coplanar) const {
+    const CameraFrame::Hit& mine = planes_[mine_face].hit;
+    const CameraFrame::Hit& other = planes_[other_face].hit;
+    const ScreenAffine &am = mine.a, &bm = mine.b, &ao = other.a, &bo = other.b;
+    ScreenAffine d;
+    CGAL::Sign sign_b;
+    if (camera_.orthographic()) {
+      d = {ao.a * bm.c - am.a * bo.c, ao.b * bm.c - am.b * bo.c, ao.c * bm.c - am.c * bo.c};
+      sign_b = CGAL::sign(bm.c) * CGAL::sign(bo.c);
+    } else {  // along visible sight lines sign(b) = sign(a)
+      d = {ao.c * bm.a - am.c * bo.a, ao.c * bm.b - am.c * bo.b, ao.c * bm.c - am.c * bo.c};
+      sign_b = CGAL::sign(am.c) * CGAL::sign(ao.c);
+    }
+    if (sign_b == CGAL::NEGATIVE) d = {-d.a, -d.b, -d.c};
+    coplanar = CGAL::is_zero(d.a) && CGAL::is_zero(d.b) && CGAL::is_zero(d.c);
+    return d;
+  }
+
+  // Is piece q nearer than piece p somewhere both project to? Exact: the
+  // common part of their (convex) projections, and the sign of the depth
+  // difference at its corners.
+  bool in_front(const Piece& q, const Piece& p) const {
+    std::vector<ExactPoint2> common = q.screen;
+    const std::size_t n = p.screen.size();
+    const bool ccw = CGAL::orientation(p.screen[0], p.screen[1], p.screen[2]) == CGAL::LEFT_TURN;
+    for (std::size_t k = 0; k < n && common.size() >= 3; ++k) {
+      const ExactPoint2& a = p.screen[k];
+      const ExactPoint2& b = p.screen[(k + 1) % n];
+      common = clip_polygon(common, [&](const ExactPoint2& x) {
+        const ExactFT cross = (b.x() - a.x()) * (x.y() - a.y()) - (b.y() - a.y()) * (x.x() - a.x());
+        return ccw ? cross : -cross;
+      }, lerp2);
+    }
+    if (common.size() < 3) return false;
+    bool coplanar = false;
+    const ScreenAffine d = nearer_where(q.face, p.face, coplanar);
+    if (coplanar) return scene_.faces[q.face].source < scene_.faces[p.face].source;
+    for (const auto& v : common)
+      if (sign_at(d, v) == CGAL::POSITIVE) return true;
+    return false;
   }
 
   const Scene& scene_;
@@ -391,56 +424,88 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"seconds_output", seconds_output}};
 }
 
-DirectVisibility compute_direct_visibility(const Scene& scene, int width, int height) {
-  return Pipeline(scene, width, height).run();
+DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height) {
+  return Pipeline(scene.scene(), width, height).run();
 }
 
-MapData direct_map_data(const Scene& scene, DirectVisibility& visibility, int width, int height) {
+MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility, int width, int height) {
   const auto start = Clock::now();
+  const Scene& scene = scene_map.scene();
   ImageMap& map = visibility.map;
   // Regions are maximal: faces with the same path merge (pieces of a split
   // non-planar polygon share a source index).
   map.merge_equal([&](int label) { return label < 0 ? -1L : long(scene.faces[label].source); });
+  std::vector<ExactEdge> exact_edges;
+  for (const auto& e : map.edges()) exact_edges.push_back({e.a, e.b, e.left, e.right});
+  const RoundedMap rounded = snap_round(exact_edges, ImageMap::kOutside);
+  std::vector<PlanarFace> planar;
+  for (const auto& f : rounded.faces) planar.push_back({f.label, f.rings});
+  const ImageGMap gmap(planar);
+  std::vector<PlanarFace> faces = gmap.faces();
+
   MapData out;
   out.width = width;
   out.height = height;
   out.background = scene.background;
   out.lights = int(scene.lights.size());
-  std::vector<ImageMap::Face> faces = map.faces();
-  // Ids in reading order of each region's lowest-leftmost vertex (the
-  // pipeline is deterministic, so ties keep a deterministic order too).
-  auto lowest = [](const ImageMap::Face& f) {
-    return *std::min_element(f.rings[0].begin(), f.rings[0].end(), [](const auto& p, const auto& q) {
-      return CGAL::compare_xy(p, q) == CGAL::SMALLER;
+  // Ids in reading order of each region's lowest-leftmost vertex.
+  auto lowest = [](const PlanarFace& f) {
+    const auto& ring = f.rings[0];
+    return *std::min_element(ring.begin(), ring.end(), [](const auto& p, const auto& q) {
+      return p.x < q.x || (p.x == q.x && p.y < q.y);
     });
   };
-  std::vector<std::pair<ExactPoint2, std::size_t>> keys;
-  for (std::size_t i = 0; i < faces.size(); ++i) keys.push_back({lowest(faces[i]), i});
-  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
-    return CGAL::compare_xy(a.first, b.first) == CGAL::SMALLER;
+  std::stable_sort(faces.begin(), faces.end(), [&](const PlanarFace& a, const PlanarFace& b) {
+    const auto pa = lowest(a), pb = lowest(b);
+    return pa.x < pb.x || (pa.x == pb.x && pa.y < pb.y);
   });
-  std::vector<ImageMap::Face> sorted;
-  for (const auto& k : keys) sorted.push_back(std::move(faces[k.second]));
-  faces = std::move(sorted);
-  for (const auto& face : faces) {
+  // The region on the (y-up) left of each directed ring edge: outer rings
+  // turn counter-clockwise and holes clockwise, so the region is always there.
+  std::map<std::pair<std::pair<double, double>, std::pair<double, double>>, int> left_of;
+  for (auto& face : faces) {
     Region r;
     r.id = int(out.regions.size());
     r.path = path_of(scene, face.label);
     r.color = face.label < 0 ? scene.background
                              : scene.materials[scene.objects[scene.faces[face.label].object].material].color;
-    for (const auto& ring : face.rings) {
-      Ring rounded;
-      for (const auto& p : ring) rounded.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
-      r.rings.push_back(std::move(rounded));
-    }
+    r.rings = std::move(face.rings);
+    for (const auto& ring : r.rings)
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        const auto& p = ring[k];
+        const auto& q = ring[(k + 1) % ring.size()];
+        left_of[{{p.x, p.y}, {q.x, q.y}}] = r.id;
+      }
     out.regions.push_back(std::move(r));
   }
+  // Visible edges: the rounded map's, with kinds; sides by region.
+  std::vector<LabelledEdge> labelled;
+  for (const auto& e : rounded.edges) labelled.push_back({e.a, e.b, e.left, e.right});
+  const CameraFrame camera(scene.camera, width, height);
+  const std::vector<EdgeKind> kinds = edge_kinds(scene_map, camera, labelled, map.crossings());
+  std::vector<MapEdge> edges;
+  for (std::size_t i = 0; i < labelled.size(); ++i) {
+    const glm::dvec2 a = labelled[i].a, b = labelled[i].b;
+    const auto side = [&](const glm::dvec2& p, const glm::dvec2& q) {
+      const auto it = left_of.find({{p.x, p.y}, {q.x, q.y}});
+      return it == left_of.end() ? -1 : it->second;
+    };
+    // Contract: left/right looking from a to b on screen with y down, the
+    // mirror image of the y-up "left" of the rings.
+    edges.push_back({a, b, side(b, a), side(a, b), kinds[i]});
+  }
+  out.edges = std::move(edges);
   visibility.stats.seconds_output = since(start);
-  out.stats = visibility.stats.as_list(map.counters());
-  out.stats.insert(out.stats.begin(), {{"vertices", double(map.vertex_count())},
-                                       {"edges", double(map.edge_count())},
-                                       {"faces", double(map.face_count())}});
-  out.flags.push_back({"valid", map.is_valid()});
+  const ImageGMapStats gs = gmap.stats();
+  out.stats = {{"darts", double(gs.darts)},
+               {"vertices", double(gs.vertices)},
+               {"edges", double(gs.edges)},
+               {"faces", double(gs.faces)},
+               {"fictive_edges", double(gs.fictive_edges)},
+               {"exact_vertices", double(map.vertex_count())},
+               {"exact_edges", double(map.edge_count())},
+               {"exact_faces", double(map.face_count())}};
+  for (const auto& kv : visibility.stats.as_list(map.counters())) out.stats.push_back(kv);
+  out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   return out;
 }
 

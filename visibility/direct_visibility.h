@@ -22,6 +22,7 @@
 #include "gmap/image_map.h"
 #include "gmap/map_data.h"
 #include "gmap/scene.h"
+#include "gmap/scene_map.h"
 
 namespace faisceau {
 
@@ -46,9 +47,12 @@ struct DirectVisibility {
   VisibilityStats stats;
 };
 
-DirectVisibility compute_direct_visibility(const Scene& scene, int width, int height);
+DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height);
 
-// The map file's content: regions merged by path, rings rounded to doubles.
-MapData direct_map_data(const Scene& scene, DirectVisibility& visibility, int width, int height);
+// The map file's content: the exact map's regions merged by path, snap
+// rounded to doubles (a grid of 2^-32 px, so that the written map is valid
+// whatever slivers the exact one has), carried into the image 2-G-map, and
+// read back from its 2-cells; visible edges with their kinds.
+MapData direct_map_data(const SceneMap& scene, DirectVisibility& visibility, int width, int height);
 
 }  // namespace faisceau

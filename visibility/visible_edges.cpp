@@ -1,0 +1,65 @@
+#include "visibility/visible_edges.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "gmap/image_map.h"
+
+namespace faisceau {
+namespace {
+
+// Distance from p to segment ab, in pixels.
+double distance(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec2& b) {
+  const glm::dvec2 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
+}
+
+// The edge of scene face f under screen point p, or -1.
+int edge_under(const Scene& scene, const CameraFrame& camera, int f, const glm::dvec2& p) {
+  const Face& face = scene.faces[f];
+  for (std::uint32_t k = 0; k < face.corner_count; ++k) {
+    double ax, ay, bx, by;
+    if (!camera.project_approx(scene.corner(face, k), ax, ay) ||
+        !camera.project_approx(scene.corner(face, (k + 1) % face.corner_count), bx, by))
+      continue;
+    if (distance(p, {ax, ay}, {bx, by}) < 1e-6) return int(k);
+  }
+  return -1;
+}
+
+}  // namespace
+
+std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
+                                 const std::vector<LabelledEdge>& edges,
+                                 const std::set<std::pair<int, int>>& crossings) {
+  const Scene& scene = map.scene();
+  std::vector<EdgeKind> kinds;
+  for (const LabelledEdge& e : edges) {
+    if (e.left == ImageMap::kOutside || e.right == ImageMap::kOutside) {
+      kinds.push_back(EdgeKind::screen);
+      continue;
+    }
+    if (crossings.count({e.left, e.right}) || crossings.count({e.right, e.left})) {
+      kinds.push_back(EdgeKind::intersection);
+      continue;
+    }
+    const glm::dvec2 mid = 0.5 * (e.a + e.b);
+    EdgeKind kind = EdgeKind::silhouette;
+    for (const int f : {e.left, e.right}) {
+      if (f < 0) continue;
+      const int k = edge_under(scene, camera, f, mid);
+      if (k < 0) continue;
+      const int across = map.neighbour(f, std::uint32_t(k));
+      const int other = f == e.left ? e.right : e.left;
+      if (across >= 0 && across == other) kind = EdgeKind::crease;
+      else if (across < 0 && kind != EdgeKind::crease) kind = EdgeKind::boundary;
+    }
+    kinds.push_back(kind);
+  }
+  return kinds;
+}
+
+}  // namespace faisceau
