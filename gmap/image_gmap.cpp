@@ -1,6 +1,7 @@
 #include "gmap/image_gmap.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <unordered_map>
 
@@ -64,68 +65,144 @@ std::vector<Halfedge> ccb_edges(Arr::Ccb_halfedge_circulator c) {
   return out;
 }
 
-// Joins every hole of face f to its outer boundary by a fictive edge: holes
-// by decreasing rightmost vertex M, each to the nearest boundary vertex P
-// right of M that sees M (the segment crosses nothing and enters the face
-// at both ends) -- the classic bridge of ear clipping with holes, whose
-// existence argument holds because holes to the right are merged first.
-std::size_t bridge_holes(Arr& arr, FaceH f) {
-  std::size_t bridges = 0;
-  while (f->number_of_inner_ccbs() > 0) {
-    // The hole with the rightmost vertex.
-    Halfedge best_at;
-    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole)
-      for (const Halfedge h : ccb_edges(*hole))
-        if (best_at == Halfedge() || PointLess()(best_at->target()->point(), h->target()->point()))
-          best_at = h;
-    const Point m = best_at->target()->point();
-    std::vector<Halfedge> all;  // every boundary edge of f
-    for (const Halfedge h : ccb_edges(f->outer_ccb())) all.push_back(h);
-    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole)
-      for (const Halfedge h : ccb_edges(*hole)) all.push_back(h);
-    std::vector<std::pair<double, Halfedge>> candidates;  // h ends at the candidate P
-    for (const Halfedge h : ccb_edges(f->outer_ccb())) {
-      const Point& p = h->target()->point();
-      if (p.x() < m.x()) continue;
-      const double dx = p.x() - m.x(), dy = p.y() - m.y();
-      candidates.push_back({dx * dx + dy * dy, h});
-    }
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    Halfedge chosen;
-    const Point& m_prev = best_at->source()->point();
-    const Point& m_next = best_at->next()->target()->point();
-    for (const auto& [distance, h] : candidates) {
-      const Point& p = h->target()->point();
-      if (p == m) continue;
-      if (!in_wedge(h->source()->point(), p, h->next()->target()->point(), m)) continue;
-      if (!in_wedge(m_prev, m, m_next, p)) continue;
-      const K::Segment_2 bridge(m, p);
-      bool clear = true;
-      for (const Halfedge e : all) {
-        const Point& s = e->source()->point();
-        const Point& t = e->target()->point();
-        const bool shares = s == m || s == p || t == m || t == p;
-        if (!shares) {
-          if (CGAL::do_intersect(bridge, K::Segment_2(s, t))) clear = false;
-        } else {
-          // An edge at an end of the bridge blocks it only by running along it.
-          const Point& other = (s == m || s == p) ? t : s;
-          if (CGAL::collinear(m, p, other) && CGAL::collinear_are_ordered_along_line(m, other, p)) clear = false;
+// Is q strictly inside one of the face's wedges at vertex v?
+bool sees_into(Vertex v, FaceH f, const Point& q) {
+  auto around = v->incident_halfedges();  // halfedges ending at v
+  const auto first = around;
+  do
+    if (around->face() == f && in_wedge(around->source()->point(), v->point(), around->next()->target()->point(), q))
+      return true;
+  while (++around != first);
+  return false;
+}
+
+// A uniform grid over a face's bounding box, of its boundary edges and of
+// the vertices a bridge may end at, so that bridging many holes does not
+// test every edge for every candidate.
+class BridgeGrid {
+ public:
+  BridgeGrid(double x0, double y0, double x1, double y1, std::size_t items) : x0_(x0), y0_(y0) {
+    n_ = std::max(1, int(std::sqrt(double(items))));
+    cw_ = std::max((x1 - x0) / n_, 1e-300);
+    ch_ = std::max((y1 - y0) / n_, 1e-300);
+    edges_.resize(std::size_t(n_) * n_);
+    vertices_.resize(std::size_t(n_) * n_);
+  }
+  int cx(double x) const { return std::clamp(int(std::floor((x - x0_) / cw_)), 0, n_ - 1); }
+  int cy(double y) const { return std::clamp(int(std::floor((y - y0_) / ch_)), 0, n_ - 1); }
+
+  // Cells from the same monotone function of the coordinates: an edge that
+  // meets a segment shares one of the segment's box cells.
+  void add_edge(Halfedge h) {
+    const Point &a = h->source()->point(), &b = h->target()->point();
+    for (int j = cy(std::min(a.y(), b.y())); j <= cy(std::max(a.y(), b.y())); ++j)
+      for (int i = cx(std::min(a.x(), b.x())); i <= cx(std::max(a.x(), b.x())); ++i)
+        edges_[std::size_t(j) * n_ + i].push_back(h);
+  }
+  void add_vertex(Vertex v) { vertices_[std::size_t(cy(v->point().y())) * n_ + cx(v->point().x())].push_back(v); }
+
+  bool clear(const Point& m, const Point& p) const {
+    const K::Segment_2 bridge(m, p);
+    for (int j = cy(std::min(m.y(), p.y())); j <= cy(std::max(m.y(), p.y())); ++j)
+      for (int i = cx(std::min(m.x(), p.x())); i <= cx(std::max(m.x(), p.x())); ++i)
+        for (const Halfedge e : edges_[std::size_t(j) * n_ + i]) {
+          const Point& s = e->source()->point();
+          const Point& t = e->target()->point();
+          if (s != m && s != p && t != m && t != p) {
+            if (CGAL::do_intersect(bridge, K::Segment_2(s, t))) return false;
+          } else {
+            // An edge at an end of the bridge blocks it only by running along it.
+            const Point& other = (s == m || s == p) ? t : s;
+            if (CGAL::collinear(m, p, other) && CGAL::collinear_are_ordered_along_line(m, other, p)) return false;
+          }
         }
-        if (!clear) break;
-      }
-      if (clear) {
-        chosen = h;
-        break;
-      }
+    return true;
+  }
+
+  // Candidate ends of a bridge from m, ring by ring of cells around it.
+  template <class Visit>
+  bool search(const Point& m, const Visit& visit) const {
+    const int i0 = cx(m.x()), j0 = cy(m.y());
+    for (int r = 0; r < n_; ++r) {
+      std::vector<std::pair<double, Vertex>> ring;
+      for (int j = j0 - r; j <= j0 + r; ++j)
+        for (int i = i0 - r; i <= i0 + r; ++i) {
+          if (i < 0 || j < 0 || i >= n_ || j >= n_ || (std::abs(i - i0) != r && std::abs(j - j0) != r)) continue;
+          for (const Vertex v : vertices_[std::size_t(j) * n_ + i]) {
+            const double dx = v->point().x() - m.x(), dy = v->point().y() - m.y();
+            ring.push_back({dx * dx + dy * dy, v});
+          }
+        }
+      std::stable_sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& [d, v] : ring)
+        if (visit(v)) return true;
     }
-    CGAL_assertion(chosen != Halfedge());
-    if (chosen == Halfedge()) throw std::logic_error("image map: no bridge found for a hole");
-    const Halfedge bridge = arr.insert_at_vertices(K::Segment_2(m, chosen->target()->point()),
-                                                   best_at->target(), chosen->target());
+    return false;
+  }
+
+ private:
+  double x0_, y0_, cw_ = 1, ch_ = 1;
+  int n_ = 1;
+  std::vector<std::vector<Halfedge>> edges_;
+  std::vector<std::vector<Vertex>> vertices_;
+};
+
+// Joins every hole of face f to its outer boundary by a fictive edge: holes
+// by decreasing rightmost vertex M, each to a boundary vertex P at or right
+// of M, already joined to the outer boundary, that sees M (the segment
+// crosses nothing and enters the face at both ends) -- the classic bridge
+// of ear clipping with holes, which exists because the holes to the right
+// are merged first.
+std::size_t bridge_holes(Arr& arr, FaceH f) {
+  if (f->number_of_inner_ccbs() == 0) return 0;
+  std::vector<Halfedge> outer = ccb_edges(f->outer_ccb());
+  std::vector<std::vector<Halfedge>> holes;
+  for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) holes.push_back(ccb_edges(*hole));
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  std::size_t count = outer.size();
+  for (const Halfedge h : outer) {
+    x0 = std::min(x0, h->target()->point().x());
+    x1 = std::max(x1, h->target()->point().x());
+    y0 = std::min(y0, h->target()->point().y());
+    y1 = std::max(y1, h->target()->point().y());
+  }
+  for (const auto& hole : holes) count += hole.size();
+  BridgeGrid grid(x0, y0, x1, y1, count);
+  for (const Halfedge h : outer) {
+    grid.add_edge(h);
+    grid.add_vertex(h->target());
+  }
+  for (const auto& hole : holes)
+    for (const Halfedge h : hole) grid.add_edge(h);
+  // Each hole's rightmost vertex, holes by decreasing rightmost vertex.
+  std::vector<std::pair<Point, std::size_t>> order;
+  for (std::size_t k = 0; k < holes.size(); ++k) {
+    Point m = holes[k][0]->target()->point();
+    for (const Halfedge h : holes[k])
+      if (PointLess()(m, h->target()->point())) m = h->target()->point();
+    order.push_back({m, k});
+  }
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return PointLess()(b.first, a.first); });
+  std::size_t bridges = 0;
+  for (const auto& [m, k] : order) {
+    Vertex vm;
+    for (const Halfedge h : holes[k])
+      if (h->target()->point() == m) vm = h->target();
+    Vertex chosen;
+    grid.search(m, [&](Vertex v) {
+      if (v->point().x() < m.x() || v->point() == m) return false;
+      if (!sees_into(v, f, m) || !sees_into(vm, f, v->point())) return false;
+      if (!grid.clear(m, v->point())) return false;
+      chosen = v;
+      return true;
+    });
+    CGAL_assertion(chosen != Vertex());
+    if (chosen == Vertex()) throw std::logic_error("image map: no bridge found for a hole");
+    const Halfedge bridge = arr.insert_at_vertices(K::Segment_2(m, chosen->point()), vm, chosen);
     bridge->set_data(true);
     bridge->twin()->set_data(true);
+    grid.add_edge(bridge);
+    for (const Halfedge h : holes[k]) grid.add_vertex(h->target());
     ++bridges;
   }
   return bridges;
@@ -136,7 +213,8 @@ std::size_t bridge_holes(Arr& arr, FaceH f) {
 void split_loops(const std::vector<Point>& walk, std::vector<std::vector<glm::dvec2>>& outer,
                  std::vector<std::vector<glm::dvec2>>& holes) {
   std::vector<Point> stack;
-  auto emit = [&](const std::vector<Point>& loop) {
+  std::map<Point, std::size_t, PointLess> position;  // index in `stack`
+  auto emit = [&](std::vector<Point> loop) {
     if (loop.size() < 3) return;
     std::vector<glm::dvec2> ring;
     for (const auto& p : loop) ring.push_back(vec(p));
@@ -144,11 +222,14 @@ void split_loops(const std::vector<Point>& walk, std::vector<std::vector<glm::dv
     (positive ? outer : holes).push_back(std::move(ring));
   };
   for (const Point& p : walk) {
-    auto again = std::find(stack.begin(), stack.end(), p);
-    if (again != stack.end()) {
-      emit(std::vector<Point>(again, stack.end()));
-      stack.erase(again + 1, stack.end());
+    const auto again = position.find(p);
+    if (again != position.end()) {
+      const std::size_t at = again->second;
+      emit(std::vector<Point>(stack.begin() + long(at), stack.end()));
+      for (std::size_t k = at + 1; k < stack.size(); ++k) position.erase(stack[k]);
+      stack.resize(at + 1);
     } else {
+      position.emplace(p, stack.size());
       stack.push_back(p);
     }
   }
@@ -288,7 +369,8 @@ bool ImageGMap::is_valid(std::vector<std::string>* problems) const {
 std::vector<PlanarFace> ImageGMap::faces() const {
   const Lcc& lcc = impl_->lcc;
   std::vector<PlanarFace> out;
-  for (auto f = lcc.one_dart_per_cell<2>().begin(); f != lcc.one_dart_per_cell<2>().end(); ++f) {
+  const auto cells = lcc.one_dart_per_cell<2>();  // one range: its end() is not free
+  for (auto f = cells.begin(), end = cells.end(); f != end; ++f) {
     // The boundary walk: d at an edge's start, alpha0 to its end, alpha1 to
     // the next edge. Real edges rejoin into rings: after a real edge ending
     // at v comes the first later real edge leaving v (the walk between is a
@@ -303,23 +385,25 @@ std::vector<PlanarFace> ImageGMap::faces() const {
       walk.push_back({lcc.point(d), lcc.point(lcc.alpha<0>(d)), lcc.info(d)});
       d = lcc.alpha<0, 1>(d);
     } while (d != DartC(f));
-    std::vector<std::size_t> real;
+    // Real edges by start point, in walk order, to find successors fast.
+    std::map<Point, std::vector<std::size_t>, PointLess> starting;
     for (std::size_t i = 0; i < walk.size(); ++i)
-      if (!walk[i].fictive) real.push_back(i);
+      if (!walk[i].fictive) starting[walk[i].from].push_back(i);
+    auto successor = [&](std::size_t i) {
+      const std::vector<std::size_t>& at = starting.at(walk[i].to);
+      const auto later = std::upper_bound(at.begin(), at.end(), i);
+      return later == at.end() ? at.front() : *later;
+    };
     std::vector<bool> used(walk.size(), false);
     PlanarFace face;
     face.label = lcc.info<2>(f);
     std::vector<std::vector<glm::dvec2>> outer, holes;
-    for (std::size_t start : real) {
-      if (used[start]) continue;
+    for (std::size_t start = 0; start < walk.size(); ++start) {
+      if (walk[start].fictive || used[start]) continue;
       std::vector<Point> loop;
-      std::size_t i = start;
-      while (!used[i]) {
+      for (std::size_t i = start; !used[i]; i = successor(i)) {
         used[i] = true;
         loop.push_back(walk[i].from);
-        std::size_t j = (i + 1) % walk.size();
-        while (walk[j].fictive || !(walk[j].from == walk[i].to)) j = (j + 1) % walk.size();
-        i = j;
       }
       split_loops(loop, outer, holes);
     }

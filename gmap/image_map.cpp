@@ -536,16 +536,19 @@ std::vector<ImageMap::Face> ImageMap::faces() const {
     std::vector<std::vector<ExactPoint2>> holes;
     auto rings = [&](Ccb_halfedge_const_circulator c, bool outer) {
       std::vector<Vertex_const_handle> stack;
+      std::unordered_map<const void*, std::size_t> position;  // index in `stack`
       const auto first = c;
       do {
         const Vertex_const_handle v = c->source();
-        auto again = std::find(stack.begin(), stack.end(), v);
-        if (again != stack.end()) {
+        const auto again = position.find(&*v);
+        if (again != position.end()) {
           std::vector<ExactPoint2> loop;
-          for (auto it = again; it != stack.end(); ++it) loop.push_back((*it)->point());
-          stack.erase(again + 1, stack.end());
+          for (std::size_t k = again->second; k < stack.size(); ++k) loop.push_back(stack[k]->point());
+          for (std::size_t k = again->second + 1; k < stack.size(); ++k) position.erase(&*stack[k]);
+          stack.resize(again->second + 1);
           emit(loop, outer, face.rings, holes);
         } else {
+          position.emplace(&*v, stack.size());
           stack.push_back(v);
         }
       } while (++c != first);

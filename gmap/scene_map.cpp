@@ -135,14 +135,16 @@ SceneMapStats SceneMap::stats() const {
 std::vector<SceneVolume> SceneMap::volumes() const {
   const SceneLcc& lcc = impl_->lcc;
   std::vector<SceneVolume> out;
-  for (auto v = lcc.one_dart_per_cell<3>().begin(); v != lcc.one_dart_per_cell<3>().end(); ++v) {
+  const auto cells = lcc.one_dart_per_cell<3>();  // one range: its end() is not free
+  for (auto v = cells.begin(), end = cells.end(); v != end; ++v) {
     SceneVolume vol;
     vol.object = lcc.info<3>(v).object;
     // Cells of the volume, each counted once through a mark per dimension.
     for (int i = 0; i < 3; ++i) {
       const auto mark = lcc.get_new_mark();
       std::size_t count = 0, boundary = 0;
-      for (auto d = lcc.darts_of_cell<3>(v).begin(); d != lcc.darts_of_cell<3>(v).end(); ++d) {
+      const auto darts = lcc.darts_of_cell<3>(v);
+      for (auto d = darts.begin(), d_end = darts.end(); d != d_end; ++d) {
         if (lcc.is_marked(d, mark)) continue;
         ++count;
         if (i == 1 && lcc.is_free<2>(d)) ++boundary;
@@ -207,7 +209,8 @@ bool SceneMap::is_valid(std::vector<std::string>* problems) const {
       break;
     }
   }
-  for (auto f = lcc.one_dart_per_cell<2>().begin(); f != lcc.one_dart_per_cell<2>().end(); ++f) {
+  const auto cells = lcc.one_dart_per_cell<2>();  // one range: its end() is not free
+  for (auto f = cells.begin(), end = cells.end(); f != end; ++f) {
     ++faces_seen;
     const SceneFaceInfo& info = lcc.info<2>(f);
     const Face& face = m.scene.faces[info.face];

@@ -247,13 +247,13 @@ class Pipeline {
 
   int source(int piece) const { return scene_.faces[pieces_[piece].face].source; }
 
-  // Step 3: the beam through piece i. Returns a piece in front of it, or
-  // -1; removes the pieces it hides.
-  int classify_against(int i) {
+  // Step 3: the beam through piece i. Removes the pieces it hides and
+  // returns the live ones that may be in front of it.
+  std::vector<int> classify_against(int i) {
     const Piece& p = pieces_[i];
     const Beam beam(camera_, p.corners);
     ++stats_.beams_built;
-    int front = -1;
+    std::vector<int> front;
     for (int j : neighbours(i)) {
       const Piece& q = pieces_[j];
       ++stats_.faces_classified;
@@ -267,29 +267,46 @@ class Pipeline {
         continue;
       }
       const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
-      if (front < 0 && (c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) &&
-          in_front(q, p))
-        front = j;
+      if ((c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) && in_front(q, p))
+        front.push_back(j);
     }
     return front;
   }
 
+  // The front-to-back loop with swaps, as a depth-first walk: a piece is
+  // painted once every live piece in front of it has been; its beam is
+  // built once. A piece in front whose own beam is already being worked on
+  // below closes a cycle (cyclic overlap, interpenetration): it is left for
+  // later, and painting splits the two along their line of equal depth.
   void paint_all() {
+    std::vector<int> stack;
+    std::vector<char> state(pieces_.size(), 0);  // 1: on the stack, 2: fronts pushed
     for (std::size_t k = 0; k < order_.size(); ++k) {
-      const int first = order_[k];
-      while (alive_[first]) {
-        std::vector<int> chain{first};
-        for (;;) {
-          const int front = classify_against(chain.back());
-          if (front < 0) break;
-          if (std::find(chain.begin(), chain.end(), front) != chain.end()) {
+      if (!alive_[order_[k]]) continue;
+      stack.push_back(order_[k]);
+      state[order_[k]] = 1;
+      while (!stack.empty()) {
+        const int top = stack.back();
+        if (!alive_[top] || state[top] == 2) {
+          if (alive_[top]) paint(top);
+          state[top] = 0;
+          stack.pop_back();
+          continue;
+        }
+        state[top] = 2;
+        std::vector<int> front = classify_against(top);
+        // Nearest first: push the farthest first.
+        std::sort(front.begin(), front.end(),
+                  [&](int a, int b) { return pieces_[a].nearest > pieces_[b].nearest; });
+        for (int j : front) {
+          if (state[j] == 2) {  // expanded below us: a cycle
             ++stats_.cycles;
-            break;
+            continue;
           }
           ++stats_.swaps;
-          chain.push_back(front);
+          stack.push_back(j);
+          state[j] = 1;
         }
-        paint(chain.back());
       }
     }
   }

@@ -215,7 +215,11 @@ TEST(MeshIo, StlRoundTripGivesFloatsAndFreshVertices) {
       for (int c = 0; c < 3; ++c) {
         EXPECT_EQ(back.corners[3 * f + c], 3 * f + c);
         const glm::dvec3 p = m.vertices[m.corners[3 * f + c]];
-        EXPECT_EQ(back.vertices[3 * f + c], glm::dvec3(glm::vec3(p)));
+        // Rounded to float32 (component by component: glm's vector
+        // conversion may be folded away by the optimiser).
+        const glm::dvec3 rounded(double(static_cast<float>(p.x)), double(static_cast<float>(p.y)),
+                                 double(static_cast<float>(p.z)));
+        EXPECT_EQ(back.vertices[3 * f + c], rounded);
       }
   }
   // The binary header must not look like ASCII STL.
