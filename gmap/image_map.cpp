@@ -27,18 +27,22 @@ CGAL::Sign filtered_orientation(const ExactPoint2& a, const ExactPoint2& b, cons
   return CGAL::is_certain(o) ? CGAL::Sign(CGAL::get_certain(o)) : CGAL::ZERO;
 }
 
-struct ApproxKeyHash {
-  std::size_t operator()(const std::pair<double, double>& k) const {
-    return std::hash<double>()(k.first) * 31 + std::hash<double>()(k.second);
-  }
-};
-
-std::pair<double, double> approx_key(const ExactPoint2& p) {
-  return {CGAL::to_double(p.x()), CGAL::to_double(p.y())};
+// True when intervals show t - v pointing away from b - v (the edge back
+// along the line), so that no exact test is spent on it.
+bool backwards(const ExactPoint2& v, const ExactPoint2& t, const ExactPoint2& b) {
+  CGAL::Protect_FPU_rounding<true> upward;
+  const auto pv = CGAL::approx(v), pt = CGAL::approx(t), pb = CGAL::approx(b);
+  const auto dot = (pt.x() - pv.x()) * (pb.x() - pv.x()) + (pt.y() - pv.y()) * (pb.y() - pv.y());
+  return dot.sup() < 0;
 }
 
+// The identity of an exact point's representation: equal for copies of one
+// point object, stable for its lifetime (unlike its interval approximation,
+// which tightens once the exact value has been computed).
+std::ptrdiff_t identity(const ExactPoint2& p) { return p.rep().id(); }
+
 // Faces created by a split keep the label of the face they came from, and
-// new vertices enter an index by their approximate position, so that a
+// new vertices enter an index by the identity of their point, so that a
 // point the caller passes again (the same exact object, e.g. a mesh vertex
 // shared by neighbouring faces) is found without an exact comparison.
 class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
@@ -53,25 +57,17 @@ class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
     e2->set_data(e1->data());
     e2->twin()->set_data(e1->data());
   }
-  void after_create_vertex(Vertex_handle v) override { vertices.emplace(approx_key(v->point()), v); }
+  void after_create_vertex(Vertex_handle v) override { vertices[identity(v->point())] = v; }
 
   Vertex_handle identical(const ExactPoint2& p) const {
-    const auto range = vertices.equal_range(approx_key(p));
-    for (auto it = range.first; it != range.second; ++it)
-      if (it->second->point().rep().identical(p.rep())) return it->second;
-    return Vertex_handle();
+    const auto it = vertices.find(identity(p));
+    return it == vertices.end() ? Vertex_handle() : it->second;
   }
-  void forget(Vertex_handle v) {
-    const auto range = vertices.equal_range(approx_key(v->point()));
-    for (auto it = range.first; it != range.second; ++it)
-      if (it->second == v) {
-        vertices.erase(it);
-        return;
-      }
-  }
+  // Before the arrangement removes v.
+  void forget(Vertex_handle v) { vertices.erase(identity(v->point())); }
 
  private:
-  std::unordered_multimap<std::pair<double, double>, Vertex_handle, ApproxKeyHash> vertices;
+  std::unordered_map<std::ptrdiff_t, Vertex_handle> vertices;
 };
 
 // Where p lies against a ring of halfedges: the crossing number of a ray
@@ -216,16 +212,24 @@ struct ImageMap::Impl {
     return arr.non_const_handle(*found);
   }
 
-  // Inserts segment a-b unless it is already an edge between these very
-  // points (the common case of an edge shared by two mesh faces).
+  // Inserts segment a-b unless a chain of edges from these very points
+  // already covers it (the common case of an edge shared by two mesh
+  // faces, perhaps cut by the grid or other edges since).
   void insert(const ExactPoint2& a, const ExactPoint2& b) {
-    const Vertex_handle u = book.identical(a);
-    if (u != Vertex_handle() && edge_to(u, b) != Halfedge_handle()) return;
+    Vertex_handle v = book.identical(a);
+    while (v != Vertex_handle()) {
+      const Halfedge_handle h = next_along(v, a, b);
+      if (h == Halfedge_handle()) break;
+      v = h->target();
+      if (v->point().rep().identical(b.rep())) return;
+    }
     CGAL::insert(arr, Segment(a, b), locator);
   }
 
-  // The next halfedge from v along the segment a -> b (b not reached yet).
+  // The next halfedge from v along the segment a -> b (b not reached yet),
+  // or none.
   Halfedge_handle next_along(Vertex_handle v, const ExactPoint2& a, const ExactPoint2& b) {
+    if (v->is_isolated()) return Halfedge_handle();
     const Halfedge_handle direct = edge_to(v, b);
     if (direct != Halfedge_handle()) return direct;
     // Candidates: outgoing edges that intervals cannot show off the line.
@@ -238,11 +242,11 @@ struct ImageMap::Impl {
     } while (++around != first);
     for (const Halfedge_handle out : maybe) {
       const ExactPoint2& t = out->target()->point();
+      if (backwards(v->point(), t, b)) continue;
       if (CGAL::collinear(a, b, t) && CGAL::collinear_are_ordered_along_line(v->point(), t, b) &&
           t != v->point())
         return out;
     }
-    CGAL_assertion(false);
     return Halfedge_handle();
   }
 
@@ -257,6 +261,7 @@ struct ImageMap::Impl {
       Vertex_handle v = vertex_at(a);
       for (;;) {
         const Halfedge_handle h = next_along(v, a, b);
+        CGAL_assertion(h != Halfedge_handle());  // a -> b was inserted
         out.push_back(h);
         v = h->target();
         if (v->point().rep().identical(b.rep()) || v->point() == b) break;

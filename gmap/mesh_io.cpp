@@ -678,6 +678,13 @@ std::string ply_data(const MeshData& mesh, bool binary) {
   return out;
 }
 
+// Rounds to float32. Through a volatile: GCC 12 at -O2 with -frounding-math
+// (a flag CGAL adds) was seen to drop the double -> float -> double trip.
+glm::dvec3 to_float32(const glm::dvec3& p) {
+  volatile float x = static_cast<float>(p.x), y = static_cast<float>(p.y), z = static_cast<float>(p.z);
+  return {x, y, z};
+}
+
 std::string stl_data(const MeshData& mesh, bool binary) {
   std::string out = binary ? std::string(80, '\0') : "solid faisceau\n";
   if (binary) {
@@ -688,13 +695,13 @@ std::string stl_data(const MeshData& mesh, bool binary) {
     if (mesh.face_size(f) != 3) throw std::invalid_argument("STL holds triangles only");
     glm::dvec3 v[3];  // rounded to float, as STL stores them
     for (int k = 0; k < 3; ++k) {
-      v[k] = glm::vec3(mesh.vertices[mesh.corners[mesh.face_offsets[f] + k]]);
+      v[k] = to_float32(mesh.vertices[mesh.corners[mesh.face_offsets[f] + k]]);
       if (!std::isfinite(v[k].x) || !std::isfinite(v[k].y) || !std::isfinite(v[k].z))
         throw std::invalid_argument("STL coordinate beyond float range");
     }
     const glm::dvec3 cross = glm::cross(v[1] - v[0], v[2] - v[0]);
     const double length = glm::length(cross);
-    const glm::dvec3 normal = length > 0 ? glm::dvec3(glm::vec3(cross / length)) : glm::dvec3(0);
+    const glm::dvec3 normal = length > 0 ? to_float32(cross / length) : glm::dvec3(0);
     if (binary) {
       for (int k = 0; k < 3; ++k) put(out, static_cast<float>(normal[k]));
       for (const glm::dvec3& p : v)

@@ -215,10 +215,10 @@ TEST(MeshIo, StlRoundTripGivesFloatsAndFreshVertices) {
       for (int c = 0; c < 3; ++c) {
         EXPECT_EQ(back.corners[3 * f + c], 3 * f + c);
         const glm::dvec3 p = m.vertices[m.corners[3 * f + c]];
-        // Rounded to float32 (component by component: glm's vector
-        // conversion may be folded away by the optimiser).
-        const glm::dvec3 rounded(double(static_cast<float>(p.x)), double(static_cast<float>(p.y)),
-                                 double(static_cast<float>(p.z)));
+        // Rounded to float32, through memory: GCC 12 at -O2 with
+        // -frounding-math (CGAL's flag) was seen to fold the round trip.
+        volatile float fx = float(p.x), fy = float(p.y), fz = float(p.z);
+        const glm::dvec3 rounded(fx, fy, fz);
         EXPECT_EQ(back.vertices[3 * f + c], rounded);
       }
   }
