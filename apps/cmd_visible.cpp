@@ -11,6 +11,14 @@
 namespace faisceau::app {
 namespace {
 
+// RFC 4180: a field with a comma, quote or line break is quoted.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 int run_visible(const Args& args) {
   const Options options(args, kSceneOptions, {"--help"});
   if (options.flag("--help")) {
@@ -33,7 +41,7 @@ int run_visible(const Args& args) {
   csv << "face,object,area\n";
   for (const auto& object : job.scene->scene().objects)
     for (int s = object.first_source; s < object.first_source + object.source_count; ++s)
-      csv << s << "," << object.name << "," << area[std::size_t(s)] << "\n";
+      csv << s << "," << csv_field(object.name) << "," << area[std::size_t(s)] << "\n";
   const auto output = options.value("--output");
   if (output)
     write_file_atomically(*output, [&](std::ostream& out) { out << csv.str(); });

@@ -44,6 +44,10 @@ class Beam {
   Beam(const CameraFrame& camera, const std::vector<Vec3>& corners);
 
   bool degenerate() const { return degenerate_; }
+  // +1 when the apex (or, orthographic, the viewer at -direction) is on the
+  // side the right-hand rule on corners a < b < c points to, -1 opposite: for
+  // a convex face, the side its normal points to.
+  int apex_side() const { return front_sign_; }
   BeamClass classify(const Vec3* corners, std::uint32_t count) const;
 
  private:

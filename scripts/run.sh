@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
-# The main job on the default scene: set up, build Release, then describe
-# the Cornell box and its 3-G-map.
+# The main job on the default scene: set up, build Release, describe the
+# Cornell box and its 3-G-map, then compute its exact image map and draw it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-build/bin/faisceau info data/scenes/cornell-box.json
+mkdir -p out
+scene=data/scenes/cornell-box.json
+build/bin/faisceau info "$scene"
+build/bin/faisceau map "$scene" -o out/cornell-box.json
+build/bin/faisceau check out/cornell-box.json | tail -n 1
+build/bin/faisceau render "$scene" -o out/cornell-box.svg
+build/bin/faisceau render "$scene" -o out/cornell-box.pdf
+echo "wrote out/cornell-box.json, out/cornell-box.svg, out/cornell-box.pdf"

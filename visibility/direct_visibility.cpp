@@ -91,18 +91,24 @@ class Pipeline {
       const Face& face = scene_.faces[f];
       std::vector<Vec3> corners;
       for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(scene_.corner(face, k));
+      if (surely_outside(corners)) {  // the primary beam rejects it outright
+        ++stats_.culled_by_frustum;
+        continue;
+      }
       const Beam beam(camera_, corners);  // also tells which side the eye is on
       if (beam.degenerate()) {  // seen edge-on: covers no area
         ++stats_.backfaces;
         continue;
       }
-      if (scene_.objects[face.object].backfaces == Backfaces::culled && !front_facing(corners)) {
+      const bool is_convex = convex(corners, face.normal);
+      if (scene_.objects[face.object].backfaces == Backfaces::culled &&
+          !(is_convex ? beam.apex_side() > 0 : front_facing(corners))) {
         ++stats_.backfaces;
         continue;
       }
       planes_[f] = plane_of(corners);
       std::vector<std::vector<Vec3>> pieces;
-      if (convex(corners, face.normal)) {
+      if (is_convex) {
         pieces.push_back(corners);
       } else {
         for (const auto& tri : triangulate_polygon(corners, face.normal))
@@ -112,6 +118,30 @@ class Pipeline {
       for (auto& corners3 : pieces) visible |= add_piece(f, std::move(corners3));
       if (!visible) ++stats_.culled_by_frustum;
     }
+  }
+
+  // Rule 1 with the primary beam's planes, in doubles but with a margin of
+  // 1e-9 of each corner's distance to the eye (a million times the rounding
+  // error), so that it only skips work: a face it misses is culled exactly
+  // later, by the near and screen cuts.
+  bool surely_outside(const std::vector<Vec3>& corners) const {
+    const Camera& cam = scene_.camera;
+    const double t = cam.orthographic ? cam.view_height / 2 : std::tan(cam.fov_y_deg * M_PI / 360.0);
+    const double a = double(camera_.width()) / camera_.height();
+    bool behind = true, left = true, right = true, up = true, down = true;
+    for (const Vec3& c : corners) {
+      const Vec3 q = c - cam.eye;
+      const double margin = 1e-9 * (glm::length(q) + std::fabs(cam.near));
+      const double x = glm::dot(q, camera_.r()), y = glm::dot(q, camera_.u()), z = glm::dot(q, camera_.f());
+      behind &= z < cam.near - margin;
+      const double half_w = (cam.orthographic ? 1.0 : z) * t * a, half_h = (cam.orthographic ? 1.0 : z) * t;
+      const bool in_front = cam.orthographic || z > margin;
+      left &= in_front && x < -half_w - margin * (1 + t * a);
+      right &= in_front && x > half_w + margin * (1 + t * a);
+      up &= in_front && y > half_h + margin * (1 + t);
+      down &= in_front && y < -half_h - margin * (1 + t);
+    }
+    return behind || left || right || up || down;
   }
 
   // The `backfaces: culled` rule: the eye on the side of the normal (right-
