@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Speed of the exact image map (issue: direct visibility, item 8).
+#   bench/map_bench.sh [RUNS]     (Release build in build/, default 3 runs)
+# For each benchmark scene: the median wall time of `faisceau map` over RUNS
+# runs, its stages from the map's own stats, faces classified against faces
+# visible, and as a baseline measured in the same script the median time of
+# `faisceau info` (load + 3-G-map) on the same scene. Prints a Markdown table.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=${1:-3}
+bin=build/bin/faisceau
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+$bin generate sphere --triangles 75000 -o "$work/sphere75k.json" >/dev/null
+for n in 1000 10000; do
+  for view in street above; do
+    $bin generate city --boxes $n --view $view -o "$work/city${n}-$view.json" >/dev/null
+  done
+done
+$bin generate subpixel -o "$work/subpixel.json" >/dev/null
+
+median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+seconds() { local s=$(date +%s.%N); "$@" >/dev/null 2>&1; echo "$(date +%s.%N) - $s" | bc -l; }
+stat() { grep -o "\"$1\": [-0-9.e+]*" "$2" | head -n 1 | awk '{print $2}'; }
+
+echo "| scene | triangles | info (s) | map (s) | map / info | prepare | order+beams+paint | output | faces classified | regions | classified / region |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+for scene in data/scenes/bunny.json "$work/sphere75k.json" "$work/city1000-street.json" "$work/city10000-street.json" \
+             "$work/city1000-above.json" "$work/city10000-above.json" "$work/subpixel.json"; do
+  name=$(basename "$scene" .json)
+  info=$(for i in $(seq "$runs"); do seconds $bin info "$scene"; done | median)
+  map=$(for i in $(seq "$runs"); do seconds $bin map "$scene" -o "$work/m.json"; done | median)
+  faces=$(stat scene_faces "$work/m.json")
+  prep=$(stat seconds_prepare "$work/m.json")
+  order=$(stat seconds_order "$work/m.json")
+  paint=$(stat seconds_paint "$work/m.json")
+  out=$(stat seconds_output "$work/m.json")
+  classified=$(stat faces_classified "$work/m.json")
+  regions=$(grep -o '"id": ' "$work/m.json" | wc -l)
+  printf "| %s | %s | %.3f | %.3f | %.1f | %.3f | %.3f | %.3f | %s | %s | %.1f |\n" "$name" "$faces" "$info" "$map" \
+    "$(echo "$map / $info" | bc -l)" "$prep" "$(echo "$order + $paint" | bc -l)" "$out" "$classified" "$regions" \
+    "$(echo "$classified / $regions" | bc -l)"
+done
