@@ -30,22 +30,11 @@ std::string triangle_object(const std::string& name = "a") {
   return R"({"name": ")" + name + R"(", "material": "white", "polygons": [)" + kTriangle + "]}";
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const auto end = text.find('\n', start);
-    out.push_back(text.substr(start, end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
 
 // One error line "faisceau: error: <where>: <what>", where containing `where`.
 void expect_input_error(const test::RunResult& r, const std::string& where, const std::string& what = "") {
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  const auto l = lines(r.err);
+  const auto l = test::lines_of(r.err);
   ASSERT_EQ(l.size(), 1u) << r.err;
   EXPECT_EQ(l[0].rfind("faisceau: error: ", 0), 0u) << l[0];
   EXPECT_NE(l[0].find(where), std::string::npos) << l[0] << " should name " << where;
@@ -189,7 +178,7 @@ TEST(Cli, DegeneratePolygonAndUnknownFieldAreWarnings) {
   const auto r = info_of("{" + kCamera + ", " + kWhite + R"(, "colour": 1, "objects": [
       {"name": "a", "material": "white", "polygons": [[[0,0,0],[1,0,0],[2,0,0]], [[0,0,0],[1,0,0],[0,1,0]]]}]})");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const auto l = lines(r.err);
+  const auto l = test::lines_of(r.err);
   ASSERT_EQ(l.size(), 2u) << r.err;
   for (const auto& line : l) EXPECT_EQ(line.rfind("faisceau: warning: ", 0), 0u) << line;
   EXPECT_NE(r.err.find("#/colour"), std::string::npos);

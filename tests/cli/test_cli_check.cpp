@@ -10,17 +10,7 @@ namespace {
 
 using test::run_faisceau;
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const auto end = text.find('\n', start);
-    out.push_back(text.substr(start, end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
+using test::lines_of;
 
 // A 4x3 screen: the background with a triangular hole, and the triangle.
 const std::string kBackground =

@@ -41,6 +41,18 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const auto end = text.find('\n', start);
+    out.push_back(text.substr(start, end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
 RunResult run_faisceau(const std::string& args) {
   const std::string dir = scratch_dir();
   const std::string out = dir + "/stdout", err = dir + "/stderr";

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace faisceau::test {
 
@@ -14,6 +15,9 @@ std::string scratch_dir();
 // Writes `text` to `path` (creating folders).
 void write_file(const std::string& path, const std::string& text);
 std::string read_file(const std::string& path);
+
+// The lines of a text, without their line breaks.
+std::vector<std::string> lines_of(const std::string& text);
 
 struct RunResult {
   int exit_code = -1;
