@@ -32,6 +32,8 @@ TEST(CliMap, MapIsValidAndDeterministic) {
   EXPECT_NE(a.find("\"format\": \"faisceau-map\""), std::string::npos);
   EXPECT_NE(a.find("\"edges\""), std::string::npos);
   EXPECT_NE(a.find("\"beams_built\""), std::string::npos);
+  // The image 2-G-map and the exact arrangement passed their own checks.
+  EXPECT_NE(a.find("\"valid\": true"), std::string::npos);
   const auto check = run_faisceau("check " + dir + "/a.json");
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_NE(check.out.find("valid: true"), std::string::npos);
