@@ -50,8 +50,8 @@ class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
   explicit Bookkeeper(Arrangement& arr) : CGAL::Arr_observer<Arrangement>(arr) {}
   void after_split_face(Face_handle f, Face_handle new_f, bool) override { new_f->set_data(f->data()); }
   void after_create_edge(Halfedge_handle e) override {
-    e->set_data(false);
-    e->twin()->set_data(false);
+    e->set_data(current);
+    e->twin()->set_data(current);
   }
   void after_split_edge(Halfedge_handle e1, Halfedge_handle e2) override {
     e2->set_data(e1->data());
@@ -65,6 +65,8 @@ class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
   }
   // Before the arrangement removes v.
   void forget(Vertex_handle v) { vertices.erase(identity(v->point())); }
+
+  EdgeData current;  // what edges created now lie on
 
  private:
   std::unordered_map<std::ptrdiff_t, Vertex_handle> vertices;
@@ -185,6 +187,13 @@ class GridLocator {
   std::vector<Vertex_handle> corners_;
 };
 
+// The key of segment a-b in EdgeData.
+EdgeData segment_key(const ExactPoint2& a, const ExactPoint2& b) {
+  const std::ptrdiff_t i = identity(a), j = identity(b);
+  return {false, std::min(i, j), std::max(i, j)};
+}
+bool on_segment(const EdgeData& d, const EdgeData& key) { return d.s0 == key.s0 && d.s1 == key.s1 && d.s0 != 0; }
+
 // The outgoing halfedge of v whose target is the identical point `b`.
 Halfedge_handle edge_to(Vertex_handle v, const ExactPoint2& b) {
   if (v->is_isolated()) return Halfedge_handle();
@@ -216,22 +225,40 @@ struct ImageMap::Impl {
   // already covers it (the common case of an edge shared by two mesh
   // faces, perhaps cut by the grid or other edges since).
   void insert(const ExactPoint2& a, const ExactPoint2& b) {
-    Vertex_handle v = book.identical(a);
+    Vertex_handle v = book.identical(a), previous;
     while (v != Vertex_handle()) {
-      const Halfedge_handle h = next_along(v, a, b);
+      const Halfedge_handle h = next_along(v, previous, a, b);
       if (h == Halfedge_handle()) break;
+      previous = v;
       v = h->target();
       if (v->point().rep().identical(b.rep())) return;
     }
+    // Keep the endpoints alive: their identities name the segment's edges.
+    anchors.push_back(a);
+    anchors.push_back(b);
+    book.current = segment_key(a, b);
     CGAL::insert(arr, Segment(a, b), locator);
+    book.current = EdgeData();
   }
+  std::vector<ExactPoint2> anchors;
 
-  // The next halfedge from v along the segment a -> b (b not reached yet),
-  // or none.
-  Halfedge_handle next_along(Vertex_handle v, const ExactPoint2& a, const ExactPoint2& b) {
+  // The next halfedge from v along the segment a -> b (b not reached yet;
+  // `previous` the vertex the walk came from), or none.
+  Halfedge_handle next_along(Vertex_handle v, Vertex_handle previous, const ExactPoint2& a,
+                             const ExactPoint2& b) {
     if (v->is_isolated()) return Halfedge_handle();
     const Halfedge_handle direct = edge_to(v, b);
     if (direct != Halfedge_handle()) return direct;
+    // An edge created by inserting a-b itself lies on it: no test needed.
+    const EdgeData key = segment_key(a, b);
+    {
+      auto around = v->incident_halfedges();
+      const auto first = around;
+      do {
+        const Halfedge_handle out = around->twin();
+        if (on_segment(out->data(), key) && out->target() != previous) return out;
+      } while (++around != first);
+    }
     // Candidates: outgoing edges that intervals cannot show off the line.
     std::vector<Halfedge_handle> maybe;
     auto around = v->incident_halfedges();
@@ -258,11 +285,12 @@ struct ImageMap::Impl {
     for (std::size_t k = 0; k < n; ++k) {
       const ExactPoint2& a = polygon[k];
       const ExactPoint2& b = polygon[(k + 1) % n];
-      Vertex_handle v = vertex_at(a);
+      Vertex_handle v = vertex_at(a), previous;
       for (;;) {
-        const Halfedge_handle h = next_along(v, a, b);
+        const Halfedge_handle h = next_along(v, previous, a, b);
         CGAL_assertion(h != Halfedge_handle());  // a -> b was inserted
         out.push_back(h);
+        previous = v;
         v = h->target();
         if (v->point().rep().identical(b.rep()) || v->point() == b) break;
       }
@@ -309,7 +337,7 @@ struct ImageMap::Impl {
     std::vector<Halfedge_handle> redundant;
     for (const Halfedge_handle h : edges) {
       if (!seen.insert(&*h).second || !seen.insert(&*h->twin()).second) continue;
-      if (!h->data() && same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
+      if (!h->data().fixed && same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
     }
     std::unordered_set<const void*> touched_set;
     std::vector<Vertex_handle> touched;
@@ -430,7 +458,7 @@ ImageMap::ImageMap(int width, int height, double cell) : impl_(std::make_unique<
   for (int j = 1; j < ny; ++j)
     if (j * cell < height) lines.emplace_back(ExactPoint2(0, j * cell), ExactPoint2(w, j * cell));
   CGAL::insert(arr, lines.begin(), lines.end());
-  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data(true);
+  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true, 0, 0});
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if (!f->is_unbounded()) f->set_data(kBackground);
   impl_->locator.reset(cell, nx, ny, width, height);
@@ -515,9 +543,9 @@ void ImageMap::merge_equal(const std::function<long(int)>& key) {
   std::vector<Halfedge_handle> edges;
   for (auto e = m.arr.edges_begin(); e != m.arr.edges_end(); ++e) {
     // The grid has done its work: only the screen border stays fixed.
-    if (e->data() && e->face()->data() != kOutside && e->twin()->face()->data() != kOutside) {
-      e->set_data(false);
-      e->twin()->set_data(false);
+    if (e->data().fixed && e->face()->data() != kOutside && e->twin()->face()->data() != kOutside) {
+      e->set_data(EdgeData());
+      e->twin()->set_data(EdgeData());
     }
     edges.push_back(e);
   }
@@ -583,7 +611,7 @@ bool ImageMap::is_valid() const {
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if ((f->data() == kOutside) != (&*f == &*arr.unbounded_face())) return false;
   for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-    if (!e->data() && e->face()->data() == e->twin()->face()->data()) return false;
+    if (!e->data().fixed && e->face()->data() == e->twin()->face()->data()) return false;
   return true;
 }
 
