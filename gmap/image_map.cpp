@@ -429,16 +429,6 @@ std::vector<ExactPoint2> clip_to_faces(const std::vector<ExactPoint2>& polygon,
   return out;
 }
 
-// A closed loop of a face boundary: the outer ring if it turns
-// counter-clockwise on the outer boundary, otherwise a hole. Loops of fewer
-// than 3 vertices enclose nothing (an edge walked both ways).
-void emit(const std::vector<ExactPoint2>& loop, bool outer, std::vector<std::vector<ExactPoint2>>& rings,
-          std::vector<std::vector<ExactPoint2>>& holes) {
-  if (loop.size() < 3) return;
-  const bool positive = CGAL::orientation_2(loop.begin(), loop.end(), Exact()) == CGAL::COUNTERCLOCKWISE;
-  (outer && positive ? rings : holes).push_back(loop);
-}
-
 }  // namespace
 
 ImageMap::ImageMap(int width, int height, double cell) : impl_(std::make_unique<Impl>()) {
@@ -556,47 +546,6 @@ void ImageMap::merge_equal(const std::function<long(int)>& key) {
 std::size_t ImageMap::face_count() const { return impl_->arr.number_of_faces(); }
 std::size_t ImageMap::edge_count() const { return impl_->arr.number_of_edges(); }
 std::size_t ImageMap::vertex_count() const { return impl_->arr.number_of_vertices(); }
-
-std::vector<ImageMap::Face> ImageMap::faces() const {
-  std::vector<Face> out;
-  for (auto f = impl_->arr.faces_begin(); f != impl_->arr.faces_end(); ++f) {
-    if (f->is_unbounded()) continue;
-    Face face;
-    face.label = f->data();
-    // A boundary may pass a vertex twice (a hole touching the outer
-    // boundary, two holes touching): split it there into simple rings. The
-    // outer boundary gives one ring of positive area and possibly holes.
-    std::vector<std::vector<ExactPoint2>> holes;
-    auto rings = [&](Ccb_halfedge_const_circulator c, bool outer) {
-      std::vector<Vertex_const_handle> stack;
-      std::unordered_map<const void*, std::size_t> position;  // index in `stack`
-      const auto first = c;
-      do {
-        const Vertex_const_handle v = c->source();
-        const auto again = position.find(&*v);
-        if (again != position.end()) {
-          std::vector<ExactPoint2> loop;
-          for (std::size_t k = again->second; k < stack.size(); ++k) loop.push_back(stack[k]->point());
-          for (std::size_t k = again->second + 1; k < stack.size(); ++k) position.erase(&*stack[k]);
-          stack.resize(again->second + 1);
-          emit(loop, outer, face.rings, holes);
-        } else {
-          position.emplace(&*v, stack.size());
-          stack.push_back(v);
-        }
-      } while (++c != first);
-      std::vector<ExactPoint2> loop;
-      for (const auto& v : stack) loop.push_back(v->point());
-      emit(loop, outer, face.rings, holes);
-    };
-    rings(f->outer_ccb(), true);
-    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) rings(*hole, false);
-    CGAL_assertion(face.rings.size() == 1);
-    for (auto& h : holes) face.rings.push_back(std::move(h));
-    out.push_back(std::move(face));
-  }
-  return out;
-}
 
 std::vector<ImageMap::Edge> ImageMap::edges() const {
   std::vector<Edge> out;

@@ -74,14 +74,6 @@ class ImageMap {
   std::size_t edge_count() const;
   std::size_t vertex_count() const;
 
-  // Faces of the map: label and boundary (outer ring then holes), exact;
-  // every ring simple (split where a boundary passes a vertex twice).
-  struct Face {
-    int label;
-    std::vector<std::vector<ExactPoint2>> rings;
-  };
-  std::vector<Face> faces() const;
-
   // Every edge of the map with the labels of the faces on its left and
   // right (looking from a to b, in the usual x-right y-up sense of "left";
   // kOutside beyond the screen border).
