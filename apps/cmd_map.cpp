@@ -20,13 +20,12 @@ int run_map(const Args& args) {
         "the pipeline's counters in \"stats\").\n");
     return 0;
   }
-  const auto output = options.value("--output");
-  if (!output) throw InputError("-o", "an output file is required");
+  const std::string output = options.output();
   const auto start = std::chrono::steady_clock::now();
   SceneMapJob job = run_scene_map(options);
   job.map.stats.push_back(
       {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-  write_file_atomically(*output, [&](std::ostream& out) { write_map_json(job.map, out); });
+  write_file_atomically(output, [&](std::ostream& out) { write_map_json(job.map, out); });
   return 0;
 }
 

@@ -24,9 +24,8 @@ int run_render(const Args& args) {
         "--edges strokes the map's visible edges by kind.\n");
     return 0;
   }
-  const auto output = options.value("--output");
-  if (!output) throw InputError("-o", "an output file is required");
-  const std::string ext = extension_of(*output);
+  const std::string output = options.output();
+  const std::string ext = extension_of(output);
   if (ext != ".svg" && ext != ".pdf")
     throw InputError("-o", "this version writes .svg and .pdf (raster output is not implemented yet)");
   const std::string shading = options.value("--shading").value_or("lit");
@@ -36,7 +35,7 @@ int run_render(const Args& args) {
   style.fill = region_colors(job.map, &job.scene->scene(), shading == "lit" ? ShadingMode::lit : ShadingMode::flat,
                              print_warning);
   style.edges = options.flag("--edges");
-  write_file_atomically(*output, [&](std::ostream& out) {
+  write_file_atomically(output, [&](std::ostream& out) {
     if (ext == ".svg") write_svg(job.map, style, out);
     else write_pdf(job.map, style, out);
   });

@@ -56,6 +56,12 @@ void Options::expect_positional(std::size_t n, const std::string& what) const {
     throw InputError(positional_[n], "unexpected argument");
 }
 
+std::string Options::output() const {
+  const auto path = value("--output");
+  if (!path) throw InputError("-o", "an output file is required");
+  return *path;
+}
+
 int Options::int_value(const std::string& name, int fallback) const {
   const auto v = value(name);
   if (!v) return fallback;

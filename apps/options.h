@@ -27,6 +27,8 @@ class Options {
   void expect_positional(std::size_t n, const std::string& what) const;
 
   int int_value(const std::string& name, int fallback) const;
+  // `-o` / `--output`, a usage error when missing.
+  std::string output() const;
   double double_value(const std::string& name, double fallback) const;
 
  private:

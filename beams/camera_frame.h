@@ -21,6 +21,7 @@ class CameraFrame {
   const Vec3& f() const { return f_; }
   const Vec3& r() const { return r_; }
   const Vec3& u() const { return u_; }
+  double t() const { return t_; }  // tan(fov/2), or view_height/2
 
   // z = (P - eye)·f, the depth the near plane is judged on.
   ExactFT depth(const ExactPoint3& p) const;

@@ -126,7 +126,7 @@ class Pipeline {
   // later, by the near and screen cuts.
   bool surely_outside(const std::vector<Vec3>& corners) const {
     const Camera& cam = scene_.camera;
-    const double t = cam.orthographic ? cam.view_height / 2 : std::tan(cam.fov_y_deg * M_PI / 360.0);
+    const double t = camera_.t();
     const double a = double(camera_.width()) / camera_.height();
     bool behind = true, left = true, right = true, up = true, down = true;
     for (const Vec3& c : corners) {
