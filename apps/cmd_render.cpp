@@ -32,8 +32,7 @@ int run_render(const Args& args) {
   if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit");
   const SceneMapJob job = run_scene_map(options);
   VectorStyle style;
-  style.fill = region_colors(job.map, &job.scene->scene(), shading == "lit" ? ShadingMode::lit : ShadingMode::flat,
-                             print_warning);
+  style.fill = region_colors(job.map, shading == "lit" ? ShadingMode::lit : ShadingMode::flat, print_warning);
   style.edges = options.flag("--edges");
   write_file_atomically(output, [&](std::ostream& out) {
     if (ext == ".svg") write_svg(job.map, style, out);

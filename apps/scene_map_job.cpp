@@ -1,5 +1,6 @@
 #include "apps/scene_map_job.h"
 
+#include "render/shading.h"
 #include "visibility/direct_visibility.h"
 
 namespace faisceau::app {
@@ -19,6 +20,7 @@ SceneMapJob run_scene_map(const Options& options) {
   job.scene = std::make_unique<SceneMap>(std::move(scene));
   DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
+  job.map.shading = shading_of(job.scene->scene(), job.map);
   return job;
 }
 

@@ -1,5 +1,6 @@
 #include "gmap/map_data.h"
 
+#include <algorithm>
 #include <array>
 
 namespace faisceau {
@@ -52,6 +53,16 @@ double ring_area(const Ring& ring) {
     twice += p.x * q.y - q.x * p.y;
   }
   return 0.5 * twice;
+}
+
+}  // namespace faisceau
+
+namespace faisceau {
+
+const ShadingFace* MapShading::find(int source_face) const {
+  const auto it = std::lower_bound(faces.begin(), faces.end(), source_face,
+                                   [](const ShadingFace& f, int face) { return f.face < face; });
+  return it != faces.end() && it->face == source_face ? &*it : nullptr;
 }
 
 }  // namespace faisceau

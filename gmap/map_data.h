@@ -46,6 +46,36 @@ struct MapEdge {
   EdgeKind kind = EdgeKind::silhouette;
 };
 
+// What lit shading needs, carried by the map (an extension of CONTRACT.md
+// section 5, the `shading` member) so that `zoom` needs no scene. Plain
+// doubles: shading is never a visibility decision.
+struct ShadingCamera {
+  glm::dvec3 eye{0, 0, 0}, f{0, 0, -1}, r{1, 0, 0}, u{0, 1, 0};  // the contract's frame
+  double t = 1;  // tan(fov_y/2), or view_height/2
+  bool orthographic = false;
+};
+
+struct ShadingLight {
+  glm::dvec3 position{0, 0, 0}, color{1, 1, 1};
+  double intensity = 1;
+};
+
+// A source face met by some path: its plane and material.
+struct ShadingFace {
+  int face = -1;                     // source face index
+  glm::dvec3 normal{0, 0, 1};        // unit, right-hand rule on the vertex order
+  double offset = 0;                 // normal·x = offset on the face's plane
+  glm::dvec3 color{0.8, 0.8, 0.8};
+  double reflect = 0, transmit = 0, ior = 1;
+};
+
+struct MapShading {
+  ShadingCamera camera;
+  std::vector<ShadingLight> lights;
+  std::vector<ShadingFace> faces;  // sorted by `face`
+  const ShadingFace* find(int source_face) const;
+};
+
 struct MapData {
   int width = 0, height = 0;
   glm::dvec3 background{0, 0, 0};
@@ -56,6 +86,7 @@ struct MapData {
   // among them. Values are numbers or booleans.
   std::vector<std::pair<std::string, double>> stats;
   std::vector<std::pair<std::string, bool>> flags;
+  std::optional<MapShading> shading;  // absent: flat shading only
 };
 
 // Signed shoelace area of a ring in screen coordinates (y down): positive

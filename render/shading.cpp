@@ -1,7 +1,8 @@
 #include "render/shading.h"
 
+#include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <map>
 
 #include <glm/geometric.hpp>
 
@@ -12,7 +13,124 @@ double cross(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
+void faces_named(const std::vector<PathElement>& path, std::vector<int>& out) {
+  for (const auto& e : path) {
+    out.push_back(e.face);
+    faces_named(e.transmitted, out);
+  }
+}
+
+bool has_lit(const std::vector<PathElement>& path) {
+  for (const auto& e : path)
+    if (!e.lit || !has_lit(e.transmitted)) return false;
+  return true;
+}
+
+// The colour of path[k..] met along `line`.
+glm::dvec3 continue_path(const MapShading& shading, const std::vector<PathElement>& path, std::size_t k,
+                         const SightLine& line, const glm::dvec3& background) {
+  if (k >= path.size()) return background;  // the sight line left the scene
+  const PathElement& e = path[k];
+  const ShadingFace* face = shading.find(e.face);
+  if (face == nullptr) return glm::dvec3(0);  // not in the map's shading data: nothing known
+  const glm::dvec3 at = hit_point(line, *face);
+  glm::dvec3 color = local_color(*face, at, line.direction, e.lit ? &*e.lit : nullptr, shading.lights);
+  const bool last = k + 1 == path.size();
+  if (face->reflect > 0) {
+    const glm::dvec3 beyond = last && e.truncated ? glm::dvec3(0)
+                                                  : continue_path(shading, path, k + 1, reflected(line, *face, at),
+                                                                  background);
+    color += face->reflect * beyond;
+  }
+  if (face->transmit > 0) {
+    // A face that also reflects holds its transmitted branch apart.
+    const std::vector<PathElement>& branch = face->reflect > 0 ? e.transmitted : path;
+    const std::size_t next = face->reflect > 0 ? 0 : k + 1;
+    const glm::dvec3 beyond = e.truncated && next >= branch.size()
+                                  ? glm::dvec3(0)
+                                  : continue_path(shading, branch, next, refracted(line, *face, at), background);
+    color += face->transmit * beyond;
+  }
+  return color;
+}
+
 }  // namespace
+
+MapShading shading_of(const Scene& scene, const MapData& map) {
+  MapShading out;
+  const Camera& cam = scene.camera;
+  out.camera.eye = cam.eye;
+  out.camera.f = glm::normalize(cam.look_at - cam.eye);
+  out.camera.r = glm::normalize(glm::cross(out.camera.f, cam.up));
+  out.camera.u = glm::cross(out.camera.r, out.camera.f);
+  out.camera.t = cam.orthographic ? cam.view_height / 2 : std::tan(cam.fov_y_deg * M_PI / 360.0);
+  out.camera.orthographic = cam.orthographic;
+  for (const auto& l : scene.lights) out.lights.push_back({l.position, l.color, l.intensity});
+  std::vector<int> named;
+  for (const auto& r : map.regions) faces_named(r.path, named);
+  std::sort(named.begin(), named.end());
+  named.erase(std::unique(named.begin(), named.end()), named.end());
+  // A non-planar source polygon's pieces share its index: the first piece
+  // stands for it.
+  std::map<int, const Face*> first;
+  for (const auto& f : scene.faces) first.emplace(f.source, &f);
+  for (const int source : named) {
+    const auto it = first.find(source);
+    if (it == first.end()) continue;
+    const Face& f = *it->second;
+    const Material& m = scene.materials[scene.objects[f.object].material];
+    out.faces.push_back({source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior});
+  }
+  return out;
+}
+
+SightLine sight_line(const ShadingCamera& c, int width, int height, const glm::dvec2& s) {
+  const double a = double(width) / height;
+  const double sx = (2 * s.x / width - 1) * c.t * a, sy = (1 - 2 * s.y / height) * c.t;
+  if (c.orthographic) return {c.eye + sx * c.r + sy * c.u, c.f};
+  return {c.eye, c.f + sx * c.r + sy * c.u};
+}
+
+glm::dvec3 hit_point(const SightLine& line, const ShadingFace& face) {
+  const double along = glm::dot(face.normal, line.direction);
+  if (along == 0) return line.origin;
+  return line.origin + line.direction * ((face.offset - glm::dot(face.normal, line.origin)) / along);
+}
+
+SightLine reflected(const SightLine& line, const ShadingFace& face, const glm::dvec3& at) {
+  const glm::dvec3& n = face.normal;
+  const glm::dvec3 d = line.direction - 2 * glm::dot(line.direction, n) * n;
+  return {at, d};
+}
+
+SightLine refracted(const SightLine& line, const ShadingFace& face, const glm::dvec3& at) {
+  const glm::dvec3& n = face.normal;
+  const double along = glm::dot(line.direction, n);
+  const double k = along < 0 ? face.ior : 1 / face.ior;  // n_to / n_from
+  // The virtual eye at k times its distance from the plane: the normal
+  // component of the direction scales by k.
+  return {at, line.direction + (k - 1) * along * n};
+}
+
+glm::dvec3 local_color(const ShadingFace& face, const glm::dvec3& point, const glm::dvec3& direction,
+                       const std::vector<double>* lit, const std::vector<ShadingLight>& lights) {
+  const glm::dvec3 n = glm::dot(face.normal, direction) > 0 ? -face.normal : face.normal;
+  glm::dvec3 light(kAmbient);
+  for (std::size_t l = 0; l < lights.size(); ++l) {
+    const double visible = lit && l < lit->size() ? (*lit)[l] : 1.0;
+    if (visible == 0) continue;
+    const glm::dvec3 to = lights[l].position - point;
+    const double len = glm::length(to);
+    if (len == 0) continue;
+    light += visible * lights[l].intensity * lights[l].color * std::max(0.0, glm::dot(n, to / len));
+  }
+  return face.color * light;
+}
+
+glm::dvec3 path_color(const MapShading& shading, int width, int height, const std::vector<PathElement>& path,
+                      const glm::dvec2& s, const glm::dvec3& background) {
+  return continue_path(shading, path, 0, sight_line(shading.camera, width, height, s), background);
+}
 
 glm::dvec2 shading_point(const Region& region) {
   std::vector<glm::dvec2> ring = region.rings.front();
@@ -49,56 +167,25 @@ glm::dvec2 shading_point(const Region& region) {
   return best;
 }
 
-std::vector<glm::dvec3> region_colors(const MapData& map, const Scene* scene, ShadingMode mode,
-                                      const WarningSink& warn) {
+std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, const WarningSink& warn) {
   std::vector<glm::dvec3> out;
-  if (mode == ShadingMode::flat || scene == nullptr) {
+  if (mode == ShadingMode::lit && !map.shading && warn)
+    warn("--shading", "the map carries no shading data: drawn flat");
+  if (mode == ShadingMode::flat || !map.shading) {
     for (const auto& r : map.regions) out.push_back(r.color);
     return out;
   }
-  std::unordered_map<int, const Face*> by_source;
-  for (const auto& f : scene->faces) by_source.emplace(f.source, &f);
-  const Camera& cam = scene->camera;
-  const Vec3 f = glm::normalize(cam.look_at - cam.eye);
-  const Vec3 r = glm::normalize(glm::cross(f, cam.up));
-  const Vec3 u = glm::cross(r, f);
-  const double t = cam.orthographic ? cam.view_height / 2 : std::tan(cam.fov_y_deg * M_PI / 360.0);
-  const double a = double(map.width) / map.height;
   bool warned = false;
   for (const auto& region : map.regions) {
     if (region.path.empty()) {
       out.push_back(region.color);
       continue;
     }
-    const PathElement& first = region.path.front();
-    const auto it = by_source.find(first.face);
-    if (it == by_source.end()) {
-      out.push_back(region.color);
-      continue;
-    }
-    const Face& face = *it->second;
-    const glm::dvec2 s = shading_point(region);
-    const double sx = (2 * s.x / map.width - 1) * t * a, sy = (1 - 2 * s.y / map.height) * t;
-    const Vec3 origin = cam.orthographic ? cam.eye + sx * r + sy * u : cam.eye;
-    const Vec3 dir = cam.orthographic ? f : f + sx * r + sy * u;
-    const Vec3 n0 = face.normal;
-    const double along = glm::dot(n0, dir);
-    const Vec3 point = along != 0 ? origin + dir * ((face.offset - glm::dot(n0, origin)) / along) : origin;
-    const Vec3 n = along > 0 ? -n0 : n0;  // toward the eye
-    if (!first.lit && !scene->lights.empty() && !warned && warn) {
-      warn("--shading", "the map has no shadows yet: lights are treated as unoccluded");
+    if (!warned && !map.shading->lights.empty() && !has_lit(region.path) && warn) {
+      warn("--shading", "the map has no shadows: lights are treated as unoccluded");
       warned = true;
     }
-    glm::dvec3 light(kAmbient);
-    for (std::size_t l = 0; l < scene->lights.size(); ++l) {
-      const PointLight& pl = scene->lights[l];
-      const double visible = first.lit && l < first.lit->size() ? (*first.lit)[l] : 1.0;
-      const Vec3 to = pl.position - point;
-      const double len = glm::length(to);
-      if (len == 0) continue;
-      light += visible * pl.intensity * pl.color * std::max(0.0, glm::dot(n, to / len));
-    }
-    out.push_back(region.color * light);
+    out.push_back(path_color(*map.shading, map.width, map.height, region.path, shading_point(region), map.background));
   }
   return out;
 }

@@ -1,12 +1,25 @@
-// The shading model, one for every output (CONTRACT.md section 2):
-// `flat` paints each region with its `color`; `lit` is ambient + Lambert
-// from the point lights, two-sided (the normal turned toward the eye),
-// without distance falloff, times the face's material colour:
-//   colour = material · (kAmbient + Σ_lights intensity · light colour · max(0, n·l))
-// using the region's `lit` where the map has it (shadows), every light
-// otherwise. Vector outputs evaluate it at one point per region: the
-// centroid of the largest triangle of an ear-clipping of its outer ring
-// (always inside the outer ring).
+// The shading model, one for every output (CONTRACT.md section 2): vector
+// pictures evaluate it at one point per region, rasters per pixel, the ray
+// tracer at its hits.
+//
+// `flat` paints each region with its `color`. `lit` follows the region's
+// path from the eye outwards (Whitted's model, without distance falloff):
+//   colour(e) = material · (kAmbient + Σ_lights lit · intensity · light colour · max(0, n·l))
+//             + reflect · colour(reflected continuation)
+//             + transmit · colour(transmitted continuation)
+// with n the face's normal turned toward the incoming sight line and l the
+// unit vector to the light. A continuation the path does not hold is the
+// background where the sight line left the scene, and black where the path
+// is `truncated` (the depth limit). Without `lit` every light counts as
+// unoccluded (with a warning).
+//
+// Secondary sight lines follow the program's approximation, the same one
+// the map uses: a reflection mirrors the sight line in the face's plane; a
+// refraction (Heckbert's virtual eye) scales the sight line's component
+// along the face's normal by k = n_to / n_from about the plane, i.e. the
+// (virtual) eye moves along the normal to k times its distance from the
+// plane, and sight lines go straight on from it. Entering is against the
+// face's normal (n_from = 1, n_to = ior), leaving is along it.
 #pragma once
 
 #include <vector>
@@ -24,13 +37,40 @@ enum class ShadingMode { flat, lit };
 
 constexpr double kAmbient = 0.15;
 
-// A point inside the outer ring of a region (see above).
+// What lit shading needs about the scene: its camera at `width` x `height`,
+// its lights, and every face named in the map's paths.
+MapShading shading_of(const Scene& scene, const MapData& map);
+
+// A sight line: origin + t·direction (t > 0 ahead).
+struct SightLine {
+  glm::dvec3 origin, direction;
+};
+
+// The contract's sight line through screen point s (px).
+SightLine sight_line(const ShadingCamera& camera, int width, int height, const glm::dvec2& s);
+
+// Where a sight line meets a face's plane (the origin when parallel).
+glm::dvec3 hit_point(const SightLine& line, const ShadingFace& face);
+
+// The sight line after a face, at its point `at`.
+SightLine reflected(const SightLine& line, const ShadingFace& face, const glm::dvec3& at);
+SightLine refracted(const SightLine& line, const ShadingFace& face, const glm::dvec3& at);
+
+// The local term at a point of a face hit by a sight line with direction
+// `direction`; `lit` per light (nullptr: all lit).
+glm::dvec3 local_color(const ShadingFace& face, const glm::dvec3& point, const glm::dvec3& direction,
+                       const std::vector<double>* lit, const std::vector<ShadingLight>& lights);
+
+// The lit colour of a path seen through screen point s.
+glm::dvec3 path_color(const MapShading& shading, int width, int height, const std::vector<PathElement>& path,
+                      const glm::dvec2& s, const glm::dvec3& background);
+
+// A point inside the outer ring of a region: the centroid of the largest
+// triangle of an ear-clipping of its outer ring.
 glm::dvec2 shading_point(const Region& region);
 
-// One colour per region. `scene` gives the faces' normals and materials and
-// the lights; it is required for `lit`. Warns once when lights are
-// treated as unoccluded because the map has no `lit`.
-std::vector<glm::dvec3> region_colors(const MapData& map, const Scene* scene, ShadingMode mode,
-                                      const WarningSink& warn);
+// One colour per region, at its shading point. `lit` needs map.shading
+// (else flat, with a warning); warns once when the map has no `lit`.
+std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, const WarningSink& warn);
 
 }  // namespace faisceau
