@@ -56,6 +56,11 @@ glm::dvec3 continue_path(const MapShading& shading, const std::vector<PathElemen
 
 }  // namespace
 
+ShadingFace shading_face(const Scene& scene, const Face& f) {
+  const Material& m = scene.materials[scene.objects[f.object].material];
+  return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior};
+}
+
 MapShading shading_of(const Scene& scene, const MapData& map) {
   MapShading out;
   const Camera& cam = scene.camera;
@@ -77,9 +82,7 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
   for (const int source : named) {
     const auto it = first.find(source);
     if (it == first.end()) continue;
-    const Face& f = *it->second;
-    const Material& m = scene.materials[scene.objects[f.object].material];
-    out.faces.push_back({source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior});
+    out.faces.push_back(shading_face(scene, *it->second));
   }
   return out;
 }

@@ -37,6 +37,9 @@ enum class ShadingMode { flat, lit };
 
 constexpr double kAmbient = 0.15;
 
+// A scene face's plane and material, as shading sees them.
+ShadingFace shading_face(const Scene& scene, const Face& face);
+
 // What lit shading needs about the scene: its camera at `width` x `height`,
 // its lights, and every face named in the map's paths.
 MapShading shading_of(const Scene& scene, const MapData& map);
