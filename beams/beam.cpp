@@ -15,8 +15,8 @@ int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return int(CGAL::orientation(point(a), point(b), point(c), point(d)));
 }
 
-// sign of det[b - a, dir, q - a]: the side of q against the plane through a
-// and b parallel to dir, exactly.
+// sign of det[b - a, dir, q - a] = orientation(a, b, q, a - dir): the side
+// of q against the plane through a and b parallel to dir, exactly.
 int orientation_along(const Vec3& a, const Vec3& b, const ExactVector3& dir, const Vec3& q) {
   const ExactVector3 ab = exact(b) - exact(a), aq = exact(q) - exact(a);
   return int(CGAL::sign(CGAL::determinant(ab, dir, aq)));
@@ -24,8 +24,14 @@ int orientation_along(const Vec3& a, const Vec3& b, const ExactVector3& dir, con
 
 }  // namespace
 
-Beam::Beam(const CameraFrame& camera, const std::vector<Vec3>& corners)
-    : camera_(&camera), corners_(corners) {
+int Beam::apex_orientation(const Vec3& a, const Vec3& b, const Vec3& q) const {
+  if (apex_.orthographic) return orientation_along(a, b, apex_.direction, q);
+  // orientation(a, b, q, apex); along a direction the apex is a - λ·dir.
+  if (apex_.has_double) return orientation(a, b, q, apex_.point_double);
+  return int(CGAL::orientation(exact(a), exact(b), exact(q), apex_.point));
+}
+
+Beam::Beam(const Apex& apex, const std::vector<Vec3>& corners) : apex_(apex), corners_(corners) {
   const std::size_t n = corners_.size();
   // The face plane through the three corners spanning the largest triangle
   // with corner 0 (doubles only choose; the predicates stay exact).
@@ -40,11 +46,8 @@ Beam::Beam(const CameraFrame& camera, const std::vector<Vec3>& corners)
       }
     }
   a_ = 0;
-  const Vec3& eye = camera.camera().eye;
-  front_sign_ = camera.orthographic()
-                    // the apex side is a - f: orientation(a, b, c, a - f) = det[b-a, f, c-a]
-                    ? orientation_along(corners_[a_], corners_[b_], exact_vector(camera.f()), corners_[c_])
-                    : orientation(corners_[a_], corners_[b_], corners_[c_], eye);
+  // The apex side of the face plane: orientation(a, b, c, apex).
+  front_sign_ = apex_orientation(corners_[a_], corners_[b_], corners_[c_]);
   degenerate_ = front_sign_ == 0;
   if (degenerate_) return;
   for (std::size_t k = 0; k < n; ++k) {
@@ -54,8 +57,7 @@ Beam::Beam(const CameraFrame& camera, const std::vector<Vec3>& corners)
     int sign = 0;
     for (std::size_t j = 0; j < n && sign == 0; ++j)
       if (j != k && j != (k + 1) % n)
-        sign = camera.orthographic() ? orientation_along(p, q, exact_vector(camera.f()), corners_[j])
-                                     : orientation(eye, p, q, corners_[j]);
+        sign = apex_orientation(p, q, corners_[j]);
     if (sign == 0) continue;  // apex on the edge's line: no plane to test
     planes_.push_back(k);
     inside_sign_.push_back(sign);
@@ -66,9 +68,7 @@ int Beam::side(std::size_t i, const Vec3& q) const {
   const std::size_t k = planes_[i], n = corners_.size();
   const Vec3& p = corners_[k];
   const Vec3& r = corners_[(k + 1) % n];
-  const int s = camera_->orthographic() ? orientation_along(p, r, exact_vector(camera_->f()), q)
-                                        : orientation(camera_->camera().eye, p, r, q);
-  return s * inside_sign_[i];
+  return apex_orientation(p, r, q) * inside_sign_[i];
 }
 
 int Beam::depth_side(const Vec3& q) const {

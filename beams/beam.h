@@ -3,10 +3,11 @@
 // convex scene face, with one side plane per edge of the face; the face's
 // plane splits it into a front part (the apex side) and a back part.
 //
-// Classification uses exact predicates on the scene's doubles: with an
-// apex, every plane goes through three input points and CGAL's Epick
-// orientation is exact; along a direction, the planes are evaluated in
-// Epeck. No tolerance anywhere: a vertex on a plane is on it.
+// Classification uses exact predicates on the scene's doubles: with a
+// scene point as apex (the eye, a light), every plane goes through three
+// input points and CGAL's Epick orientation is exact; with a virtual apex
+// (a mirrored eye) or along a direction, the planes are evaluated in Epeck.
+// No tolerance anywhere: a vertex on a plane is on it.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +42,8 @@ class Beam {
  public:
   // `corners`: the convex face (at least 3 points, planar). A beam is
   // degenerate when the apex (or the direction) lies in the face's plane.
-  Beam(const CameraFrame& camera, const std::vector<Vec3>& corners);
+  Beam(const Apex& apex, const std::vector<Vec3>& corners);
+  Beam(const CameraFrame& camera, const std::vector<Vec3>& corners) : Beam(camera.apex(), corners) {}
 
   bool degenerate() const { return degenerate_; }
   // +1 when the apex (or, orthographic, the viewer at -direction) is on the
@@ -54,7 +56,11 @@ class Beam {
   int side(std::size_t plane, const Vec3& q) const;  // +1 inside, 0 on, -1 outside
   int depth_side(const Vec3& q) const;               // +1 apex side, 0 on, -1 beyond
 
-  const CameraFrame* camera_;
+  // Sign of the apex side of the plane through a, b and the apex (or the
+  // direction), for q.
+  int apex_orientation(const Vec3& a, const Vec3& b, const Vec3& q) const;
+
+  Apex apex_;
   std::vector<Vec3> corners_;
   std::vector<std::size_t> planes_;  // edges k with a proper side plane
   std::vector<int> inside_sign_;     // per planes_ entry

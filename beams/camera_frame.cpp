@@ -22,10 +22,63 @@ CameraFrame::CameraFrame(const Camera& camera, int width, int height)
   eu_ = exact_vector(u_);
   et_ = ExactFT(t_);
   ea_ = ExactFT(width) / ExactFT(height);
+  direction_ = ef_;
+  init_sight();
+}
+
+Apex Apex::at(const Vec3& p) {
+  Apex a;
+  a.point = exact(p);
+  a.has_double = true;
+  a.point_double = p;
+  return a;
+}
+
+Apex CameraFrame::apex() const {
+  Apex a;
+  a.orthographic = camera_.orthographic;
+  a.point = eye_;
+  a.direction = direction_;
+  a.has_double = real_;
+  a.point_double = camera_.eye;
+  return a;
+}
+
+CameraFrame CameraFrame::through(const ExactVector3& n, const ExactPoint3& on_plane, const ExactFT& scale) const {
+  CameraFrame v = *this;
+  const ExactFT nn = n * n;
+  // The map's linear part L = I + (scale - 1) n nᵀ / n·n is symmetric, so
+  // (A(P) - eye)·r = (P - A⁻¹(eye))·(L r): the virtual frame is L r, L u,
+  // L f and the virtual eye A⁻¹(eye) (scale 1/scale).
+  // Sight lines are the parent's mapped by A⁻¹ (linear part L⁻¹).
+  auto linear = [&](const ExactVector3& x) { return x + n * ((scale - 1) * (n * x) / nn); };
+  auto inverse = [&](const ExactVector3& x) { return x + n * ((1 / scale - 1) * (n * x) / nn); };
+  v.eye_ = eye_ + n * ((1 / scale - 1) * (n * (eye_ - on_plane)) / nn);
+  v.ef_ = linear(ef_);
+  v.er_ = linear(er_);
+  v.eu_ = linear(eu_);
+  v.direction_ = inverse(direction_);
+  v.sight_.dx = inverse(sight_.dx);
+  v.sight_.dy = inverse(sight_.dy);
+  v.sight_.base = camera_.orthographic
+                      ? sight_.base + n * ((1 / scale - 1) * (n * (CGAL::ORIGIN + sight_.base - on_plane)) / nn)
+                      : inverse(sight_.base);
+  auto rounded = [](const ExactVector3& x) {
+    return Vec3(CGAL::to_double(x.x()), CGAL::to_double(x.y()), CGAL::to_double(x.z()));
+  };
+  v.camera_.eye = rounded(v.eye_ - CGAL::ORIGIN);
+  v.f_ = rounded(v.ef_);
+  v.r_ = rounded(v.er_);
+  v.u_ = rounded(v.eu_);
+  v.real_ = false;
+  return v;
+}
+
+void CameraFrame::init_sight() {
   // x-part: (2x/W - 1)·t·a·r, y-part: (1 - 2y/H)·t·u.
   const ExactVector3 rx = er_ * (et_ * ea_), uy = eu_ * et_;
-  const ExactFT two_over_w = ExactFT(2) / ExactFT(width), two_over_h = ExactFT(2) / ExactFT(height);
-  if (camera.orthographic)
+  const ExactFT two_over_w = ExactFT(2) / ExactFT(width_), two_over_h = ExactFT(2) / ExactFT(height_);
+  if (camera_.orthographic)
     sight_.base = ExactVector3(CGAL::ORIGIN, eye_) - rx + uy;  // origin at (0, 0)
   else
     sight_.base = ef_ - rx + uy;  // direction at (0, 0)
@@ -50,7 +103,7 @@ CameraFrame::Hit CameraFrame::hit(const ExactVector3& n, const ExactPoint3& on_p
   if (camera_.orthographic) {
     // t = n·(p - o(s)) / n·f, o(s) = base + x·dx + y·dy.
     h.a = {-(n * sight_.dx), -(n * sight_.dy), n * (p - sight_.base)};
-    h.b = {0, 0, n * ef_};
+    h.b = {0, 0, n * direction_};
   } else {
     // t = n·(p - eye) / n·d(s), d(s) = base + x·dx + y·dy.
     h.a = {0, 0, n * (on_plane - eye_)};

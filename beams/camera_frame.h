@@ -10,9 +10,31 @@
 
 namespace faisceau {
 
+// Where sight lines come from: a point (perspective) or, orthographic, a
+// direction; exact, with the point's doubles when it is a scene point (the
+// eye, a light), so that predicates on it can run in Epick.
+struct Apex {
+  bool orthographic = false;
+  ExactPoint3 point;        // perspective
+  ExactVector3 direction;   // orthographic: the sight lines' direction
+  bool has_double = false;  // `point` is exactly `point_double`
+  Vec3 point_double{0, 0, 0};
+  static Apex at(const Vec3& p);
+};
+
 class CameraFrame {
  public:
   CameraFrame(const Camera& camera, int width, int height);
+
+  // The view of this camera through a plane (a mirror, or a refracting
+  // interface): the camera composed with the affine map that fixes the
+  // plane {x : n·(x - on_plane) = 0} and multiplies distances from it by
+  // `scale` (-1: a reflection; 1/k: Heckbert's virtual eye for a refraction
+  // of index ratio k = n_to / n_from). Exact: the virtual eye and frame are
+  // rationals; the doubles of the frame are their roundings (for bounding
+  // boxes only).
+  CameraFrame through(const ExactVector3& n, const ExactPoint3& on_plane, const ExactFT& scale) const;
+  Apex apex() const;
 
   const Camera& camera() const { return camera_; }
   int width() const { return width_; }
@@ -49,8 +71,13 @@ class CameraFrame {
   bool project_approx(const Vec3& p, double& x, double& y) const;
 
   ExactPoint3 eye_exact() const { return eye_; }
+  // The eye is the scene camera's own point (not a virtual one).
+  bool real() const { return real_; }
 
  private:
+  void init_sight();
+  bool real_ = true;
+  ExactVector3 direction_;  // orthographic sight direction (f, or its image)
   Camera camera_;
   int width_, height_;
   Vec3 f_, r_, u_;

@@ -458,7 +458,7 @@ ImageMap::~ImageMap() = default;
 ImageMap::ImageMap(ImageMap&&) noexcept = default;
 ImageMap& ImageMap::operator=(ImageMap&&) noexcept = default;
 
-bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Compare& compare) {
+bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compare) {
   Impl& m = *impl_;
   ++counters_.paints;
   std::vector<ExactPoint2> polygon = input;
@@ -481,8 +481,8 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
   std::vector<Face_handle> faces = m.inside(wall);
   std::map<int, std::vector<Face_handle>> crossed;
   for (const Face_handle f : faces) {
-    if (f->data() == label) continue;
     const Comparison& c = verdict(f->data());
+    if (c.label == f->data()) continue;
     if (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::ZERO)
       crossed[f->data()].push_back(f);
   }
@@ -491,7 +491,7 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
     if (clip_line(clip_to_faces(polygon, where), verdicts[other].nearer_where, p, q)) {
       m.insert(p, q);
       ++counters_.depth_splits;
-      crossings_.insert({label, other});
+      crossings_.insert({verdicts[other].label, other});
     }
   }
   if (!crossed.empty()) {
@@ -502,12 +502,12 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
   bool changed = false;
   for (const Face_handle f : faces) {
     const int existing = f->data();
-    if (existing == label) continue;
     const Comparison& c = verdict(existing);
+    if (c.label == existing) continue;
     const bool wins = c.kind == Comparison::nearer ||
                       (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::POSITIVE);
     if (!wins) continue;
-    f->set_data(label);
+    f->set_data(c.label);
     ++counters_.faces_relabelled;
     changed = true;
   }
@@ -541,6 +541,22 @@ void ImageMap::merge_equal(const std::function<long(int)>& key) {
   }
   auto same = [&](int a, int b) { return a != kOutside && b != kOutside && key(a) == key(b); };
   counters_.edges_removed += m.remove_redundant(edges, same);
+}
+
+void ImageMap::relabel(const std::function<int(int)>& relabel) {
+  Impl& m = *impl_;
+  for (auto f = m.arr.faces_begin(); f != m.arr.faces_end(); ++f)
+    if (f->data() != kOutside) f->set_data(relabel(f->data()));
+  std::vector<Halfedge_handle> edges;
+  for (auto e = m.arr.edges_begin(); e != m.arr.edges_end(); ++e) edges.push_back(e);
+  counters_.edges_removed += m.remove_redundant(edges, [](int a, int b) { return a == b; });
+}
+
+std::set<int> ImageMap::labels() const {
+  std::set<int> out;
+  for (auto f = impl_->arr.faces_begin(); f != impl_->arr.faces_end(); ++f)
+    if (f->data() != kOutside) out.insert(f->data());
+  return out;
 }
 
 std::size_t ImageMap::face_count() const { return impl_->arr.number_of_faces(); }

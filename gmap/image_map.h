@@ -40,18 +40,28 @@ class ImageMap {
   ImageMap(ImageMap&&) noexcept;
   ImageMap& operator=(ImageMap&&) noexcept;
 
-  // How the face being painted compares with what a part of the map shows.
+  // How the face being painted compares with what a part of the map shows,
+  // and the label that part takes where the new face wins (the new face's,
+  // or, for a shadow, the existing label with one light turned off).
   struct Comparison {
     enum Kind { nearer, farther, crossing } kind = nearer;
     ScreenAffine nearer_where;  // crossing: > 0 where the new face is nearer
+    int label = kBackground;
   };
   using Compare = std::function<Comparison(int existing_label)>;
 
   // Paints the convex polygon `polygon` (screen coordinates, either
   // orientation, at least 3 vertices, inside the screen, no three
-  // consecutive vertices collinear) with `label` wherever `compare` says it
-  // is nearer. Returns true when some part of the map changed label.
-  bool paint(const std::vector<ExactPoint2>& polygon, int label, const Compare& compare);
+  // consecutive vertices collinear): wherever `compare` says it is nearer,
+  // the map takes the comparison's label. Returns true when some part of
+  // the map changed label.
+  bool paint(const std::vector<ExactPoint2>& polygon, const Compare& compare);
+
+  // Relabels whole faces (no geometry): label -> relabel(label).
+  void relabel(const std::function<int(int)>& relabel);
+
+  // The labels some face of the map carries (kOutside excluded).
+  std::set<int> labels() const;
 
   // Removes the edges between faces whose labels have the same key (e.g.
   // the same visibility path), so that the final faces are maximal, and the

@@ -14,6 +14,8 @@
 #include "visibility/visible_edges.h"
 #include "gmap/polygon.h"
 #include <map>
+#include <optional>
+#include <set>
 #include <unordered_map>
 
 namespace faisceau {
@@ -64,22 +66,74 @@ bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
   return true;
 }
 
+// One view of the scene painted into the image map: the eye's, or a
+// mirror's or refracting face's seen through the label `parent` (the
+// thesis's reflection and refraction beams from a virtual eye).
+struct View {
+  CameraFrame camera;
+  int parent = -1;  // the label this view is seen through (-1: the eye); it paints over it
+  PathEvent event = PathEvent::eye;
+  int depth = 0;    // secondary sight lines followed to get here
+  // Secondary views: only what lies beyond the plane the sight lines pass
+  // through counts (value(x) = n·(x - at) > 0 beyond), inside the convex
+  // screen window of that face.
+  ExactVector3 through_n{0, 0, 0};
+  ExactPoint3 through_at{0, 0, 0};
+  std::vector<ExactPoint2> window;
+  int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
+};
+
+// Keeps the part of a convex polygon inside the convex polygon `window`.
+std::vector<ExactPoint2> clip_to_convex(std::vector<ExactPoint2> poly, const std::vector<ExactPoint2>& window) {
+  const std::size_t n = window.size();
+  const bool ccw = CGAL::orientation(window[0], window[1], window[2]) == CGAL::LEFT_TURN;
+  for (std::size_t k = 0; k < n && poly.size() >= 3; ++k) {
+    const ExactPoint2& a = window[k];
+    const ExactPoint2& b = window[(k + 1) % n];
+    poly = clip_polygon(poly, [&](const ExactPoint2& x) {
+      const ExactFT cross = (b.x() - a.x()) * (x.y() - a.y()) - (b.y() - a.y()) * (x.x() - a.x());
+      return ccw ? cross : -cross;
+    }, lerp2);
+  }
+  return poly;
+}
+
 class Pipeline {
  public:
-  Pipeline(const Scene& scene, int width, int height)
-      : scene_(scene), camera_(scene.camera, width, height), map_(width, height) {}
+  Pipeline(const Scene& scene, ImageMap& map, LabelTable& labels, View view, VisibilityStats& stats)
+      : scene_(scene), view_(std::move(view)), camera_(view_.camera), map_(map), labels_(labels), stats_(stats) {}
 
-  DirectVisibility run() {
+  void run() {
     auto t = Clock::now();
     prepare();
-    stats_.seconds_prepare = since(t);
+    stats_.seconds_prepare += since(t);
     t = Clock::now();
     order();
-    stats_.seconds_order = since(t);
+    stats_.seconds_order += since(t);
     t = Clock::now();
     paint_all();
-    stats_.seconds_paint = since(t);
-    return DirectVisibility{std::move(map_), stats_};
+    stats_.seconds_paint += since(t);
+  }
+
+  // The label of scene face f in this view.
+  int label_of(int face) { return labels_.get({face, view_.parent, view_.event, {}}); }
+
+  // Pieces of mirrors and refracting faces that show in the map, each with
+  // its label and its screen polygon in this view.
+  struct Window {
+    int face, label;
+    std::vector<ExactPoint2> screen;
+  };
+  std::vector<Window> secondary_windows() {
+    const std::set<int> present = map_.labels();
+    std::vector<Window> out;
+    for (const Piece& p : pieces_) {
+      const Material& m = scene_.materials[scene_.objects[scene_.faces[p.face].object].material];
+      if (m.reflect <= 0 && m.transmit <= 0) continue;
+      const int label = label_of(p.face);
+      if (present.count(label)) out.push_back({p.face, label, p.screen});
+    }
+    return out;
   }
 
  private:
@@ -91,8 +145,8 @@ class Pipeline {
       const Face& face = scene_.faces[f];
       std::vector<Vec3> corners;
       for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(scene_.corner(face, k));
-      if (surely_outside(corners)) {  // the primary beam rejects it outright
-        ++stats_.culled_by_frustum;
+      if (view_.parent < 0 ? surely_outside(corners) : !beyond_window(corners)) {
+        ++stats_.culled_by_frustum;  // the primary (or secondary) beam rejects it outright
         continue;
       }
       const Beam beam(camera_, corners);  // also tells which side the eye is on
@@ -118,6 +172,14 @@ class Pipeline {
       for (auto& corners3 : pieces) visible |= add_piece(f, std::move(corners3));
       if (!visible) ++stats_.culled_by_frustum;
     }
+  }
+
+  // Secondary views: a face wholly on the near side of the plane sight
+  // lines pass through (or in it) is not seen beyond it (exact).
+  bool beyond_window(const std::vector<Vec3>& corners) const {
+    for (const Vec3& c : corners)
+      if (view_.through_n * (exact(c) - view_.through_at) > 0) return true;
+    return false;
   }
 
   // Rule 1 with the primary beam's planes, in doubles but with a margin of
@@ -152,7 +214,7 @@ class Pipeline {
     for (std::size_t k = 1; k + 1 < corners.size(); ++k)
       sum = sum + CGAL::cross_product(exact(corners[k]) - exact(corners[0]),
                                       exact(corners[k + 1]) - exact(corners[0]));
-    const ExactFT side = camera_.orthographic() ? -(sum * exact_vector(camera_.f()))
+    const ExactFT side = camera_.orthographic() ? -(sum * camera_.apex().direction)
                                                 : sum * (camera_.eye_exact() - exact(corners[0]));
     return side > 0;
   }
@@ -170,14 +232,18 @@ class Pipeline {
   }
 
   bool add_piece(int face, std::vector<Vec3> corners) {
-    // Near cut in 3D (z >= near), then projection and the screen cut.
+    // Near cut in 3D (z >= near; secondary views: beyond the plane the
+    // sight lines pass through), then projection and the screen cut.
     std::vector<ExactPoint3> p3;
     for (const auto& c : corners) p3.push_back(exact(c));
     const ExactFT near(scene_.camera.near);
+    auto kept = [&](const ExactPoint3& p) {
+      return view_.parent < 0 ? camera_.depth(p) - near : view_.through_n * (p - view_.through_at);
+    };
     bool all_beyond = true;
-    for (const auto& p : p3) all_beyond &= camera_.depth(p) >= near;
+    for (const auto& p : p3) all_beyond &= kept(p) >= 0;
     if (!all_beyond)
-      p3 = clip_polygon(p3, [&](const ExactPoint3& p) { return camera_.depth(p) - near; },
+      p3 = clip_polygon(p3, kept,
                 [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
     if (p3.size() < 3) return false;
     std::vector<ExactPoint2> screen;
@@ -191,6 +257,7 @@ class Pipeline {
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
+    if (!view_.window.empty() && screen.size() >= 3) screen = clip_to_convex(std::move(screen), view_.window);
     screen = clean(std::move(screen));
     if (screen.empty()) return false;
     Piece piece;
@@ -207,7 +274,7 @@ class Pipeline {
     }
     piece.nearest = INFINITY;
     for (const auto& c : corners)
-      piece.nearest = std::min(piece.nearest, glm::dot(c - scene_.camera.eye, camera_.f()));
+      piece.nearest = std::min(piece.nearest, glm::dot(c - camera_.camera().eye, camera_.f()));
     piece.corners = std::move(corners);
     piece.screen = std::move(screen);
     pieces_.push_back(std::move(piece));
@@ -347,15 +414,22 @@ class Pipeline {
     alive_[i] = false;
     ++stats_.painted;
     const int my_source = source(i);
-    map_.paint(p.screen, p.face, [&](int existing) {
+    const int my_label = label_of(p.face);
+    map_.paint(p.screen, [&](int existing) {
       ImageMap::Comparison c;
-      if (existing == ImageMap::kBackground) return c;  // nearer
+      c.label = my_label;
+      if (existing == view_.target()) return c;  // nearer
+      const Label& other = labels_[existing];
+      if (existing < 0 || other.parent != view_.parent || other.event != view_.event) {
+        c.kind = ImageMap::Comparison::farther;  // another view's: not ours to paint
+        return c;
+      }
       bool coplanar = false;
-      c.nearer_where = nearer_where(p.face, existing, coplanar);
+      c.nearer_where = nearer_where(p.face, other.face, coplanar);
       if (coplanar) {
         // Same plane: the contract's tie rule, lowest source index.
-        c.kind = my_source < scene_.faces[existing].source ? ImageMap::Comparison::nearer
-                                                           : ImageMap::Comparison::farther;
+        c.kind = my_source < scene_.faces[other.face].source ? ImageMap::Comparison::nearer
+                                                             : ImageMap::Comparison::farther;
         return c;
       }
       bool positive = false, negative = false;
@@ -397,17 +471,7 @@ class Pipeline {
   // common part of their (convex) projections, and the sign of the depth
   // difference at its corners.
   bool in_front(const Piece& q, const Piece& p) const {
-    std::vector<ExactPoint2> common = q.screen;
-    const std::size_t n = p.screen.size();
-    const bool ccw = CGAL::orientation(p.screen[0], p.screen[1], p.screen[2]) == CGAL::LEFT_TURN;
-    for (std::size_t k = 0; k < n && common.size() >= 3; ++k) {
-      const ExactPoint2& a = p.screen[k];
-      const ExactPoint2& b = p.screen[(k + 1) % n];
-      common = clip_polygon(common, [&](const ExactPoint2& x) {
-        const ExactFT cross = (b.x() - a.x()) * (x.y() - a.y()) - (b.y() - a.y()) * (x.x() - a.x());
-        return ccw ? cross : -cross;
-      }, lerp2);
-    }
+    const std::vector<ExactPoint2> common = clip_to_convex(q.screen, p.screen);
     if (common.size() < 3) return false;
     bool coplanar = false;
     const ScreenAffine d = nearer_where(q.face, p.face, coplanar);
@@ -418,9 +482,11 @@ class Pipeline {
   }
 
   const Scene& scene_;
-  CameraFrame camera_;
-  ImageMap map_;
-  VisibilityStats stats_;
+  View view_;
+  const CameraFrame& camera_;
+  ImageMap& map_;
+  LabelTable& labels_;
+  VisibilityStats& stats_;
   std::vector<FacePlane> planes_;
   std::vector<Piece> pieces_;
   std::vector<int> order_;
@@ -433,19 +499,165 @@ class Pipeline {
   std::unordered_map<PointKey, ExactPoint2, PointKeyHash> projections_;
 };
 
-// A path element per scene face label.
-std::vector<PathElement> path_of(const Scene& scene, int label) {
-  if (label == ImageMap::kBackground) return {};
-  const Face& face = scene.faces[label];
-  const Object& object = scene.objects[face.object];
-  const Material& material = scene.materials[object.material];
-  PathElement e;
-  e.face = face.source;
-  e.object = object.name;
-  e.event = PathEvent::eye;
-  // Secondary sight lines are not followed yet: mirrors and glass end here.
-  e.truncated = material.reflect > 0 || material.transmit > 0;
-  return {e};
+const Material& material_of(const Scene& scene, int face) {
+  return scene.materials[scene.objects[scene.faces[face].object].material];
+}
+
+// The views, front to back: the eye's, then through every mirror or
+// refracting face that shows, up to the depth limit; then the shadows.
+class Effects {
+ public:
+  Effects(const Scene& scene, int width, int height, DirectVisibility& out)
+      : scene_(scene), out_(out), lights_(scene.lights.size()) {
+    View eye{CameraFrame(scene.camera, width, height)};
+    views_.emplace(-1, eye);
+    queue_.push_back(std::move(eye));
+  }
+
+  void run() {
+    for (std::size_t k = 0; k < queue_.size(); ++k) {
+      View view = queue_[k];
+      Pipeline pipeline(scene_, out_.map, out_.labels, view, out_.stats);
+      pipeline.run();
+      ++out_.stats.views;
+      for (const auto& w : pipeline.secondary_windows()) {
+        if (view.depth >= scene_.max_depth) continue;  // truncated
+        queue_.push_back(secondary(view, w.face, w.label, w.screen));
+        out_.followed.insert(w.label);
+      }
+    }
+    const auto t = Clock::now();
+    if (lights_ > 0) shadows();
+    out_.stats.seconds_shadows = since(t);
+  }
+
+ private:
+  View secondary(const View& parent, int face, int label, const std::vector<ExactPoint2>& window) {
+    const Face& f = scene_.faces[face];
+    const Material& m = material_of(scene_, face);
+    const ExactPoint3 at = exact(scene_.corner(f, 0));
+    ExactVector3 n(0, 0, 0);
+    for (std::uint32_t k = 1; k + 1 < f.corner_count; ++k)
+      n = n + CGAL::cross_product(exact(scene_.corner(f, k)) - at, exact(scene_.corner(f, k + 1)) - at);
+    const Apex apex = parent.camera.apex();
+    const int apex_side = apex.orthographic ? int(CGAL::sign(-(n * apex.direction))) : int(CGAL::sign(n * (apex.point - at)));
+    const bool reflect = m.reflect > 0;
+    if (reflect && m.transmit > 0) out_.untransmitted.insert(label);
+    // Reflection: distances to the plane change sign, what is seen lies on
+    // the eye's side. Refraction (Heckbert's virtual eye): the eye moves to
+    // k = n_to / n_from times its distance, what is seen lies beyond.
+    const ExactFT k = apex_side > 0 ? ExactFT(m.ior) : ExactFT(1) / ExactFT(m.ior);
+    View v{parent.camera.through(n, at, reflect ? ExactFT(-1) : 1 / k)};
+    v.parent = label;
+    v.event = reflect ? PathEvent::reflect : PathEvent::refract;
+    v.depth = parent.depth + 1;
+    v.through_n = (reflect ? apex_side : -apex_side) > 0 ? n : -n;
+    v.through_at = at;
+    v.window = window;
+    views_.emplace(label, v);
+    return v;
+  }
+
+  // Shadows of every light on every face some path meets, as the thesis
+  // does: per face, the light as apex and the face as screen; the polygons
+  // are computed once per face and light (a face seen again through a
+  // mirror reuses them), projected into each view and painted over the
+  // labels of that face in that view.
+  void shadows() {
+    LabelTable& labels = out_.labels;
+    std::set<int> bases;
+    for (const int l : out_.map.labels())
+      if (l >= 0)
+        for (const int a : labels.chain(l)) bases.insert(labels.base(a));
+    std::map<std::pair<int, std::size_t>, std::vector<std::vector<ExactPoint3>>> cache;
+    for (const int b : bases) {
+      const Label info = labels[b];
+      const View& view = views_.at(info.parent);
+      const Face& face = scene_.faces[info.face];
+      const Apex apex = view.camera.apex();
+      const int viewed = apex.orthographic ? plane_side_toward(scene_, face, -apex.direction)
+                                           : plane_side(scene_, face, apex.point);
+      for (std::size_t i = 0; i < lights_; ++i) {
+        const Vec3& light = scene_.lights[i].position;
+        auto off = [&](int l) {
+          const int nl = l < 0 ? -1 : labels.with_light_off(l, b, i, lights_);
+          return nl < 0 ? l : nl;
+        };
+        if (plane_side(scene_, face, exact(light)) != viewed) {  // lit from the side not seen
+          out_.map.relabel(off);
+          continue;
+        }
+        auto it = cache.find({info.face, i});
+        if (it == cache.end())
+          it = cache.emplace(std::make_pair(info.face, i), shadow_polygons(scene_, info.face, light, out_.shadow)).first;
+        for (const auto& polygon : it->second) {
+          const std::vector<ExactPoint2> screen = project(view, polygon);
+          if (screen.empty()) continue;
+          out_.map.paint(screen, [&](int existing) {
+            ImageMap::Comparison c;
+            c.label = off(existing);
+            if (c.label == existing) c.kind = ImageMap::Comparison::farther;
+            return c;
+          });
+        }
+      }
+    }
+  }
+
+  // A 3D polygon on a face seen in `view`, as the view shows it: cut where
+  // the view's sight lines begin, projected, cut by the screen.
+  std::vector<ExactPoint2> project(const View& view, std::vector<ExactPoint3> p3) const {
+    const ExactFT near(scene_.camera.near);
+    p3 = clip_polygon(p3, [&](const ExactPoint3& p) {
+      return view.parent < 0 ? view.camera.depth(p) - near : view.through_n * (p - view.through_at);
+    }, [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
+    if (p3.size() < 3) return {};
+    std::vector<ExactPoint2> screen;
+    for (const auto& p : p3) screen.push_back(view.camera.project(p));
+    const ExactFT w(view.camera.width()), h(view.camera.height());
+    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
+    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
+    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
+    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
+    return clean(std::move(screen));
+  }
+
+  const Scene& scene_;
+  DirectVisibility& out_;
+  std::size_t lights_;
+  std::map<int, View> views_;  // by the label they are seen through
+  std::vector<View> queue_;
+};
+
+// The path of a label, from the eye outwards (CONTRACT.md section 5).
+std::vector<PathElement> path_of(const Scene& scene, DirectVisibility& vis, int label) {
+  std::vector<PathElement> path;
+  if (label < 0) return path;
+  for (const int l : vis.labels.chain(label)) {
+    const Label& info = vis.labels[l];
+    const Face& face = scene.faces[info.face];
+    const Material& material = material_of(scene, info.face);
+    PathElement e;
+    e.face = face.source;
+    e.object = scene.objects[face.object].name;
+    e.event = info.event;
+    std::vector<double> lit(scene.lights.size(), 1.0);
+    for (std::size_t i = 0; i < info.unlit.size() && i < lit.size(); ++i)
+      if (info.unlit[i]) lit[i] = 0.0;
+    e.lit = std::move(lit);
+    path.push_back(std::move(e));
+  }
+  // Sight lines not followed: the last face's (the depth limit), and the
+  // transmitted branch of a face that also reflects.
+  const std::vector<int> chain = vis.labels.chain(label);
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const int base = vis.labels.base(chain[k]);
+    const Material& m = material_of(scene, vis.labels[chain[k]].face);
+    const bool last = k + 1 == chain.size();
+    path[k].truncated = vis.untransmitted.count(base) > 0 ||
+                        (last && (m.reflect > 0 || m.transmit > 0) && !vis.followed.count(base));
+  }
+  return path;
 }
 
 }  // namespace
@@ -467,12 +679,16 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"edges_removed", double(map.edges_removed)},
           {"seconds_prepare", seconds_prepare},
           {"seconds_order", seconds_order},
+          {"views", double(views)},
           {"seconds_paint", seconds_paint},
+          {"seconds_shadows", seconds_shadows},
           {"seconds_output", seconds_output}};
 }
 
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height) {
-  return Pipeline(scene.scene(), width, height).run();
+  DirectVisibility out{ImageMap(width, height), LabelTable(scene.scene().faces.size())};
+  Effects(scene.scene(), width, height, out).run();
+  return out;
 }
 
 MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility, int width, int height) {
@@ -481,7 +697,22 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   ImageMap& map = visibility.map;
   // Regions are maximal: faces with the same path merge (pieces of a split
   // non-planar polygon share a source index).
-  map.merge_equal([&](int label) { return label < 0 ? -1L : long(scene.faces[label].source); });
+  std::map<std::string, long> path_ids;
+  std::map<int, long> key_of;
+  auto path_key = [&](int label) -> long {
+    if (label < 0) return -1;
+    auto it = key_of.find(label);
+    if (it != key_of.end()) return it->second;
+    std::string text;
+    for (const auto& e : path_of(scene, visibility, label)) {
+      text += std::to_string(e.face) + ':' + std::to_string(int(e.event)) + ':' + (e.truncated ? 't' : 'f');
+      for (double v : *e.lit) text += v > 0 ? '1' : '0';
+      text += ';';
+    }
+    const long id = path_ids.emplace(text, long(path_ids.size())).first->second;
+    return key_of.emplace(label, id).first->second;
+  };
+  map.merge_equal(path_key);
   std::vector<ExactEdge> exact_edges;
   for (const auto& e : map.edges()) exact_edges.push_back({e.a, e.b, e.left, e.right});
   const RoundedMap rounded = snap_round(exact_edges, ImageMap::kOutside);
@@ -512,9 +743,8 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   for (auto& face : faces) {
     Region r;
     r.id = int(out.regions.size());
-    r.path = path_of(scene, face.label);
-    r.color = face.label < 0 ? scene.background
-                             : scene.materials[scene.objects[scene.faces[face.label].object].material].color;
+    r.path = path_of(scene, visibility, face.label);
+    r.color = face.label < 0 ? scene.background : material_of(scene, visibility.labels[face.label].face).color;
     r.rings = std::move(face.rings);
     for (const auto& ring : r.rings)
       for (std::size_t k = 0; k < ring.size(); ++k) {
@@ -525,10 +755,35 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     out.regions.push_back(std::move(r));
   }
   // Visible edges: the rounded map's, with kinds; sides by region.
+  // Kinds: between two parts of one path in light and shadow, `shadow`;
+  // between paths that part after the eye, how they part (`reflection`,
+  // `refraction`); else the eye's faces decide (visible_edges.h).
   std::vector<LabelledEdge> labelled;
-  for (const auto& e : rounded.edges) labelled.push_back({e.a, e.b, e.left, e.right});
+  std::vector<std::optional<EdgeKind>> decided;
+  LabelTable& labels = visibility.labels;
+  auto eye_face = [&](int label) { return label < 0 ? label : labels[labels.chain(label).front()].face; };
+  for (const auto& e : rounded.edges) {
+    std::optional<EdgeKind> kind;
+    if (e.left >= 0 && e.right >= 0) {
+      const std::vector<int> a = labels.chain(e.left), b = labels.chain(e.right);
+      if (labels.base(e.left) == labels.base(e.right)) {
+        kind = EdgeKind::shadow;
+      } else {
+        std::size_t k = 0;
+        while (k < a.size() && k < b.size() && labels.base(a[k]) == labels.base(b[k])) ++k;
+        if (k > 0) {
+          const int deeper = k < a.size() ? a[k] : b[k];
+          kind = labels[deeper].event == PathEvent::refract ? EdgeKind::refraction : EdgeKind::reflection;
+        }
+      }
+    }
+    decided.push_back(kind);
+    labelled.push_back({e.a, e.b, e.left < 0 ? e.left : eye_face(e.left), e.right < 0 ? e.right : eye_face(e.right)});
+  }
   const CameraFrame camera(scene.camera, width, height);
-  const std::vector<EdgeKind> kinds = edge_kinds(scene_map, camera, labelled, map.crossings());
+  std::vector<EdgeKind> kinds = edge_kinds(scene_map, camera, labelled, map.crossings());
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    if (decided[i]) kinds[i] = *decided[i];
   std::vector<MapEdge> edges;
   for (std::size_t i = 0; i < labelled.size(); ++i) {
     const glm::dvec2 a = labelled[i].a, b = labelled[i].b;
@@ -552,6 +807,9 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
                {"exact_edges", double(map.edge_count())},
                {"exact_faces", double(map.face_count())}};
   for (const auto& kv : visibility.stats.as_list(map.counters())) out.stats.push_back(kv);
+  out.stats.push_back({"light_beams", double(visibility.shadow.beams)});
+  out.stats.push_back({"light_candidates", double(visibility.shadow.candidates)});
+  out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   return out;
 }

@@ -15,6 +15,7 @@
 //    corefines with it, each part keeping the nearer face.
 #pragma once
 
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +24,8 @@
 #include "gmap/map_data.h"
 #include "gmap/scene.h"
 #include "gmap/scene_map.h"
+#include "visibility/labels.h"
+#include "visibility/shadows.h"
 
 namespace faisceau {
 
@@ -37,14 +40,19 @@ struct VisibilityStats {
   std::size_t swaps = 0;
   std::size_t cycles = 0;             // swap chains closed on themselves
   std::size_t painted = 0;
-  double seconds_prepare = 0, seconds_order = 0, seconds_paint = 0, seconds_output = 0;
+  std::size_t views = 0;              // the eye's, and one per mirror or refracting piece followed
+  double seconds_prepare = 0, seconds_order = 0, seconds_paint = 0, seconds_shadows = 0, seconds_output = 0;
 
   std::vector<std::pair<std::string, double>> as_list(const ImageMap::Counters& map) const;
 };
 
 struct DirectVisibility {
-  ImageMap map;  // labels: scene face indices, or ImageMap::kBackground
+  ImageMap map;        // labels: LabelTable's, or ImageMap::kBackground
+  LabelTable labels;   // label f < faces: face f seen by the eye
   VisibilityStats stats;
+  ShadowStats shadow;
+  std::set<int> followed;       // labels whose secondary view was computed
+  std::set<int> untransmitted;  // labels that reflect and transmit: the transmitted branch is not followed
 };
 
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height);

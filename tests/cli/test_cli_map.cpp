@@ -63,10 +63,12 @@ TEST(CliMap, RenderWritesSvgAndPdf) {
   // The red wall's flat colour (0.63, 0.065, 0.05) appears as a fill.
   EXPECT_NE(svg.find("rgb(161"), std::string::npos);
   EXPECT_EQ(test::read_file(dir + "/c.pdf").rfind("%PDF-1.4", 0), 0u);
-  // Lit shading warns that shadows are not computed yet.
+  // Lit shading has the map's shadows: no warning, and the floor in the
+  // blocks' shadow is ambient only, 0.73 x 0.15 -> 28 of 255.
   const auto lit = run_faisceau("render " + cornell() + " -o " + dir + "/l.svg");
   EXPECT_EQ(lit.exit_code, 0);
-  EXPECT_NE(lit.err.find("faisceau: warning: "), std::string::npos);
+  EXPECT_EQ(lit.err, "");
+  EXPECT_NE(test::read_file(dir + "/l.svg").find("rgb(28,28,28)"), std::string::npos);
 }
 
 TEST(CliMap, FailuresLeaveNoOutput) {

@@ -1,0 +1,36 @@
+// Shadows from point lights (thesis §4.2.1.2, SEED-NOTES section 3): the
+// visibility of a face from a light, with the light as apex and the face
+// as screen. Every face blocks light, whatever `backfaces` says; the near
+// plane does not clip light (CONTRACT.md, "Light").
+#pragma once
+
+#include <vector>
+
+#include "gmap/exact.h"
+#include "gmap/scene.h"
+
+namespace faisceau {
+
+struct ShadowStats {
+  std::size_t beams = 0;       // light beams built (one per convex piece and light)
+  std::size_t candidates = 0;  // faces classified against them
+  std::size_t polygons = 0;    // shadow polygons cast
+};
+
+// The parts of face `face`'s plane, inside the face, that the open segment
+// to `light` finds blocked: one convex polygon per occluding face and
+// convex piece, in exact 3D coordinates on the face's plane (they may
+// overlap). The light must be off the face's plane.
+std::vector<std::vector<ExactPoint3>> shadow_polygons(const Scene& scene, int face, const Vec3& light,
+                                                      ShadowStats& stats);
+
+// The convex pieces of a scene face: itself when convex, else triangles.
+std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face);
+
+// The side of the face's plane a point is on: +1 the side its normal (the
+// exact sum of the fan's cross products) points to, -1 the other, 0 on it.
+int plane_side(const Scene& scene, const Face& face, const ExactPoint3& point);
+// The same for a point at infinity in direction `toward`.
+int plane_side_toward(const Scene& scene, const Face& face, const ExactVector3& toward);
+
+}  // namespace faisceau
