@@ -133,10 +133,6 @@ bool same_path(const std::vector<PathElement>& a, const std::vector<PathElement>
   return true;
 }
 
-const char* event_name(PathEvent e) {
-  return e == PathEvent::eye ? "eye" : e == PathEvent::reflect ? "reflect" : "refract";
-}
-
 void check_path(const std::vector<PathElement>& path, const std::string& where, bool branch,
                 int lights, Problems& problems) {
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -144,7 +140,7 @@ void check_path(const std::vector<PathElement>& path, const std::string& where, 
     const std::string w = where + "/" + std::to_string(i);
     if (!branch && i == 0 && e.event != PathEvent::eye)
       problems.add(w + "/event: the first element of a path must be \"eye\", not \"" +
-                   event_name(e.event) + "\"");
+                   path_event_name(e.event) + "\"");
     if ((branch || i > 0) && e.event == PathEvent::eye)
       problems.add(w + "/event: \"eye\" after the first element of a path (expected \"reflect\" or \"refract\")");
     if (e.face < 0) problems.add(w + "/face: negative face index " + std::to_string(e.face));

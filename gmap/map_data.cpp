@@ -24,6 +24,15 @@ constexpr std::array<KindName, 8> kKindNames{{
 
 }  // namespace
 
+const char* path_event_name(PathEvent event) {
+  switch (event) {
+    case PathEvent::eye: return "eye";
+    case PathEvent::reflect: return "reflect";
+    case PathEvent::refract: return "refract";
+  }
+  return "eye";  // unreachable: every enumerator is listed
+}
+
 const char* edge_kind_name(EdgeKind kind) {
   for (const auto& k : kKindNames)
     if (k.kind == kind) return k.name;

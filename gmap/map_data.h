@@ -16,6 +16,9 @@ namespace faisceau {
 
 enum class PathEvent { eye, reflect, refract };
 
+// CONTRACT.md section 5, `path[].event`: "eye", "reflect" or "refract".
+const char* path_event_name(PathEvent event);
+
 // One face met along a sight line, from the eye outwards.
 struct PathElement {
   int face = -1;         // source face index

@@ -102,15 +102,6 @@ class Writer {
   std::string buf_;
 };
 
-const char* event_name(PathEvent e) {
-  switch (e) {
-    case PathEvent::eye: return "eye";
-    case PathEvent::reflect: return "reflect";
-    case PathEvent::refract: return "refract";
-  }
-  return "eye";
-}
-
 void write_path(Writer& w, const std::vector<PathElement>& path) {
   w.raw('[');
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -121,7 +112,7 @@ void write_path(Writer& w, const std::vector<PathElement>& path) {
     w.raw(", \"object\": ");
     w.string(e.object);
     w.raw(", \"event\": \"");
-    w.raw(event_name(e.event));
+    w.raw(path_event_name(e.event));
     w.raw('"');
     if (e.lit) {
       w.raw(", \"lit\": [");

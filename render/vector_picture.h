@@ -29,6 +29,11 @@ struct VectorStyle {
   // mapped onto the whole page. Default: the whole screen [0, W] x [0, H].
   std::optional<glm::dvec4> window;
   int width = 0, height = 0;  // page size in pixels; 0: the map's
+  // SVG only, for inlining in HTML (render/inspector.h): `data-region="i"`
+  // on each region's fill path, i its index in MapData::regions; and
+  // whether to start with the XML declaration.
+  bool region_indices = false;
+  bool xml_declaration = true;
 };
 
 // Fixed stroke colour of an edge kind (linear [0, 1]).

@@ -140,6 +140,7 @@ bool on_page(const glm::dvec2* p, std::size_t n, const Frame& frame, double marg
 struct Picture {
   Frame frame;
   struct Item {
+    std::size_t index;  // in MapData::regions
     glm::dvec3 color;
     std::string path;
   };
@@ -165,6 +166,7 @@ Picture make_picture(const MapData& map, const VectorStyle& style, const Syntax&
         !on_page(r.rings[0].data(), r.rings[0].size(), pic.frame, region_margin))
       continue;
     Picture::Item item;
+    item.index = i;
     const glm::dvec3 c = style.fill.empty() ? r.color : style.fill[i];
     item.color = {channel(c.r), channel(c.g), channel(c.b)};
     for (const Ring& ring : r.rings)
@@ -210,8 +212,8 @@ void write_svg(const MapData& map, const VectorStyle& style, std::ostream& out) 
   const Picture pic = make_picture(map, style, svg_syntax);
   std::string s;
   const std::string w = std::to_string(pic.frame.width), h = std::to_string(pic.frame.height);
-  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-       "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + w +
+  if (style.xml_declaration) s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + w +
        "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h + "\">\n";
   auto stroke_group = [&](double width, const char* caps) {
     s += "<g fill=\"none\" stroke-width=\"";
@@ -225,8 +227,11 @@ void write_svg(const MapData& map, const VectorStyle& style, std::ostream& out) 
     s += "</g>\n";
   }
   s += "<g stroke=\"none\" fill-rule=\"nonzero\">\n";
-  for (const auto& r : pic.regions)
-    s += "<path fill=\"" + svg_color(r.color) + "\" d=\"" + r.path + "\"/>\n";
+  for (const auto& r : pic.regions) {
+    s += "<path fill=\"" + svg_color(r.color);
+    if (style.region_indices) s += "\" data-region=\"" + std::to_string(r.index);
+    s += "\" d=\"" + r.path + "\"/>\n";
+  }
   s += "</g>\n";
   if (style.edges && map.edges) {
     stroke_group(style.edge_width, " stroke-linecap=\"round\"");

@@ -21,3 +21,13 @@ endforeach()
 add_test(NAME install_and_find_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+
+# The inspector page in headless Chromium (tests/render/inspector_smoke.py;
+# python3's standard library only). Fails, never skips, without Chromium.
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE python3)  # the test then fails, naming it
+endif()
+add_test(NAME inspector_smoke
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/render/inspector_smoke.py $<TARGET_FILE:faisceau>)
+set_tests_properties(inspector_smoke PROPERTIES TIMEOUT 60)

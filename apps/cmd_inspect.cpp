@@ -1,0 +1,52 @@
+// faisceau inspect MAP -o VIEW.html [--shading flat] [--edges]: an
+// interactive HTML page of a map file (render/inspector.h), from the map
+// alone.
+#include <cstdio>
+
+#include "apps/command.h"
+#include "apps/options.h"
+#include "gmap/atomic_file.h"
+#include "gmap/map_file.h"
+#include "render/inspector.h"
+#include "render/shading.h"
+
+namespace faisceau::app {
+namespace {
+
+int run_inspect(const Args& args) {
+  const Options options(args, {"--shading"}, {"--help", "--edges"});
+  if (options.flag("--help")) {
+    std::printf(
+        "usage: faisceau inspect MAP.json -o VIEW.html [--shading flat] [--edges]\n"
+        "Writes one self-contained HTML page (no network, no other files) showing the\n"
+        "map as SVG. Drag to pan, wheel to zoom about the pointer, the key 0 or the\n"
+        "button to reset the view. Hovering a region outlines it and shows its id,\n"
+        "area, colour and path (face, object, event, lit, truncated, transmitted);\n"
+        "the panel also shows the cursor's map coordinates in px. The zoom stops at\n"
+        "x10^4 (the browser draws in single precision; `zoom` renders windows exactly).\n"
+        "--shading flat (the default and, for now, the only choice): each region's\n"
+        "colour. --edges strokes the map's visible edges by kind. Reads the map\n"
+        "alone, never the scene.\n");
+    return 0;
+  }
+  options.expect_positional(1, "MAP");
+  const std::string output = options.output();
+  if (options.value("--shading").value_or("flat") != "flat")
+    throw InputError("--shading", "expected flat (the only shading inspect offers for now)");
+  const std::string path = options.positional()[0];
+  const MapData map = read_map_file(path, print_warning);
+  InspectorOptions inspector;
+  inspector.fill = region_colors(map, nullptr, ShadingMode::flat, print_warning);
+  inspector.edges = options.flag("--edges");
+  if (inspector.edges && !map.edges) print_warning("--edges", "the map has no edges");
+  inspector.title = path;
+  write_file_atomically(output, [&](std::ostream& out) { write_inspector(map, inspector, out); });
+  return 0;
+}
+
+}  // namespace
+
+FAISCEAU_COMMAND(inspect, "inspect", "an interactive HTML page of a map file (pan, zoom, hover)",
+                 run_inspect);
+
+}  // namespace faisceau::app
