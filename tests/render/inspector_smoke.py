@@ -11,7 +11,10 @@ input events move the pointer over known regions (the panel must show their
 face index; an object name full of HTML metacharacters must come out
 literally), the wheel must zoom about the pointer, a drag must pan, and the
 key 0 must reset the view. The page must request nothing but itself. Every
-wait has a deadline, and Chromium's whole process group is ended at the end.
+wait has a deadline, and Chromium's whole process group is ended at the end
+(were this script killed, Chromium would still exit: it quits when its
+DevTools pipe closes). Chromium gets the issue's four flags plus the two the
+pipe needs (--remote-debugging-pipe, a scratch --user-data-dir).
 """
 import fcntl
 import json
