@@ -24,19 +24,19 @@ int run_inspect(const Args& args) {
         "area, colour and path (face, object, event, lit, truncated, transmitted);\n"
         "the panel also shows the cursor's map coordinates in px. The zoom stops at\n"
         "x10^4 (the browser draws in single precision; `zoom` renders windows exactly).\n"
-        "--shading flat (the default and, for now, the only choice): each region's\n"
-        "colour. --edges strokes the map's visible edges by kind. Reads the map\n"
+        "--shading flat (the default): each region's colour; lit: the shading model at\n"
+        "one point per region, from the map's own shading data. --edges strokes the map's visible edges by kind. Reads the map\n"
         "alone, never the scene.\n");
     return 0;
   }
   options.expect_positional(1, "MAP");
   const std::string output = options.output();
-  if (options.value("--shading").value_or("flat") != "flat")
-    throw InputError("--shading", "expected flat (the only shading inspect offers for now)");
+  const std::string shading = options.value("--shading").value_or("flat");
+  if (shading != "flat" && shading != "lit") throw InputError("--shading", "expected flat or lit");
   const std::string path = options.positional()[0];
   const MapData map = read_map_file(path, print_warning);
   InspectorOptions inspector;
-  inspector.fill = region_colors(map, nullptr, ShadingMode::flat, print_warning);
+  inspector.fill = region_colors(map, shading == "lit" ? ShadingMode::lit : ShadingMode::flat, print_warning);
   inspector.edges = options.flag("--edges");
   if (inspector.edges && !map.edges) print_warning("--edges", "the map has no edges");
   inspector.title = path;

@@ -207,7 +207,7 @@ TEST(CliInspect, BadInputExitsWithTwoAndWritesNothing) {
       {"'" + dir + "/broken.json'", dir + "/broken.json"},
       {"'" + dir + "/no-regions.json'", "regions"},
       {"'" + dir + "/missing.json'", dir + "/missing.json"},
-      {"'" + map + "' --shading lit", "--shading"},
+      {"'" + map + "' --shading phong", "--shading"},
       {"'" + map + "' --bogus", "--bogus"},
   };
   for (const Case& c : cases) {

@@ -1,0 +1,358 @@
+// Shadows and mirrors in the map (Algorithm 4-1), against an exact tracer
+// written here: at interior points of every region, the sight line is
+// followed in exact rationals (Epeck) from the eye through each `reflect`
+// element, and at each face met a shadow segment toward every light is
+// tested against every face. Zero mismatches, on every data scene with
+// lights or mirrors and on hand-made cases. `refract` elements follow the
+// program's approximation and are not followed (CONTRACT.md section 5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <glm/common.hpp>
+
+#include "support/test_support.h"
+#include "visibility/reference_map_checks.h"
+
+namespace faisceau {
+namespace {
+
+using K = CGAL::Epeck;
+using P3 = K::Point_3;
+using V3 = K::Vector_3;
+using FT = K::FT;
+
+P3 ex(const Vec3& p) { return P3(p.x, p.y, p.z); }
+V3 exv(const Vec3& v) { return V3(v.x, v.y, v.z); }
+
+struct Tri {
+  int source;
+  P3 a, b, c;
+};
+
+class ExactTracer {
+ public:
+  ExactTracer(const Scene& scene, int width, int height)
+      : scene_(scene), frame_(reference::contract_frame(scene.camera, width, height)) {
+    for (const Face& f : scene.faces)
+      for (std::uint32_t k = 1; k + 1 < f.corner_count; ++k)
+        tris_.push_back({f.source, ex(scene.corner(f, 0)), ex(scene.corner(f, k)), ex(scene.corner(f, k + 1))});
+  }
+
+  struct Element {
+    int face;
+    std::vector<double> lit;
+  };
+
+  // The path through screen point (x, y), as far as `reflect` goes (at most
+  // `elements` faces).
+  std::vector<Element> trace(double x, double y, std::size_t elements) const {
+    const FT a = FT(frame_.width) / FT(frame_.height);
+    const FT sx = (FT(2) * FT(x) / FT(frame_.width) - 1) * FT(frame_.t) * a;
+    const FT sy = (1 - FT(2) * FT(y) / FT(frame_.height)) * FT(frame_.t);
+    P3 origin = ex(frame_.eye);
+    V3 dir = exv(frame_.f) + exv(frame_.r) * sx + exv(frame_.u) * sy;
+    if (frame_.orthographic) {
+      origin = origin + exv(frame_.r) * sx + exv(frame_.u) * sy;
+      dir = exv(frame_.f);
+    }
+    std::vector<Element> out;
+    bool primary = true;
+    while (out.size() < elements) {
+      const std::optional<Hit> hit = nearest(origin, dir, primary);
+      if (!hit) break;
+      Element e{hit->source, {}};
+      for (const PointLight& light : scene_.lights) e.lit.push_back(lit(*hit, dir, light.position) ? 1.0 : 0.0);
+      out.push_back(e);
+      const Material& m = material(hit->source);
+      if (m.reflect <= 0) break;
+      const V3 n = hit->normal;
+      dir = dir - n * (FT(2) * (dir * n) / (n * n));
+      origin = hit->point;
+      primary = false;
+    }
+    return out;
+  }
+
+ private:
+  struct Hit {
+    int source;
+    P3 point;
+    V3 normal;
+    FT t;
+  };
+
+  const Material& material(int source) const {
+    for (const Face& f : scene_.faces)
+      if (f.source == source) return scene_.materials[scene_.objects[f.object].material];
+    return scene_.materials.front();
+  }
+
+  // Nearest face along origin + t dir, t > 0 (and z >= near for the eye's
+  // sight lines); ties to the lowest source index.
+  std::optional<Hit> nearest(const P3& origin, const V3& dir, bool primary) const {
+    std::optional<Hit> best;
+    for (const Tri& tri : tris_) {
+      const V3 n = CGAL::cross_product(tri.b - tri.a, tri.c - tri.a);
+      const FT along = n * dir;
+      if (CGAL::is_zero(along)) continue;
+      const FT t = (n * (tri.a - origin)) / along;
+      if (t <= 0) continue;
+      const P3 p = origin + dir * t;
+      if (primary && (p - ex(frame_.eye)) * exv(frame_.f) < FT(frame_.near)) continue;
+      if (!K::Triangle_3(tri.a, tri.b, tri.c).has_on(p)) continue;
+      if (!best || t < best->t || (t == best->t && tri.source < best->source)) best = Hit{tri.source, p, n, t};
+    }
+    return best;
+  }
+
+  // The contract's rule: the open segment to the light meets no face, and
+  // the light is on the side of the face's plane being looked at.
+  bool lit(const Hit& hit, const V3& dir, const Vec3& light) const {
+    const P3 l = ex(light);
+    if (CGAL::sign(hit.normal * (l - hit.point)) != -CGAL::sign(hit.normal * dir)) return false;
+    const K::Segment_3 segment(hit.point, l);
+    for (const Tri& tri : tris_) {
+      const K::Triangle_3 t(tri.a, tri.b, tri.c);
+      if (!CGAL::do_intersect(segment, t)) continue;
+      const auto x = CGAL::intersection(segment, t);
+      if (const P3* p = boost::get<P3>(&*x)) {
+        if (*p == hit.point || *p == l) continue;  // the open segment's ends
+      } else if (t.has_on(hit.point)) {
+        continue;  // the face itself (or one coplanar with it, at the point)
+      }
+      return false;
+    }
+    return true;
+  }
+
+  const Scene& scene_;
+  reference::ContractFrame frame_;
+  std::vector<Tri> tris_;
+};
+
+bool inside_ring(const Ring& ring, const glm::dvec2& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+    if ((ring[i].y > p.y) != (ring[j].y > p.y) &&
+        p.x < (ring[j].x - ring[i].x) * (p.y - ring[i].y) / (ring[j].y - ring[i].y) + ring[i].x)
+      in = !in;
+  return in;
+}
+
+double distance_to_rings(const Region& r, const glm::dvec2& p) {
+  double best = INFINITY;
+  for (const Ring& ring : r.rings)
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const glm::dvec2 a = ring[k], b = ring[(k + 1) % ring.size()], ab = b - a;
+      const double len2 = ab.x * ab.x + ab.y * ab.y;
+      const double t = len2 > 0 ? std::clamp(((p - a).x * ab.x + (p - a).y * ab.y) / len2, 0.0, 1.0) : 0;
+      const glm::dvec2 q = a + t * ab;
+      best = std::min(best, std::hypot(p.x - q.x, p.y - q.y));
+    }
+  return best;
+}
+
+// Up to `per_region` points well inside each region (1e-6 px from its
+// rings), by rejection in its bounding box.
+std::vector<std::pair<int, glm::dvec2>> interior_points(const MapData& map, int per_region) {
+  std::mt19937_64 rng(7);
+  std::vector<std::pair<int, glm::dvec2>> out;
+  for (const Region& r : map.regions) {
+    glm::dvec2 lo(INFINITY), hi(-INFINITY);
+    for (const auto& p : r.rings[0]) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    int found = 0;
+    for (int attempt = 0; attempt < 4000 && found < per_region; ++attempt) {
+      const glm::dvec2 p(std::uniform_real_distribution<double>(lo.x, hi.x)(rng),
+                         std::uniform_real_distribution<double>(lo.y, hi.y)(rng));
+      if (!inside_ring(r.rings[0], p)) continue;
+      bool in_hole = false;
+      for (std::size_t h = 1; h < r.rings.size(); ++h) in_hole |= inside_ring(r.rings[h], p);
+      if (in_hole || distance_to_rings(r, p) < 1e-6) continue;
+      out.push_back({r.id, p});
+      ++found;
+    }
+  }
+  return out;
+}
+
+struct Agreement {
+  std::size_t points = 0, mismatches = 0, reflected = 0, shadowed = 0;
+  std::string first;
+};
+
+// Every region's path against the exact tracer at its interior points.
+Agreement check_effects(const Scene& scene, const MapData& map, int per_region = 12) {
+  const ExactTracer tracer(scene, map.width, map.height);
+  Agreement out;
+  for (const auto& [id, p] : interior_points(map, per_region)) {
+    const Region& region = map.regions[std::size_t(id)];
+    std::size_t followed = 0;
+    while (followed < region.path.size() && region.path[followed].event != PathEvent::refract) ++followed;
+    const auto traced = tracer.trace(p.x, p.y, followed);
+    ++out.points;
+    bool same = traced.size() == followed || (followed < region.path.size() && traced.size() >= followed);
+    for (std::size_t k = 0; same && k < followed; ++k) {
+      const PathElement& e = region.path[k];
+      same = k < traced.size() && traced[k].face == e.face && e.lit && *e.lit == traced[k].lit;
+      if (k > 0) ++out.reflected;
+      if (e.lit)
+        for (double v : *e.lit) out.shadowed += v == 0;
+    }
+    // Where the map's path ends (the background, or a mirror not truncated)
+    // the sight line must meet nothing further.
+    if (same && followed == region.path.size() && (region.path.empty() || !region.path.back().truncated))
+      same = tracer.trace(p.x, p.y, followed + 1).size() == followed;
+    if (!same) {
+      if (out.mismatches == 0) {
+        std::ostringstream s;
+        s << "region " << id << " at (" << p.x << ", " << p.y << "): map";
+        for (const auto& e : region.path) s << " " << e.face << "/" << (e.lit && !e.lit->empty() ? (*e.lit)[0] : -1);
+        s << ", traced";
+        for (const auto& e : traced) s << " " << e.face << "/" << (e.lit.empty() ? -1 : e.lit[0]);
+        out.first = s.str();
+      }
+      ++out.mismatches;
+    }
+  }
+  return out;
+}
+
+void check_data_scene(const std::string& name, int per_region = 12) {
+  const Scene scene = load_scene(test::data_path("scenes/" + name + ".json"), nullptr);
+  const MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height);
+  std::string problems;
+  const Agreement a = check_effects(scene, map, per_region);
+  std::printf("%s: %zu regions, %zu points, %zu reflected elements, %zu shadowed lights, %zu mismatches\n",
+              name.c_str(), map.regions.size(), a.points, a.reflected, a.shadowed, a.mismatches);
+  EXPECT_EQ(a.mismatches, 0u) << name << ": " << a.first;
+  EXPECT_GT(a.points, map.regions.size());
+}
+
+// The tracer has teeth: a light turned on in a shadowed region, or a
+// reflected face changed, are caught.
+TEST(Effects, TracerCatchesAWrongLitAndAWrongReflection) {
+  const Scene scene = load_scene(test::data_path("scenes/cornell-mirror.json"), nullptr);
+  const MapData good = reference::direct_map(scene, scene.camera.width, scene.camera.height);
+  MapData bad_lit = good, bad_reflection = good;
+  bool lit_changed = false, reflection_changed = false;
+  for (Region& r : bad_lit.regions)
+    if (!lit_changed && !r.path.empty() && (*r.path[0].lit)[0] == 0) (*r.path[0].lit)[0] = 1, lit_changed = true;
+  for (Region& r : bad_reflection.regions)
+    if (!reflection_changed && r.path.size() == 2) r.path[1].face = r.path[0].face, reflection_changed = true;
+  ASSERT_TRUE(lit_changed && reflection_changed);
+  EXPECT_GT(check_effects(scene, bad_lit).mismatches, 0u);
+  EXPECT_GT(check_effects(scene, bad_reflection).mismatches, 0u);
+}
+
+TEST(Effects, CornellBoxShadows) { check_data_scene("cornell-box"); }
+TEST(Effects, CornellBoxWithAMirror) { check_data_scene("cornell-mirror"); }
+TEST(Effects, FacingMirrorsStopAtTheDepthLimit) {
+  check_data_scene("facing-mirrors");
+  const Scene scene = load_scene(test::data_path("scenes/facing-mirrors.json"), nullptr);
+  const MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height);
+  std::size_t deepest = 0, truncated = 0;
+  for (const Region& r : map.regions) {
+    deepest = std::max(deepest, r.path.size());
+    if (!r.path.empty() && r.path.back().truncated) {
+      ++truncated;
+      EXPECT_EQ(r.path.size(), std::size_t(scene.max_depth) + 1);
+    }
+  }
+  EXPECT_EQ(deepest, std::size_t(scene.max_depth) + 1);  // a mirror seen in a mirror at depth 3
+  EXPECT_GT(truncated, 0u);
+}
+TEST(Effects, GlassSlabShadowsOnTheEyesFaces) { check_data_scene("glass-slab", 6); }
+
+// A hand-made scene: a floor, a box and lights, seen from above at an angle.
+std::string scene_json(const std::string& lights, const std::string& objects) {
+  return R"({"camera": {"eye": [3, 5, 6], "look_at": [0, 0, 0], "fov_y_deg": 45, "width": 200, "height": 150},
+    "lights": [)" + lights + R"(],
+    "materials": {"white": {"color": [0.8, 0.8, 0.8]}, "mirror": {"color": [0.1, 0.1, 0.1], "reflect": 0.9}},
+    "objects": [)" + objects + "]}";
+}
+
+const char* kFloor = R"({"name": "floor", "material": "white",
+   "polygons": [[[-4, 0, -4], [-4, 0, 4], [4, 0, 4], [4, 0, -4]]]})";
+const char* kBox = R"({"name": "box", "material": "white", "polygons": [
+   [[-0.5, 1, -0.5], [-0.5, 1, 0.5], [0.5, 1, 0.5], [0.5, 1, -0.5]],
+   [[-0.5, 0, 0.5], [0.5, 0, 0.5], [0.5, 1, 0.5], [-0.5, 1, 0.5]],
+   [[0.5, 0, 0.5], [0.5, 0, -0.5], [0.5, 1, -0.5], [0.5, 1, 0.5]],
+   [[0.5, 0, -0.5], [-0.5, 0, -0.5], [-0.5, 1, -0.5], [0.5, 1, -0.5]],
+   [[-0.5, 0, -0.5], [-0.5, 0, 0.5], [-0.5, 1, 0.5], [-0.5, 1, -0.5]]]})";
+
+TEST(Effects, BoxUnderTwoLightsHasAllFourShadowClasses) {
+  const Scene scene = reference::scene_from_json(scene_json(
+      R"({"position": [-3, 3, -0.5]}, {"position": [-3, 3, 1]})", std::string(kFloor) + "," + kBox));
+  const MapData map = reference::direct_map(scene, 200, 150);
+  std::set<std::vector<double>> classes;
+  for (const Region& r : map.regions)
+    if (!r.path.empty() && r.path[0].object == "floor") classes.insert(*r.path[0].lit);
+  EXPECT_EQ(classes.size(), 4u);  // lit by both, by either, by none
+  const Agreement a = check_effects(scene, map);
+  EXPECT_EQ(a.mismatches, 0u) << a.first;
+}
+
+TEST(Effects, TinyOccludersShadowUnderAPixelHasItsRegion) {
+  // A 1e-3-wide square at height 1 under a light at height 2: its shadow on
+  // the floor is 2e-3 wide, far under a pixel.
+  const Scene scene = reference::scene_from_json(scene_json(
+      R"({"position": [0, 2, 0]})", std::string(kFloor) + R"(, {"name": "speck", "material": "white",
+        "polygons": [[[0, 1, 0], [0, 1, 0.001], [0.001, 1, 0.001], [0.001, 1, 0]]]})"));
+  const MapData map = reference::direct_map(scene, 200, 150);
+  double shadow_area = 0;
+  for (const Region& r : map.regions)
+    if (!r.path.empty() && r.path[0].object == "floor" && (*r.path[0].lit)[0] == 0)
+      for (const Ring& ring : r.rings) shadow_area += ring_area(ring);
+  // The shadow is the square [0, 0.002]^2 of the floor: its exact projection.
+  const reference::ReferenceRayCast ray(scene, 200, 150);
+  const double expected =
+      reference::to_double(ray.projected_area(std::vector<Vec3>{{0, 0, 0}, {0, 0, 0.002}, {0.002, 0, 0.002}, {0.002, 0, 0}}));
+  EXPECT_GT(expected, 0);
+  EXPECT_LT(expected, 0.01);  // under a pixel
+  EXPECT_NEAR(shadow_area, expected, 1e-9);
+  EXPECT_EQ(check_effects(scene, map).mismatches, 0u);
+}
+
+TEST(Effects, TwoSidedFaceLitFromBehindIsInShadow) {
+  // The eye sees the face's front (+z side); the light is behind it.
+  const Scene scene = reference::scene_from_json(
+      R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y_deg": 45, "width": 64, "height": 64},
+          "lights": [{"position": [0, 0, -3]}],
+          "materials": {"white": {"color": [0.8, 0.8, 0.8]}},
+          "objects": [{"name": "card", "material": "white", "polygons": [[[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]]}]})");
+  const MapData map = reference::direct_map(scene, 64, 64);
+  for (const Region& r : map.regions)
+    if (!r.path.empty()) {
+      ASSERT_TRUE(r.path[0].lit);
+      EXPECT_EQ((*r.path[0].lit)[0], 0.0);
+    }
+  EXPECT_EQ(check_effects(scene, map).mismatches, 0u);
+}
+
+TEST(Effects, MirrorShowsTheBoxAndItsShadow) {
+  const std::string mirror = R"({"name": "mirror", "material": "mirror",
+      "polygons": [[[-3, 0, -2], [3, 0, -2], [3, 3, -2], [-3, 3, -2]]]})";
+  const Scene scene = reference::scene_from_json(
+      scene_json(R"({"position": [1, 4, 2]})", std::string(kFloor) + "," + kBox + "," + mirror));
+  const MapData map = reference::direct_map(scene, 200, 150);
+  bool box_in_mirror = false, shadow_in_mirror = false;
+  for (const Region& r : map.regions)
+    if (r.path.size() == 2 && r.path[0].object == "mirror") {
+      EXPECT_EQ(r.path[1].event, PathEvent::reflect);
+      box_in_mirror |= r.path[1].object == "box";
+      shadow_in_mirror |= r.path[1].object == "floor" && (*r.path[1].lit)[0] == 0;
+    }
+  EXPECT_TRUE(box_in_mirror);
+  EXPECT_TRUE(shadow_in_mirror);
+  const Agreement a = check_effects(scene, map);
+  EXPECT_EQ(a.mismatches, 0u) << a.first;
+  EXPECT_GT(a.reflected, 0u);
+}
+
+}  // namespace
+}  // namespace faisceau
