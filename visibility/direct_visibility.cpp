@@ -14,6 +14,7 @@
 #include "visibility/visible_edges.h"
 #include "gmap/polygon.h"
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <unordered_map>
@@ -80,6 +81,17 @@ struct View {
   ExactVector3 through_n{0, 0, 0};
   ExactPoint3 through_at{0, 0, 0};
   std::vector<ExactPoint2> window;
+  // Scene points' projections, computed once per view and shared by its
+  // pieces and the shadows cast on them: equal points are one exact value,
+  // so comparing them (an equality, which no filter can decide) costs one
+  // exact evaluation, not one per use.
+  std::shared_ptr<std::unordered_map<PointKey, ExactPoint2, PointKeyHash>> projections =
+      std::make_shared<std::unordered_map<PointKey, ExactPoint2, PointKeyHash>>();
+  const ExactPoint2& projected(const Vec3& p) const {
+    auto it = projections->find(PointKey(p));
+    if (it == projections->end()) it = projections->emplace(PointKey(p), camera.project(exact(p))).first;
+    return it->second;
+  }
   int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
 };
 
@@ -248,7 +260,7 @@ class Pipeline {
     if (p3.size() < 3) return false;
     std::vector<ExactPoint2> screen;
     if (all_beyond) {
-      for (const auto& c : corners) screen.push_back(projected(c));
+      for (const auto& c : corners) screen.push_back(view_.projected(c));
     } else {
       for (const auto& p : p3) screen.push_back(camera_.project(p));
     }
@@ -279,17 +291,6 @@ class Pipeline {
     piece.screen = std::move(screen);
     pieces_.push_back(std::move(piece));
     return true;
-  }
-
-  // A scene point's projection, computed once: the pieces sharing a
-  // vertex share one exact value, so that comparing them (an equality,
-  // which no filter can decide) costs one exact evaluation, not one per use.
-  const ExactPoint2& projected(const Vec3& p) {
-    auto it = projections_.find(PointKey(p));
-    if (it == projections_.end()) {
-      it = projections_.emplace(PointKey(p), camera_.project(exact(p))).first;
-    }
-    return it->second;
   }
 
   // Step 2: depth order, and a screen-space index of the pieces.
@@ -496,7 +497,6 @@ class Pipeline {
   double bin_w_ = 1, bin_h_ = 1;
   std::vector<int> mailbox_;
   int stamp_ = 0;
-  std::unordered_map<PointKey, ExactPoint2, PointKeyHash> projections_;
 };
 
 const Material& material_of(const Scene& scene, int face) {
@@ -569,51 +569,75 @@ class Effects {
     for (const int l : out_.map.labels())
       if (l >= 0)
         for (const int a : labels.chain(l)) bases.insert(labels.base(a));
-    std::map<std::pair<int, std::size_t>, std::vector<std::vector<ExactPoint3>>> cache;
+    // Lights on the side of a face not seen: the whole face is in their
+    // shadow, a relabelling without geometry, done for all at once.
+    std::map<int, std::vector<std::size_t>> behind;
+    std::vector<std::pair<int, std::size_t>> cast;
     for (const int b : bases) {
-      const Label info = labels[b];
-      const View& view = views_.at(info.parent);
+      const Label& info = labels[b];
       const Face& face = scene_.faces[info.face];
-      const Apex apex = view.camera.apex();
+      const Apex apex = views_.at(info.parent).camera.apex();
       const int viewed = apex.orthographic ? plane_side_toward(scene_, face, -apex.direction)
                                            : plane_side(scene_, face, apex.point);
       for (std::size_t i = 0; i < lights_; ++i) {
-        const Vec3& light = scene_.lights[i].position;
-        auto off = [&](int l) {
-          const int nl = l < 0 ? -1 : labels.with_light_off(l, b, i, lights_);
-          return nl < 0 ? l : nl;
-        };
-        if (plane_side(scene_, face, exact(light)) != viewed) {  // lit from the side not seen
-          out_.map.relabel(off);
-          continue;
+        if (plane_side(scene_, face, exact(scene_.lights[i].position)) != viewed) behind[b].push_back(i);
+        else cast.push_back({b, i});
+      }
+    }
+    if (!behind.empty())
+      out_.map.relabel([&](int l) {
+        if (l < 0) return l;
+        for (const int a : labels.chain(l)) {
+          const auto it = behind.find(labels.base(a));
+          if (it == behind.end()) continue;
+          for (const std::size_t i : it->second) {
+            const int nl = labels.with_light_off(l, it->first, i, lights_);
+            if (nl >= 0) l = nl;
+          }
         }
-        auto it = cache.find({info.face, i});
-        if (it == cache.end())
-          it = cache.emplace(std::make_pair(info.face, i), shadow_polygons(scene_, info.face, light, out_.shadow)).first;
-        for (const auto& polygon : it->second) {
-          const std::vector<ExactPoint2> screen = project(view, polygon);
-          if (screen.empty()) continue;
-          out_.map.paint(screen, [&](int existing) {
-            ImageMap::Comparison c;
-            c.label = off(existing);
-            if (c.label == existing) c.kind = ImageMap::Comparison::farther;
-            return c;
-          });
-        }
+        return l;
+      });
+    std::map<std::pair<int, std::size_t>, std::vector<ShadowPolygon>> cache;
+    for (const auto& [b, i] : cast) {
+      const Label info = labels[b];
+      const View& view = views_.at(info.parent);
+      auto it = cache.find({info.face, i});
+      if (it == cache.end())
+        it = cache.emplace(std::make_pair(info.face, i),
+                           shadow_polygons(scene_, info.face, scene_.lights[i].position, out_.shadow)).first;
+      for (const auto& polygon : it->second) {
+        const std::vector<ExactPoint2> screen = project(view, polygon);
+        if (screen.empty()) continue;
+        out_.map.paint(screen, [&, b = b, i = i](int existing) {
+          ImageMap::Comparison c;
+          const int nl = existing < 0 ? -1 : labels.with_light_off(existing, b, i, lights_);
+          c.label = nl < 0 ? existing : nl;
+          if (nl < 0) c.kind = ImageMap::Comparison::farther;
+          return c;
+        });
       }
     }
   }
 
   // A 3D polygon on a face seen in `view`, as the view shows it: cut where
   // the view's sight lines begin, projected, cut by the screen.
-  std::vector<ExactPoint2> project(const View& view, std::vector<ExactPoint3> p3) const {
+  std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon) const {
     const ExactFT near(scene_.camera.near);
-    p3 = clip_polygon(p3, [&](const ExactPoint3& p) {
+    auto kept = [&](const ExactPoint3& p) {
       return view.parent < 0 ? view.camera.depth(p) - near : view.through_n * (p - view.through_at);
-    }, [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
-    if (p3.size() < 3) return {};
+    };
+    bool all_kept = true;
+    for (const auto& c : polygon) all_kept &= kept(c.point) >= 0;
     std::vector<ExactPoint2> screen;
-    for (const auto& p : p3) screen.push_back(view.camera.project(p));
+    if (all_kept) {
+      for (const auto& c : polygon) screen.push_back(c.scene_point ? view.projected(c.original) : view.camera.project(c.point));
+    } else {
+      std::vector<ExactPoint3> p3;
+      for (const auto& c : polygon) p3.push_back(c.point);
+      p3 = clip_polygon(p3, kept, [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
+      if (p3.size() < 3) return {};
+      for (const auto& p : p3) screen.push_back(view.camera.project(p));
+    }
     const ExactFT w(view.camera.width()), h(view.camera.height());
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <glm/geometric.hpp>
 
 #include "beams/beam.h"
@@ -11,7 +12,12 @@
 namespace faisceau {
 namespace {
 
-using Polygon3 = std::vector<ExactPoint3>;
+using Point3 = CGAL::Epick::Point_3;
+
+int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return int(CGAL::orientation(Point3(a.x, a.y, a.z), Point3(b.x, b.y, b.z), Point3(c.x, c.y, c.z),
+                               Point3(d.x, d.y, d.z)));
+}
 
 ExactPoint3 lerp3(const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; }
 
@@ -52,10 +58,10 @@ int plane_side_toward(const Scene& scene, const Face& face, const ExactVector3& 
   return int(CGAL::sign(fan_normal(scene, face) * toward));
 }
 
-std::vector<Polygon3> shadow_polygons(const Scene& scene, int face_index, const Vec3& light, ShadowStats& stats) {
+std::vector<ShadowPolygon> shadow_polygons(const Scene& scene, int face_index, const Vec3& light, ShadowStats& stats) {
   const Face& face = scene.faces[std::size_t(face_index)];
   const ExactPoint3 apex = exact(light);
-  std::vector<Polygon3> out;
+  std::vector<ShadowPolygon> out;
   for (const auto& piece : convex_pieces(scene, face)) {
     const Beam beam(Apex::at(light), piece);
     if (beam.degenerate()) continue;
@@ -63,24 +69,28 @@ std::vector<Polygon3> shadow_polygons(const Scene& scene, int face_index, const 
     // The beam's bounding box: that of the light and the piece (doubles, exact).
     Vec3 lo = light, hi = light;
     for (const auto& c : piece) lo = glm::min(lo, c), hi = glm::max(hi, c);
-    // Exact planes: the piece's, and one through the light per edge, each
-    // as a value >= 0 on the beam's side.
-    std::vector<ExactPoint3> p3;
-    for (const auto& c : piece) p3.push_back(exact(c));
-    const std::size_t n = p3.size();
-    const ExactVector3 normal = CGAL::cross_product(p3[1] - p3[0], p3[2] - p3[0]);
-    const ExactFT light_side = normal * (apex - p3[0]);
-    struct Side {
-      ExactVector3 n;
+    // The planes that cut an occluder: the piece's (keep the light's side)
+    // and one through the light per edge (keep the inside). On scene points
+    // their signs are Epick orientations (exact, filtered doubles); on
+    // constructed points, Epeck values.
+    const std::size_t n = piece.size();
+    struct Cut {
+      Vec3 a, b, c;  // value(x) = sign · orientation(a, b, c, x)
+      int sign;
+      ExactVector3 normal;
       ExactPoint3 at;
     };
-    std::vector<Side> sides;
-    for (std::size_t k = 0; k < n; ++k) {
-      ExactVector3 sn = CGAL::cross_product(p3[k] - apex, p3[(k + 1) % n] - apex);
-      // Inside: the side of the piece's other corners (convex, so any one).
-      if (sn * (p3[(k + 2) % n] - apex) < 0) sn = -sn;
-      sides.push_back({sn, apex});
-    }
+    std::vector<Cut> cuts;
+    auto make_cut = [&](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& inside) {
+      Cut cut{a, b, c, orientation(a, b, c, inside), {}, exact(a)};
+      cut.normal = CGAL::cross_product(exact(b) - exact(a), exact(c) - exact(a));
+      cuts.push_back(cut);
+    };
+    make_cut(piece[0], piece[1], piece[2], light);
+    for (std::size_t k = 0; k < n; ++k) make_cut(light, piece[k], piece[(k + 1) % n], piece[(k + 2) % n]);
+    if (cuts.front().sign == 0) continue;
+    const ExactVector3 normal = cuts.front().normal;
+    const ExactPoint3 on_plane = exact(piece[0]);
     for (std::size_t g = 0; g < scene.faces.size(); ++g) {
       if (int(g) == face_index) continue;
       const Face& other = scene.faces[g];
@@ -96,23 +106,43 @@ std::vector<Polygon3> shadow_polygons(const Scene& scene, int face_index, const 
       const BeamClass c = beam.classify(corners.data(), std::uint32_t(corners.size()));
       // Only what lies strictly between the light and the piece's plane blocks.
       if (c.beam == BeamSide::outside || c.depth == DepthSide::back || c.depth == DepthSide::on) continue;
-      Polygon3 poly;
-      for (const auto& v : corners) poly.push_back(exact(v));
-      poly = clip_polygon(poly, [&](const ExactPoint3& x) { return (normal * (x - p3[0])) * CGAL::sign(light_side); },
-                          lerp3);
-      for (const Side& s : sides) {
+      ShadowPolygon poly;
+      for (const auto& v : corners) poly.push_back({exact(v), true, v});
+      for (const Cut& cut : cuts) {
+        auto value_sign = [&](const ShadowCorner& x) {
+          return x.scene_point ? cut.sign * orientation(cut.a, cut.b, cut.c, x.original)
+                               : cut.sign * int(CGAL::sign(cut.normal * (x.point - cut.at)));
+        };
+        ShadowPolygon kept;
+        const std::size_t m = poly.size();
+        std::vector<int> signs(m);
+        for (std::size_t k = 0; k < m; ++k) signs[k] = value_sign(poly[k]);
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::size_t j = (k + 1) % m;
+          if (signs[k] >= 0) kept.push_back(poly[k]);
+          if (signs[k] * signs[j] < 0) {
+            const ExactFT va = cut.normal * (poly[k].point - cut.at), vb = cut.normal * (poly[j].point - cut.at);
+            kept.push_back({lerp3(poly[k].point, poly[j].point, va / (va - vb))});
+          }
+        }
+        poly = std::move(kept);
         if (poly.size() < 3) break;
-        poly = clip_polygon(poly, [&](const ExactPoint3& x) { return s.n * (x - s.at); }, lerp3);
       }
       if (poly.size() < 3) continue;
       // A face through the light blocks none of the open segments.
-      if (std::find(poly.begin(), poly.end(), apex) != poly.end()) continue;
-      // Central projection from the light onto the piece's plane.
-      Polygon3 shadow;
+      bool through_light = false;
+      for (const auto& x : poly) through_light |= x.scene_point && x.original == light;
+      if (through_light) continue;
+      // Central projection from the light onto the piece's plane; a scene
+      // point already on it stays itself.
+      ShadowPolygon shadow;
       for (const auto& x : poly) {
-        const ExactFT t = (normal * (p3[0] - apex)) / (normal * (x - apex));
-        const ExactPoint3 q = apex + (x - apex) * t;
-        if (shadow.empty() || (shadow.back() != q && shadow.front() != q)) shadow.push_back(q);
+        ShadowCorner q = x;
+        if (!(x.scene_point && orientation(piece[0], piece[1], piece[2], x.original) == 0)) {
+          const ExactFT t = (normal * (on_plane - apex)) / (normal * (x.point - apex));
+          q = {apex + (x.point - apex) * t};
+        }
+        shadow.push_back(q);
       }
       if (shadow.size() < 3) continue;
       ++stats.polygons;

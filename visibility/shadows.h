@@ -17,12 +17,21 @@ struct ShadowStats {
   std::size_t polygons = 0;    // shadow polygons cast
 };
 
+// A corner of a shadow polygon: exact, and when it is a scene point (a
+// corner shared by the occluder and the face) that point's doubles, so that
+// its projection can be the one the face's own corners use.
+struct ShadowCorner {
+  ExactPoint3 point;
+  bool scene_point = false;
+  Vec3 original{0, 0, 0};
+};
+using ShadowPolygon = std::vector<ShadowCorner>;
+
 // The parts of face `face`'s plane, inside the face, that the open segment
 // to `light` finds blocked: one convex polygon per occluding face and
-// convex piece, in exact 3D coordinates on the face's plane (they may
-// overlap). The light must be off the face's plane.
-std::vector<std::vector<ExactPoint3>> shadow_polygons(const Scene& scene, int face, const Vec3& light,
-                                                      ShadowStats& stats);
+// convex piece, on the face's plane (they may overlap). The light must be
+// off the face's plane.
+std::vector<ShadowPolygon> shadow_polygons(const Scene& scene, int face, const Vec3& light, ShadowStats& stats);
 
 // The convex pieces of a scene face: itself when convex, else triangles.
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face);
