@@ -97,6 +97,17 @@ ExactPoint2 CameraFrame::project(const ExactPoint3& p) const {
   return ExactPoint2(half_w * (1 + (q * er_) / (z * et_ * ea_)), half_h * (1 - (q * eu_) / (z * et_)));
 }
 
+ExactFT CameraFrame::depth(const ExactVector3& n, const ExactFT& d) const {
+  return (n - (eye_ - CGAL::ORIGIN) * d) * ef_;
+}
+
+ExactPoint2 CameraFrame::project(const ExactVector3& n, const ExactFT& d) const {
+  const ExactVector3 q = n - (eye_ - CGAL::ORIGIN) * d;
+  const ExactFT half_w = ExactFT(width_) / 2, half_h = ExactFT(height_) / 2;
+  const ExactFT z = camera_.orthographic ? d : q * ef_;
+  return ExactPoint2(half_w * (1 + (q * er_) / (z * et_ * ea_)), half_h * (1 - (q * eu_) / (z * et_)));
+}
+
 CameraFrame::Hit CameraFrame::hit(const ExactVector3& n, const ExactPoint3& on_plane) const {
   Hit h;
   const ExactVector3 p(CGAL::ORIGIN, on_plane);

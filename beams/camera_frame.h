@@ -49,6 +49,11 @@ class CameraFrame {
   ExactFT depth(const ExactPoint3& p) const;
   // The screen point of P (z > 0 for perspective).
   ExactPoint2 project(const ExactPoint3& p) const;
+  // The same for the point given homogeneously as n / d (d > 0): one
+  // division per coordinate, however n and d were built.
+  ExactPoint2 project(const ExactVector3& n, const ExactFT& d) const;
+  // Its depth times d: ((n - d·eye)·f).
+  ExactFT depth(const ExactVector3& n, const ExactFT& d) const;
 
   // A sight line through screen point s: origin + t·direction, both affine
   // in s = (x, y): value = base + x·dx + y·dy.

@@ -569,10 +569,12 @@ class Effects {
     for (const int l : out_.map.labels())
       if (l >= 0)
         for (const int a : labels.chain(l)) bases.insert(labels.base(a));
-    // Lights on the side of a face not seen: the whole face is in their
-    // shadow, a relabelling without geometry, done for all at once.
+    // Lights on the side of a face not seen, or hidden from the whole face
+    // by one occluder: the face is in their shadow, a relabelling without
+    // geometry, done for all at once; the other shadows are painted.
     std::map<int, std::vector<std::size_t>> behind;
     std::vector<std::pair<int, std::size_t>> cast;
+    std::map<std::pair<int, std::size_t>, FaceShadow> cache;  // per face and light, whatever the view
     for (const int b : bases) {
       const Label& info = labels[b];
       const Face& face = scene_.faces[info.face];
@@ -580,8 +582,16 @@ class Effects {
       const int viewed = apex.orthographic ? plane_side_toward(scene_, face, -apex.direction)
                                            : plane_side(scene_, face, apex.point);
       for (std::size_t i = 0; i < lights_; ++i) {
-        if (plane_side(scene_, face, exact(scene_.lights[i].position)) != viewed) behind[b].push_back(i);
-        else cast.push_back({b, i});
+        const Vec3& light = scene_.lights[i].position;
+        if (plane_side(scene_, face, exact(light)) != viewed) {
+          behind[b].push_back(i);
+          continue;
+        }
+        auto it = cache.find({info.face, i});
+        if (it == cache.end())
+          it = cache.emplace(std::make_pair(info.face, i), shadow_of(scene_, info.face, light, out_.shadow)).first;
+        if (it->second.covered) behind[b].push_back(i);
+        else if (!it->second.polygons.empty()) cast.push_back({b, i});
       }
     }
     if (!behind.empty())
@@ -597,16 +607,10 @@ class Effects {
         }
         return l;
       });
-    std::map<std::pair<int, std::size_t>, std::vector<ShadowPolygon>> cache;
     for (const auto& [b, i] : cast) {
-      const Label info = labels[b];
-      const View& view = views_.at(info.parent);
-      auto it = cache.find({info.face, i});
-      if (it == cache.end())
-        it = cache.emplace(std::make_pair(info.face, i),
-                           shadow_polygons(scene_, info.face, scene_.lights[i].position, out_.shadow)).first;
-      for (const auto& polygon : it->second) {
-        const std::vector<ExactPoint2> screen = project(view, polygon);
+      const View& view = views_.at(labels[b].parent);
+      for (const auto& polygon : cache.at({labels[b].face, i}).polygons) {
+        const std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position);
         if (screen.empty()) continue;
         out_.map.paint(screen, [&, b = b, i = i](int existing) {
           ImageMap::Comparison c;
@@ -621,23 +625,41 @@ class Effects {
 
   // A 3D polygon on a face seen in `view`, as the view shows it: cut where
   // the view's sight lines begin, projected, cut by the screen.
-  std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon) const {
-    const ExactFT near(scene_.camera.near);
-    auto kept = [&](const ExactPoint3& p) {
-      return view.parent < 0 ? view.camera.depth(p) - near : view.through_n * (p - view.through_at);
+  std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon, const Vec3& light) const {
+    // Homogeneous corners (n, d > 0): the cut is linear in them.
+    struct H {
+      ExactVector3 n;
+      ExactFT d;
+      const ShadowCorner* corner;  // null once cut
     };
-    bool all_kept = true;
-    for (const auto& c : polygon) all_kept &= kept(c.point) >= 0;
-    std::vector<ExactPoint2> screen;
-    if (all_kept) {
-      for (const auto& c : polygon) screen.push_back(c.scene_point ? view.projected(c.original) : view.camera.project(c.point));
-    } else {
-      std::vector<ExactPoint3> p3;
-      for (const auto& c : polygon) p3.push_back(c.point);
-      p3 = clip_polygon(p3, kept, [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
-      if (p3.size() < 3) return {};
-      for (const auto& p : p3) screen.push_back(view.camera.project(p));
+    std::vector<H> corners;
+    const ExactPoint3 l = exact(light);
+    for (std::size_t k = 0; k < polygon.corners.size(); ++k) {
+      H h{ExactVector3(0, 0, 0), 0, &polygon.corners[k]};
+      polygon.shadow(k, l, h.n, h.d);
+      corners.push_back(h);
     }
+    const ExactFT near(scene_.camera.near);
+    auto kept = [&](const H& h) {
+      return view.parent < 0 ? view.camera.depth(h.n, h.d) - near * h.d
+                             : view.through_n * (h.n - (view.through_at - CGAL::ORIGIN) * h.d);
+    };
+    std::vector<H> cut;
+    const std::size_t m = corners.size();
+    for (std::size_t k = 0; k < m; ++k) {
+      const H& a = corners[k];
+      const H& b = corners[(k + 1) % m];
+      const ExactFT va = kept(a), vb = kept(b);
+      if (va >= 0) cut.push_back(a);
+      if ((va > 0 && vb < 0) || (va < 0 && vb > 0)) {
+        const ExactFT t = va / (va - vb);
+        cut.push_back({a.n + (b.n - a.n) * t, a.d + (b.d - a.d) * t, nullptr});
+      }
+    }
+    if (cut.size() < 3) return {};
+    std::vector<ExactPoint2> screen;
+    for (const H& h : cut)
+      screen.push_back(h.corner && h.corner->on_plane ? view.projected(h.corner->original) : view.camera.project(h.n, h.d));
     const ExactFT w(view.camera.width()), h(view.camera.height());
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
@@ -834,6 +856,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   out.stats.push_back({"light_beams", double(visibility.shadow.beams)});
   out.stats.push_back({"light_candidates", double(visibility.shadow.candidates)});
   out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});
+  out.stats.push_back({"light_covered_pieces", double(visibility.shadow.covered)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   return out;
 }

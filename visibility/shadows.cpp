@@ -38,7 +38,42 @@ bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
   return true;
 }
 
+// Does the convex polygon `occluder` meet every segment from the light to a
+// corner of the piece (exactly: Epick predicates on the scene's doubles)?
+bool hides(const std::vector<Vec3>& occluder, const Vec3& light, const std::vector<Vec3>& piece) {
+  using K = CGAL::Epick;
+  const K::Point_3 l(light.x, light.y, light.z);
+  auto point = [](const Vec3& v) { return K::Point_3(v.x, v.y, v.z); };
+  for (const Vec3& corner : piece) {
+    const K::Segment_3 segment(l, point(corner));
+    bool met = false;
+    for (std::size_t k = 1; k + 1 < occluder.size() && !met; ++k)
+      met = CGAL::do_intersect(segment, K::Triangle_3(point(occluder[0]), point(occluder[k]), point(occluder[k + 1])));
+    if (!met) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+void ShadowPolygon::shadow(std::size_t k, const ExactPoint3& light, ExactVector3& n, ExactFT& d) const {
+  const ShadowCorner& c = corners[k];
+  const ExactVector3 x = c.point - CGAL::ORIGIN;
+  if (c.on_plane) {
+    n = x;
+    d = 1;
+    return;
+  }
+  // L + (X - L)·t with t = normal·(on_plane - L) / normal·(X - L):
+  // n = L·(normal·(X - L)) + (X - L)·(normal·(on_plane - L)), d = normal·(X - L).
+  const ExactVector3 l = light - CGAL::ORIGIN;
+  d = normal * (c.point - light);
+  n = l * d + (c.point - light) * (normal * (on_plane - light));
+  if (d < 0) {
+    n = -n;
+    d = -d;
+  }
+}
 
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face) {
   std::vector<Vec3> corners;
@@ -58,11 +93,14 @@ int plane_side_toward(const Scene& scene, const Face& face, const ExactVector3& 
   return int(CGAL::sign(fan_normal(scene, face) * toward));
 }
 
-std::vector<ShadowPolygon> shadow_polygons(const Scene& scene, int face_index, const Vec3& light, ShadowStats& stats) {
+FaceShadow shadow_of(const Scene& scene, int face_index, const Vec3& light, ShadowStats& stats) {
   const Face& face = scene.faces[std::size_t(face_index)];
   const ExactPoint3 apex = exact(light);
-  std::vector<ShadowPolygon> out;
-  for (const auto& piece : convex_pieces(scene, face)) {
+  FaceShadow out;
+  const auto pieces = convex_pieces(scene, face);
+  std::size_t covered = 0;
+  for (const auto& piece : pieces) {
+    std::vector<ShadowPolygon> cast;
     const Beam beam(Apex::at(light), piece);
     if (beam.degenerate()) continue;
     ++stats.beams;
@@ -106,14 +144,22 @@ std::vector<ShadowPolygon> shadow_polygons(const Scene& scene, int face_index, c
       const BeamClass c = beam.classify(corners.data(), std::uint32_t(corners.size()));
       // Only what lies strictly between the light and the piece's plane blocks.
       if (c.beam == BeamSide::outside || c.depth == DepthSide::back || c.depth == DepthSide::on) continue;
-      ShadowPolygon poly;
+      // One convex face met by the segments to every corner hides the
+      // whole (convex) piece.
+      if (c.depth == DepthSide::front && hides(corners, light, piece)) {
+        cast.clear();
+        ++covered;
+        ++stats.covered;
+        break;
+      }
+      std::vector<ShadowCorner> poly;
       for (const auto& v : corners) poly.push_back({exact(v), true, v});
       for (const Cut& cut : cuts) {
         auto value_sign = [&](const ShadowCorner& x) {
           return x.scene_point ? cut.sign * orientation(cut.a, cut.b, cut.c, x.original)
                                : cut.sign * int(CGAL::sign(cut.normal * (x.point - cut.at)));
         };
-        ShadowPolygon kept;
+        std::vector<ShadowCorner> kept;
         const std::size_t m = poly.size();
         std::vector<int> signs(m);
         for (std::size_t k = 0; k < m; ++k) signs[k] = value_sign(poly[k]);
@@ -133,22 +179,16 @@ std::vector<ShadowPolygon> shadow_polygons(const Scene& scene, int face_index, c
       bool through_light = false;
       for (const auto& x : poly) through_light |= x.scene_point && x.original == light;
       if (through_light) continue;
-      // Central projection from the light onto the piece's plane; a scene
-      // point already on it stays itself.
-      ShadowPolygon shadow;
-      for (const auto& x : poly) {
-        ShadowCorner q = x;
-        if (!(x.scene_point && orientation(piece[0], piece[1], piece[2], x.original) == 0)) {
-          const ExactFT t = (normal * (on_plane - apex)) / (normal * (x.point - apex));
-          q = {apex + (x.point - apex) * t};
-        }
-        shadow.push_back(q);
-      }
-      if (shadow.size() < 3) continue;
-      ++stats.polygons;
-      out.push_back(std::move(shadow));
+      // A scene point already on the piece's plane is its own shadow.
+      ShadowPolygon shadow{std::move(poly), normal, on_plane};
+      for (auto& x : shadow.corners) x.on_plane = x.scene_point && orientation(piece[0], piece[1], piece[2], x.original) == 0;
+      cast.push_back(std::move(shadow));
     }
+    stats.polygons += cast.size();
+    for (auto& p : cast) out.polygons.push_back(std::move(p));
   }
+  out.covered = covered == pieces.size();
+  if (out.covered) out.polygons.clear();
   return out;
 }
 

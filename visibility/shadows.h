@@ -15,23 +15,41 @@ struct ShadowStats {
   std::size_t beams = 0;       // light beams built (one per convex piece and light)
   std::size_t candidates = 0;  // faces classified against them
   std::size_t polygons = 0;    // shadow polygons cast
+  std::size_t covered = 0;     // pieces wholly hidden from the light by one face
 };
 
-// A corner of a shadow polygon: exact, and when it is a scene point (a
-// corner shared by the occluder and the face) that point's doubles, so that
-// its projection can be the one the face's own corners use.
+// A corner of a shadow polygon, given by the point of the occluder that
+// casts it: exact, and when it is a scene point its doubles. A scene point
+// on the face's plane is its own shadow, so that its projection can be the
+// one the face's own corners use.
 struct ShadowCorner {
   ExactPoint3 point;
   bool scene_point = false;
   Vec3 original{0, 0, 0};
+  bool on_plane = false;
 };
-using ShadowPolygon = std::vector<ShadowCorner>;
+
+// A shadow polygon: the central projection from the light onto the plane
+// {x : normal·(x - on_plane) = 0} of the occluder's corners.
+struct ShadowPolygon {
+  std::vector<ShadowCorner> corners;
+  ExactVector3 normal;
+  ExactPoint3 on_plane;
+  // Corner k's shadow, homogeneously as n / d with d > 0: one division
+  // per screen coordinate once projected, instead of a chain of them.
+  void shadow(std::size_t k, const ExactPoint3& light, ExactVector3& n, ExactFT& d) const;
+};
 
 // The parts of face `face`'s plane, inside the face, that the open segment
 // to `light` finds blocked: one convex polygon per occluding face and
-// convex piece, on the face's plane (they may overlap). The light must be
-// off the face's plane.
-std::vector<ShadowPolygon> shadow_polygons(const Scene& scene, int face, const Vec3& light, ShadowStats& stats);
+// convex piece, on the face's plane (they may overlap); or `covered` when
+// one occluder per piece hides the whole face, without polygons. The light
+// must be off the face's plane.
+struct FaceShadow {
+  bool covered = false;
+  std::vector<ShadowPolygon> polygons;
+};
+FaceShadow shadow_of(const Scene& scene, int face, const Vec3& light, ShadowStats& stats);
 
 // The convex pieces of a scene face: itself when convex, else triangles.
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face);
