@@ -170,26 +170,29 @@ glm::dvec2 shading_point(const Region& region) {
   return best;
 }
 
+ShadingMode usable_shading(const MapData& map, ShadingMode mode, const WarningSink& warn) {
+  if (mode == ShadingMode::flat) return mode;
+  if (!map.shading) {
+    if (warn) warn("--shading", "the map carries no shading data: drawn flat");
+    return ShadingMode::flat;
+  }
+  if (warn && !map.shading->lights.empty())
+    for (const auto& region : map.regions)
+      if (!region.path.empty() && !has_lit(region.path)) {
+        warn("--shading", "the map has no shadows: lights are treated as unoccluded");
+        break;
+      }
+  return mode;
+}
+
 std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, const WarningSink& warn) {
+  const bool lit = usable_shading(map, mode, warn) == ShadingMode::lit;
   std::vector<glm::dvec3> out;
-  if (mode == ShadingMode::lit && !map.shading && warn)
-    warn("--shading", "the map carries no shading data: drawn flat");
-  if (mode == ShadingMode::flat || !map.shading) {
-    for (const auto& r : map.regions) out.push_back(r.color);
-    return out;
-  }
-  bool warned = false;
-  for (const auto& region : map.regions) {
-    if (region.path.empty()) {
-      out.push_back(region.color);
-      continue;
-    }
-    if (!warned && !map.shading->lights.empty() && !has_lit(region.path) && warn) {
-      warn("--shading", "the map has no shadows: lights are treated as unoccluded");
-      warned = true;
-    }
-    out.push_back(path_color(*map.shading, map.width, map.height, region.path, shading_point(region), map.background));
-  }
+  out.reserve(map.regions.size());
+  for (const auto& region : map.regions)
+    out.push_back(!lit || region.path.empty() ? region.color
+                                              : path_color(*map.shading, map.width, map.height, region.path,
+                                                           shading_point(region), map.background));
   return out;
 }
 

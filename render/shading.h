@@ -72,6 +72,10 @@ glm::dvec3 path_color(const MapShading& shading, int width, int height, const st
 // triangle of an ear-clipping of its outer ring.
 glm::dvec2 shading_point(const Region& region);
 
+// The mode a map can be drawn in: `lit` needs map.shading (else flat, with
+// a warning); warns once when `lit` and the map has no `lit`.
+ShadingMode usable_shading(const MapData& map, ShadingMode mode, const WarningSink& warn);
+
 // One colour per region, at its shading point. `lit` needs map.shading
 // (else flat, with a warning); warns once when the map has no `lit`.
 std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, const WarningSink& warn);

@@ -1,0 +1,183 @@
+// Signed-area accumulation (render/raster.h). Each boundary edge, oriented
+// as its ring, is cut at every row and column line into pieces inside one
+// pixel. For a piece from (u0, v0) to (u1, v1) in its pixel's local
+// coordinates, with cover c = v_start - v_end (positive going up: the
+// contract's outer rings have the region on the right of an upward edge,
+// y down), Green's theorem gives the region's area and first moments in
+// the pixel as sums over pieces of the trapezoid between the piece and the
+// pixel's right side,
+//   area += c (1 - (u0 + u1)/2)
+//   ∫u   += c (1 - (u0² + u0 u1 + u1²)/3) / 2
+//   ∫v   += c ((v0 + v1)/2 - (2 u0 v0 + u0 v1 + u1 v0 + 2 u1 v1)/6)
+// and every pixel further right in the row gets the whole strip,
+//   area += c,  ∫u += c/2,  ∫v += c (v0 + v1)/2.
+// Sorting the pieces row by row and sweeping each row left to right turns
+// the strips into running sums: pixels with pieces are the cells, runs
+// between them the spans, whose cover (an integer in exact arithmetic: the
+// winding number) is rounded to that integer.
+//
+// Outside the output: an edge's parts above and below are dropped (they
+// cover no output row), parts to the right too (they only cover pixels
+// further right), and parts to the left are moved onto x = 0, vertically
+// (the strips they give to the row are what the whole part gave). Every
+// piece is computed from its edge's endpoints taken top first whatever the
+// ring's direction, so the two regions along a shared edge accumulate the
+// same pieces with opposite signs.
+#include "render/raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/common.hpp>
+
+#include "gmap/progress.h"
+
+namespace faisceau {
+
+RasterFrame raster_frame(const MapData& map, const RasterView& view) {
+  if (view.width < 0 || view.height < 0) throw std::invalid_argument("raster: negative size");
+  RasterFrame f;
+  f.width = view.width != 0 ? view.width : map.width;
+  f.height = view.height != 0 ? view.height : map.height;
+  if (f.width <= 0 || f.height <= 0) throw std::invalid_argument("raster: the output size must be positive");
+  const glm::dvec4 w = view.window.value_or(glm::dvec4(0, 0, map.width, map.height));
+  if (!(w.z > w.x && w.w > w.y) || !std::isfinite(w.z - w.x) || !std::isfinite(w.w - w.y))
+    throw std::invalid_argument("raster: the window must have X1 > X0 and Y1 > Y0");
+  f.origin = {w.x, w.y};
+  f.scale = {f.width / (w.z - w.x), f.height / (w.w - w.y)};
+  if (!std::isfinite(f.scale.x) || !std::isfinite(f.scale.y))
+    throw std::invalid_argument("raster: the window is too small for a double");
+  return f;
+}
+
+void RegionCoverage::add_piece(int column, int row, glm::dvec2 a, glm::dvec2 b, double sign) {
+  const double u0 = a.x - column, v0 = a.y - row, u1 = b.x - column, v1 = b.y - row;
+  if (a == b) return;  // a point: no boundary inside the pixel
+  // A piece with no cover (horizontal) still makes its pixel a cell: the
+  // runs between cells must have no boundary inside.
+  const double c = sign * std::abs(v1 - v0);
+  pieces_.push_back({std::uint64_t(row) << 32 | std::uint32_t(column), c * (1 - (u0 + u1) / 2), c,
+                     c * (1 - (u0 * u0 + u0 * u1 + u1 * u1) / 3) / 2,
+                     c * ((v0 + v1) / 2 - (2 * u0 * v0 + u0 * v1 + u1 * v0 + 2 * u1 * v1) / 6), c * (v0 + v1) / 2});
+}
+
+// A piece of an edge inside one row; the order of a and b does not matter
+// (`sign` carries the direction).
+void RegionCoverage::add_row_piece(int row, glm::dvec2 a, glm::dvec2 b, double sign, int width) {
+  if (a.x > b.x) std::swap(a, b);
+  if (b.x <= 0) return add_piece(0, row, {0, a.y}, {0, b.y}, sign);
+  if (a.x >= width) return;
+  if (a.x == b.x) return add_piece(int(a.x), row, a, b, sign);
+  // y where the piece crosses x, within the piece's y range.
+  const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+  const double dydx = (b.y - a.y) / (b.x - a.x);
+  const auto y_at = [&](double x) {
+    return x == a.x ? a.y : x == b.x ? b.y : std::clamp(a.y + (x - a.x) * dydx, lo, hi);
+  };
+  glm::dvec2 from = a;
+  if (a.x < 0) {
+    from = {0, y_at(0)};
+    add_piece(0, row, {0, a.y}, from, sign);
+  }
+  const double end = std::min(b.x, double(width));
+  for (int column = int(std::floor(from.x)); from.x < end; ++column) {
+    const double x = std::min(end, double(column + 1));
+    const glm::dvec2 to{x, y_at(x)};
+    add_piece(column, row, from, to, sign);
+    from = to;
+  }
+}
+
+void RegionCoverage::add_edge(glm::dvec2 p, glm::dvec2 q, const RasterFrame& frame) {
+  if (p.y == q.y) {  // no cover, but it marks the pixels it crosses
+    if (p.y >= 0 && p.y < frame.height) add_row_piece(int(p.y), p, q, 0, frame.width);
+    return;
+  }
+  double sign = -1;  // going down
+  if (p.y > q.y) std::swap(p, q), sign = 1;
+  const double top = std::max(p.y, 0.0), bottom = std::min(q.y, double(frame.height));
+  if (!(top < bottom)) return;
+  const double dxdy = (q.x - p.x) / (q.y - p.y);
+  const auto x_at = [&](double y) {
+    if (y == p.y) return p.x;
+    if (y == q.y) return q.x;
+    return std::clamp(p.x + (y - p.y) * dxdy, std::min(p.x, q.x), std::max(p.x, q.x));
+  };
+  glm::dvec2 from{x_at(top), top};
+  for (int row = int(std::floor(top)); from.y < bottom; ++row) {
+    const double y = std::min(bottom, double(row + 1));
+    const glm::dvec2 to{x_at(y), y};
+    add_row_piece(row, from, to, sign, frame.width);
+    from = to;
+  }
+}
+
+void RegionCoverage::cover(const Region& region, const RasterFrame& frame) {
+  pieces_.clear();
+  cells_.clear();
+  spans_.clear();
+  for (const Ring& ring : region.rings) {
+    points_.resize(ring.size());
+    glm::dvec2 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      points_[i] = frame.to_output(ring[i]);
+      lo = glm::min(lo, points_[i]), hi = glm::max(hi, points_[i]);
+    }
+    // A ring entirely above, below, left or right of the output covers none
+    // of it (left: its edges, moved onto x = 0, cancel).
+    if (hi.y <= 0 || lo.y >= frame.height || hi.x <= 0 || lo.x >= frame.width) continue;
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      add_edge(points_[i], points_[i + 1 < points_.size() ? i + 1 : 0], frame);
+  }
+  std::sort(pieces_.begin(), pieces_.end(), [](const Piece& a, const Piece& b) { return a.key < b.key; });
+  for (std::size_t i = 0; i < pieces_.size();) {
+    const int row = int(pieces_[i].key >> 32);
+    double cover = 0, cover_y = 0;  // the strips of the pieces to the left
+    int after = 0;                  // the first column not yet emitted
+    while (i < pieces_.size() && int(pieces_[i].key >> 32) == row) {
+      const std::uint64_t key = pieces_[i].key;
+      const int column = int(std::uint32_t(key));
+      const double strip = std::round(cover);
+      if (column > after && strip != 0) spans_.push_back({row, after, column, strip});
+      double area = cover, mx = cover / 2, my = cover_y;
+      for (; i < pieces_.size() && pieces_[i].key == key; ++i) {
+        const Piece& p = pieces_[i];
+        area += p.area, mx += p.mx, my += p.my;
+        cover += p.cover, cover_y += p.cover_y;
+      }
+      const glm::dvec2 local = area > 0 ? glm::clamp(glm::dvec2(mx, my) / area, 0.0, 1.0) : glm::dvec2(0.5);
+      if (area != 0) cells_.push_back({column, row, area, glm::dvec2(column, row) + local});
+      after = column + 1;
+    }
+    const double strip = std::round(cover);
+    if (after < frame.width && strip != 0) spans_.push_back({row, after, frame.width, strip});
+  }
+}
+
+Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
+                Progress* progress) {
+  const RasterFrame frame = raster_frame(map, view);
+  const bool lit = usable_shading(map, mode, warn) == ShadingMode::lit;
+  Image image(frame.width, frame.height);
+  RegionCoverage coverage;
+  for (const Region& region : map.regions) {
+    coverage.cover(region, frame);
+    if (!lit || region.path.empty()) {
+      for (const auto& c : coverage.cells()) image.at(c.x, c.y) += c.area * region.color;
+      for (const auto& s : coverage.spans())
+        for (int x = s.x0; x < s.x1; ++x) image.at(x, s.y) += s.area * region.color;
+    } else {
+      const auto color_at = [&](const glm::dvec2& output) {
+        return path_color(*map.shading, map.width, map.height, region.path, frame.to_screen(output), map.background);
+      };
+      for (const auto& c : coverage.cells()) image.at(c.x, c.y) += c.area * color_at(c.centroid);
+      for (const auto& s : coverage.spans())
+        for (int x = s.x0; x < s.x1; ++x) image.at(x, s.y) += s.area * color_at({x + 0.5, s.y + 0.5});
+    }
+    if (progress) progress->advance();
+  }
+  return image;
+}
+
+}  // namespace faisceau

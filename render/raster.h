@@ -1,0 +1,107 @@
+// Exact rasters of an image map (CONTRACT.md section 6): every output pixel
+// is the box filter of the map's picture over its cell, i.e.
+//   pixel = Σ_regions area(region ∩ cell) / area(cell) · colour,
+// with the areas computed exactly (up to double rounding) by signed-area
+// accumulation along the region boundaries (the technique of FreeType's
+// ftgrays and font-rs, in double precision instead of 1/256 px fixed point
+// or single floats). Regions are covered one at a time, never composited
+// over each other, so there is no conflation: inside a pixel the regions'
+// coverages sum to 1 and adjacent regions leave no seam.
+//
+// `lit` shading varies inside a region. Each pixel part region ∩ cell is
+// shaded at its own centroid (from the first moments accumulated in the same
+// pass, Green's theorem), weighted by its exact area: exact for a colour
+// affine across the part. Otherwise the error is the second-order Taylor
+// term, ½ ∫ (x - x̄)ᵀ H (x - x̄) over each part; since a centroid minimises
+// the second moment, the parts of one pixel together have at most the
+// cell's own polar moment about its centre, 1/6, so a pixel is off by at
+// most max |H| / 12 (H the colour's Hessian in output pixels, spectral
+// norm) plus third-order terms: second order in the cell size (README,
+// "Raster").
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
+#include "gmap/diagnostics.h"
+#include "gmap/map_data.h"
+#include "render/image.h"
+#include "render/shading.h"
+
+namespace faisceau {
+
+class Progress;
+
+// What to rasterize: `window` X0, Y0, X1, Y1 in map screen coordinates,
+// (X0, Y0) the top-left corner (default: the whole screen [0, W] x [0, H]),
+// onto `width` x `height` output pixels (0: the map's size).
+struct RasterView {
+  std::optional<glm::dvec4> window;
+  int width = 0, height = 0;
+};
+
+// A view resolved: output pixel coordinates q = (screen - origin) · scale,
+// output pixel (i, j) is [i, i+1] x [j, j+1].
+struct RasterFrame {
+  glm::dvec2 origin{0, 0}, scale{1, 1};
+  int width = 0, height = 0;
+  glm::dvec2 to_output(const glm::dvec2& screen) const { return (screen - origin) * scale; }
+  glm::dvec2 to_screen(const glm::dvec2& output) const { return origin + output / scale; }
+};
+
+// Throws std::invalid_argument for a window without X1 > X0 and Y1 > Y0
+// (or not finite) and for a negative size.
+RasterFrame raster_frame(const MapData& map, const RasterView& view);
+
+// One region's exact coverage of the output pixels.
+class RegionCoverage {
+ public:
+  // A pixel the region's boundary crosses: `area` = area(region ∩ cell) in
+  // output pixels (a fraction of the cell) and `centroid` that part's
+  // centroid in output pixel coordinates (the cell's centre if area <= 0).
+  struct Cell {
+    int x, y;
+    double area;
+    glm::dvec2 centroid;
+  };
+  // Pixels [x0, x1) of row y that no boundary enters: each covered `area`
+  // times, the winding number (1 inside a valid region; spans of 0 are
+  // not listed).
+  struct Span {
+    int y, x0, x1;
+    double area;
+  };
+
+  // Replaces cells() and spans() by the coverage of `region` in `frame`.
+  void cover(const Region& region, const RasterFrame& frame);
+  const std::vector<Cell>& cells() const { return cells_; }
+  const std::vector<Span>& spans() const { return spans_; }
+
+ private:
+  // A boundary piece inside one pixel, in the pixel's local coordinates:
+  // its signed area, cover and moments toward the pixel's right side.
+  struct Piece {
+    std::uint64_t key;  // row << 32 | column: sorts row by row, left to right
+    double area, cover, mx, my, cover_y;
+  };
+  void add_edge(glm::dvec2 p, glm::dvec2 q, const RasterFrame& frame);
+  void add_row_piece(int row, glm::dvec2 a, glm::dvec2 b, double sign, int width);
+  void add_piece(int column, int row, glm::dvec2 a, glm::dvec2 b, double sign);
+
+  std::vector<glm::dvec2> points_;
+  std::vector<Piece> pieces_;
+  std::vector<Cell> cells_;
+  std::vector<Span> spans_;
+};
+
+// The exact raster of `map` through `view`. `lit` needs map.shading (else
+// flat, with a warning, as region_colors). Regions are counted on
+// `progress` if given. Throws std::invalid_argument for a bad view.
+Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
+                Progress* progress = nullptr);
+
+}  // namespace faisceau
