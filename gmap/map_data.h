@@ -67,6 +67,10 @@ struct ShadingFace {
   double offset = 0;                 // normal·x = offset on the face's plane
   glm::dvec3 color{0.8, 0.8, 0.8};
   double reflect = 0, transmit = 0, ior = 1;
+  // Smooth shading, optional (both empty: the plane's normal everywhere):
+  // the face's corners and a unit normal at each, interpolated
+  // barycentrically across the triangles of a fan from corners[0].
+  std::vector<glm::dvec3> corners, corner_normals;
 };
 
 struct MapShading {

@@ -162,6 +162,67 @@ void write_region(Writer& w, const Region& r) {
   w.raw("]}");
 }
 
+void write_vec3_list(Writer& w, const std::vector<glm::dvec3>& list) {
+  w.raw('[');
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (i) w.raw(", ");
+    w.vec3(list[i]);
+  }
+  w.raw(']');
+}
+
+// The `shading` member (an extension of the contract, see map_data.h).
+void write_shading(Writer& w, const MapShading& s) {
+  const ShadingCamera& c = s.camera;
+  w.raw(",\n  \"shading\": {\"camera\": {\"eye\": ");
+  w.vec3(c.eye);
+  w.raw(", \"f\": ");
+  w.vec3(c.f);
+  w.raw(", \"r\": ");
+  w.vec3(c.r);
+  w.raw(", \"u\": ");
+  w.vec3(c.u);
+  w.raw(", \"t\": ");
+  w.number(c.t);
+  w.raw(c.orthographic ? ", \"orthographic\": true},\n    \"lights\": ["
+                       : ", \"orthographic\": false},\n    \"lights\": [");
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    w.raw(i ? ", {\"position\": " : "{\"position\": ");
+    w.vec3(s.lights[i].position);
+    w.raw(", \"color\": ");
+    w.vec3(s.lights[i].color);
+    w.raw(", \"intensity\": ");
+    w.number(s.lights[i].intensity);
+    w.raw('}');
+  }
+  w.raw("],\n    \"faces\": [");
+  for (std::size_t i = 0; i < s.faces.size(); ++i) {
+    const ShadingFace& f = s.faces[i];
+    w.raw(i ? ",\n      {\"face\": " : "\n      {\"face\": ");
+    w.integer(f.face);
+    w.raw(", \"normal\": ");
+    w.vec3(f.normal);
+    w.raw(", \"offset\": ");
+    w.number(f.offset);
+    w.raw(", \"color\": ");
+    w.vec3(f.color);
+    w.raw(", \"reflect\": ");
+    w.number(f.reflect);
+    w.raw(", \"transmit\": ");
+    w.number(f.transmit);
+    w.raw(", \"ior\": ");
+    w.number(f.ior);
+    if (!f.corners.empty()) {
+      w.raw(", \"corners\": ");
+      write_vec3_list(w, f.corners);
+      w.raw(", \"normals\": ");
+      write_vec3_list(w, f.corner_normals);
+    }
+    w.raw('}');
+  }
+  w.raw(s.faces.empty() ? "]}" : "\n    ]}");
+}
+
 void write_region_ref(Writer& w, int id) {
   if (id < 0) w.raw("null");
   else w.integer(id);
@@ -170,11 +231,16 @@ void write_region_ref(Writer& w, int id) {
 // ---------------------------------------------------------------------------
 // Reading.
 
-const std::set<std::string> kTopFields{"format", "version", "width",  "height", "background",
-                                       "lights", "regions", "edges", "stats"};
+const std::set<std::string> kTopFields{"format", "version", "width", "height", "background",
+                                       "lights", "regions", "edges", "shading", "stats"};
 const std::set<std::string> kRegionFields{"id", "path", "color", "rings"};
 const std::set<std::string> kElementFields{"face", "object", "event", "lit", "truncated", "transmitted"};
 const std::set<std::string> kEdgeFields{"a", "b", "left", "right", "kind"};
+const std::set<std::string> kShadingFields{"camera", "lights", "faces"};
+const std::set<std::string> kCameraFields{"eye", "f", "r", "u", "t", "orthographic"};
+const std::set<std::string> kLightFields{"position", "color", "intensity"};
+const std::set<std::string> kFaceFields{"face", "normal", "offset", "color", "reflect", "transmit", "ior",
+                                        "corners", "normals"};
 
 int int_of(const JsonNode& node) {
   const long v = node.integer();
@@ -290,6 +356,64 @@ MapEdge edge_of(const JsonNode& node) {
   return e;
 }
 
+std::vector<glm::dvec3> vec3_list_of(const JsonNode& node) {
+  node.expect_array();
+  std::vector<glm::dvec3> out;
+  out.reserve(node.size());
+  for (std::size_t i = 0; i < node.size(); ++i) out.push_back(node.at(i).vec3());
+  return out;
+}
+
+MapShading shading_of(const JsonNode& node, const WarningSink& warn) {
+  node.expect_object();
+  node.warn_unknown(kShadingFields, warn);
+  MapShading s;
+  const JsonNode camera = node["camera"];
+  camera.expect_object();
+  camera.warn_unknown(kCameraFields, warn);
+  s.camera.eye = camera["eye"].vec3();
+  s.camera.f = camera["f"].vec3();
+  s.camera.r = camera["r"].vec3();
+  s.camera.u = camera["u"].vec3();
+  s.camera.t = camera["t"].number();
+  s.camera.orthographic = bool_of(camera["orthographic"]);
+  const JsonNode lights = node["lights"];
+  lights.expect_array();
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const JsonNode l = lights.at(i);
+    l.expect_object();
+    l.warn_unknown(kLightFields, warn);
+    s.lights.push_back({l["position"].vec3(), l["color"].vec3(), l["intensity"].number()});
+  }
+  const JsonNode faces = node["faces"];
+  faces.expect_array();
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const JsonNode f = faces.at(i);
+    f.expect_object();
+    f.warn_unknown(kFaceFields, warn);
+    ShadingFace face;
+    face.face = int_of(f["face"]);
+    // MapShading::find searches by face index.
+    if (!s.faces.empty() && face.face <= s.faces.back().face)
+      f["face"].fail("faces must be in increasing order of face index");
+    face.normal = f["normal"].vec3();
+    face.offset = f["offset"].number();
+    face.color = f["color"].vec3();
+    face.reflect = f["reflect"].number();
+    face.transmit = f["transmit"].number();
+    face.ior = f["ior"].number();
+    if (f.has("corners") || f.has("normals")) {
+      face.corners = vec3_list_of(f["corners"]);
+      face.corner_normals = vec3_list_of(f["normals"]);
+      if (face.corners.size() < 3) f["corners"].fail("expected at least 3 corners");
+      if (face.corner_normals.size() != face.corners.size())
+        f["normals"].fail("expected one normal per corner (" + std::to_string(face.corners.size()) + ")");
+    }
+    s.faces.push_back(std::move(face));
+  }
+  return s;
+}
+
 // nlohmann::json keeps object members sorted by key; the order of the
 // `stats` members is taken from a second, SAX-only pass over the text (no
 // DOM) so that a map reads back and writes out byte for byte.
@@ -384,6 +508,7 @@ void write_map_json(const MapData& map, std::ostream& out) {
     }
     w.raw(map.edges->empty() ? "]" : "\n  ]");
   }
+  if (map.shading) write_shading(w, *map.shading);
   w.raw(",\n  \"stats\": {");
   bool first = true;
   for (const auto& [name, value] : map.stats) {
@@ -446,6 +571,8 @@ MapData read_map_json(const std::string& text, const std::string& display, const
     }
     map.edges = std::move(list);
   }
+
+  if (root.has("shading")) map.shading = shading_of(root["shading"], warn);
 
   if (root.has("stats")) {
     const JsonNode stats = root["stats"];

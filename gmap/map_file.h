@@ -1,7 +1,9 @@
 // Map files (CONTRACT.md section 5): writing numbers in the shortest form
 // that reads back as the same double (at most 17 significant digits), and
 // strict reading for `check`, `zoom` and `inspect` (errors name the JSON
-// pointer; exit code 2).
+// pointer; exit code 2). Beyond the contract, a map may carry the
+// `shading` member (MapData::shading: camera, lights, faces) that lit
+// shading needs, so that `zoom` needs no scene.
 #pragma once
 
 #include <ostream>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 
@@ -54,11 +55,64 @@ glm::dvec3 continue_path(const MapShading& shading, const std::vector<PathElemen
   return color;
 }
 
+// Newell's vector of a face: twice its area along its normal.
+glm::dvec3 newell(const Scene& scene, const Face& f) {
+  glm::dvec3 sum(0);
+  for (std::uint32_t k = 0; k < f.corner_count; ++k)
+    sum += glm::cross(scene.corner(f, k), scene.corner(f, (k + 1) % f.corner_count));
+  return sum;
+}
+
+// Corner normals (shading.h, kCreaseAngleDeg) for `faces`, the faces of one
+// mesh object; faces whose source polygon was split keep none.
+void add_corner_normals(const Scene& scene, const std::vector<std::size_t>& faces, std::vector<ShadingFace>& out) {
+  struct CornerRef {
+    glm::dvec3 point;
+    std::size_t face;
+    std::uint32_t corner;
+    glm::dvec3 area_normal;  // the face's Newell vector: its normal times twice its area
+  };
+  std::vector<CornerRef> refs;
+  for (const std::size_t i : faces) {
+    const Face& f = scene.faces[i];
+    const glm::dvec3 area_normal = newell(scene, f);
+    for (std::uint32_t k = 0; k < f.corner_count; ++k) refs.push_back({scene.corner(f, k), i, k, area_normal});
+  }
+  // Corners at the same point (the welded vertex) end up next to each other.
+  std::sort(refs.begin(), refs.end(), [](const CornerRef& a, const CornerRef& b) {
+    return std::tie(a.point.x, a.point.y, a.point.z) < std::tie(b.point.x, b.point.y, b.point.z);
+  });
+  std::vector<int> split = scene.split;
+  std::sort(split.begin(), split.end());
+  for (const std::size_t i : faces) {
+    const Face& f = scene.faces[i];
+    if (std::binary_search(split.begin(), split.end(), f.source)) continue;
+    out[i].corners.resize(f.corner_count);
+    out[i].corner_normals.resize(f.corner_count);
+  }
+  const double cos_crease = std::cos(kCreaseAngleDeg * M_PI / 180);
+  for (std::size_t start = 0; start < refs.size();) {
+    std::size_t end = start + 1;
+    while (end < refs.size() && refs[end].point == refs[start].point) ++end;
+    for (std::size_t r = start; r < end; ++r) {
+      ShadingFace& face = out[refs[r].face];
+      if (face.corners.empty()) continue;
+      glm::dvec3 sum(0);
+      for (std::size_t g = start; g < end; ++g)
+        if (glm::dot(scene.faces[refs[g].face].normal, face.normal) > cos_crease) sum += refs[g].area_normal;
+      const double len = glm::length(sum);
+      face.corners[refs[r].corner] = refs[r].point;
+      face.corner_normals[refs[r].corner] = len > 0 ? sum / len : face.normal;
+    }
+    start = end;
+  }
+}
+
 }  // namespace
 
 ShadingFace shading_face(const Scene& scene, const Face& f) {
   const Material& m = scene.materials[scene.objects[f.object].material];
-  return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior};
+  return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior, {}, {}};
 }
 
 MapShading shading_of(const Scene& scene, const MapData& map) {
@@ -75,15 +129,29 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
   for (const auto& r : map.regions) faces_named(r.path, named);
   std::sort(named.begin(), named.end());
   named.erase(std::unique(named.begin(), named.end()), named.end());
+  std::vector<ShadingFace> all = shading_faces(scene);
   // A non-planar source polygon's pieces share its index: the first piece
   // stands for it.
-  std::map<int, const Face*> first;
-  for (const auto& f : scene.faces) first.emplace(f.source, &f);
+  std::map<int, std::size_t> first;
+  for (std::size_t i = 0; i < scene.faces.size(); ++i) first.emplace(scene.faces[i].source, i);
   for (const int source : named) {
     const auto it = first.find(source);
-    if (it == first.end()) continue;
-    out.faces.push_back(shading_face(scene, *it->second));
+    if (it != first.end()) out.faces.push_back(std::move(all[it->second]));
   }
+  return out;
+}
+
+std::vector<ShadingFace> shading_faces(const Scene& scene) {
+  std::vector<ShadingFace> out;
+  out.reserve(scene.faces.size());
+  std::vector<std::vector<std::size_t>> mesh_faces(scene.objects.size());
+  for (std::size_t i = 0; i < scene.faces.size(); ++i) {
+    const Face& f = scene.faces[i];
+    out.push_back(shading_face(scene, f));
+    if (!scene.objects[f.object].mesh.empty()) mesh_faces[f.object].push_back(i);
+  }
+  for (const auto& faces : mesh_faces)
+    if (!faces.empty()) add_corner_normals(scene, faces, out);
   return out;
 }
 
@@ -115,9 +183,33 @@ SightLine refracted(const SightLine& line, const ShadingFace& face, const glm::d
   return {at, line.direction + (k - 1) * along * n};
 }
 
+glm::dvec3 shading_normal(const ShadingFace& face, const glm::dvec3& p) {
+  const std::vector<glm::dvec3>& c = face.corners;
+  if (c.size() < 3 || face.corner_normals.size() != c.size()) return face.normal;
+  double best = -INFINITY;
+  glm::dvec3 normal = face.normal;
+  for (std::size_t k = 1; k + 1 < c.size(); ++k) {
+    // Barycentric coordinates in the fan triangle (c0, ck, ck+1), from the
+    // signed areas of the three sub-triangles at p.
+    const double w0 = glm::dot(glm::cross(c[k + 1] - c[k], p - c[k]), face.normal);
+    const double w1 = glm::dot(glm::cross(c[0] - c[k + 1], p - c[k + 1]), face.normal);
+    const double w2 = glm::dot(glm::cross(c[k] - c[0], p - c[0]), face.normal);
+    const double total = w0 + w1 + w2;
+    if (total == 0) continue;
+    const double l0 = w0 / total, l1 = w1 / total, l2 = w2 / total;
+    const double inside = std::min({l0, l1, l2});
+    if (inside <= best) continue;
+    best = inside;
+    normal = l0 * face.corner_normals[0] + l1 * face.corner_normals[k] + l2 * face.corner_normals[k + 1];
+    if (inside >= 0) break;
+  }
+  const double len = glm::length(normal);
+  return len > 0 ? normal / len : face.normal;
+}
+
 glm::dvec3 local_color(const ShadingFace& face, const glm::dvec3& point, const glm::dvec3& direction,
                        const std::vector<double>* lit, const std::vector<ShadingLight>& lights) {
-  const glm::dvec3 n = glm::dot(face.normal, direction) > 0 ? -face.normal : face.normal;
+  const glm::dvec3 n = (glm::dot(face.normal, direction) > 0 ? -1.0 : 1.0) * shading_normal(face, point);
   glm::dvec3 light(kAmbient);
   for (std::size_t l = 0; l < lights.size(); ++l) {
     const double visible = lit && l < lit->size() ? (*lit)[l] : 1.0;

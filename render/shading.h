@@ -37,11 +37,25 @@ enum class ShadingMode { flat, lit };
 
 constexpr double kAmbient = 0.15;
 
-// A scene face's plane and material, as shading sees them.
+// Smooth shading of meshes: a corner's normal is the area-weighted mean of
+// the normals of the faces around its vertex (same object, vertices welded
+// by exact coordinates) that make an angle below this with the corner's
+// own face. 30°: the facets of a finely tessellated curved surface (the
+// bunny, a 75k-triangle sphere) differ by a few degrees and blend; the
+// edges of boxes and the corners of the polyhedra (36° and more) stay sharp.
+constexpr double kCreaseAngleDeg = 30;
+
+// A scene face's plane and material, as shading sees them (no corners:
+// flat; see shading_faces).
 ShadingFace shading_face(const Scene& scene, const Face& face);
 
-// What lit shading needs about the scene: its camera at `width` x `height`,
-// its lights, and every face named in the map's paths.
+// shading_face for every scene face, in order, with corners and corner
+// normals for the faces of mesh objects (objects given by polygons, and
+// the pieces of split non-planar polygons, stay flat).
+std::vector<ShadingFace> shading_faces(const Scene& scene);
+
+// What lit shading needs about the scene: its camera, its lights, and
+// every face named in the map's paths (from shading_faces).
 MapShading shading_of(const Scene& scene, const MapData& map);
 
 // A sight line: origin + t·direction (t > 0 ahead).
@@ -59,8 +73,14 @@ glm::dvec3 hit_point(const SightLine& line, const ShadingFace& face);
 SightLine reflected(const SightLine& line, const ShadingFace& face, const glm::dvec3& at);
 SightLine refracted(const SightLine& line, const ShadingFace& face, const glm::dvec3& at);
 
+// The face's normal at a point of its plane: the corner normals
+// interpolated barycentrically (in the fan triangle holding the point, or
+// nearest to holding it), else the plane's normal. Unit length.
+glm::dvec3 shading_normal(const ShadingFace& face, const glm::dvec3& point);
+
 // The local term at a point of a face hit by a sight line with direction
-// `direction`; `lit` per light (nullptr: all lit).
+// `direction`, with the shading normal turned toward the sight line as
+// the plane's is; `lit` per light (nullptr: all lit).
 glm::dvec3 local_color(const ShadingFace& face, const glm::dvec3& point, const glm::dvec3& direction,
                        const std::vector<double>* lit, const std::vector<ShadingLight>& lights);
 

@@ -1,0 +1,69 @@
+#include "apps/picture_output.h"
+
+#include "gmap/atomic_file.h"
+#include "gmap/diagnostics.h"
+#include "gmap/progress.h"
+#include "render/image.h"
+#include "render/vector_picture.h"
+
+namespace faisceau::app {
+
+const std::set<std::string> kPictureOptions = {"--shading", "--output"};
+const std::set<std::string> kPictureFlags = {"--edges", "--srgb", "--quiet"};
+
+const char* const kPictureHelp =
+    "  --shading lit|flat  lit (default): ambient + Lambert from the point lights, with\n"
+    "                      shadows where the map has them, mirrors and glass along\n"
+    "                      each region's path; flat: the material colours\n"
+    "  --edges             (.svg, .pdf) stroke the map's visible edges by kind\n"
+    "  --srgb              (.png) sRGB-encode the channels for viewing (default:\n"
+    "                      linear, x255 rounded, no gamma)\n"
+    "  --quiet             no progress on stderr\n"
+    ".svg and .pdf are vector pictures (coordinates to better than 1e-6 px, one\n"
+    "colour per region, evaluated at one point inside it); .png and .pfm are the\n"
+    "exact box filter of the picture: each pixel the area-weighted sum of the colours\n"
+    "of the regions inside it; lit shading is evaluated at the centroid of each\n"
+    "region's part of a pixel.\n";
+
+PictureOutput picture_output(const Options& options) {
+  PictureOutput out;
+  out.path = options.output();
+  out.extension = extension_of(out.path);
+  const bool vector = out.extension == ".svg" || out.extension == ".pdf";
+  const bool raster = out.extension == ".png" || out.extension == ".pfm";
+  if (!vector && !raster) throw InputError("-o", "expected a .svg, .pdf, .png or .pfm file, got '" + out.path + "'");
+  const std::string shading = options.value("--shading").value_or("lit");
+  if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit, got '" + shading + "'");
+  out.mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+  out.edges = options.flag("--edges");
+  out.srgb = options.flag("--srgb");
+  out.quiet = options.flag("--quiet");
+  if (out.edges && !vector) throw InputError("--edges", "applies to .svg and .pdf output only");
+  if (out.srgb && out.extension != ".png") throw InputError("--srgb", "applies to .png output only");
+  return out;
+}
+
+void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view) {
+  if (output.extension == ".svg" || output.extension == ".pdf") {
+    VectorStyle style;
+    style.fill = region_colors(map, output.mode, print_warning);
+    style.edges = output.edges;
+    style.window = view.window;
+    style.width = view.width;
+    style.height = view.height;
+    write_file_atomically(output.path, [&](std::ostream& out) {
+      if (output.extension == ".svg") write_svg(map, style, out);
+      else write_pdf(map, style, out);
+    });
+    return;
+  }
+  Progress progress("raster", "regions", map.regions.size(), output.quiet);
+  const Image image = rasterize(map, output.mode, view, print_warning, &progress);
+  progress.finish();
+  write_file_atomically(output.path, [&](std::ostream& out) {
+    if (output.extension == ".png") write_png(image, out, output.srgb ? PngEncoding::srgb : PngEncoding::linear);
+    else write_pfm(image, out);
+  });
+}
+
+}  // namespace faisceau::app

@@ -1,0 +1,36 @@
+// What `render` and `zoom` share: the picture options and writing a map's
+// picture to .svg or .pdf (our vector writers) or .png or .pfm (the exact
+// raster, render/raster.h).
+#pragma once
+
+#include <set>
+#include <string>
+
+#include "apps/options.h"
+#include "gmap/map_data.h"
+#include "render/raster.h"
+#include "render/shading.h"
+
+namespace faisceau::app {
+
+// Options every picture command accepts: valued, and flags.
+extern const std::set<std::string> kPictureOptions;
+extern const std::set<std::string> kPictureFlags;
+
+// The options' help text, one line per option.
+extern const char* const kPictureHelp;
+
+struct PictureOutput {
+  std::string path, extension;  // extension lower case with its dot
+  ShadingMode mode = ShadingMode::lit;
+  bool edges = false, srgb = false, quiet = false;
+};
+
+// -o, --shading, --edges, --srgb, --quiet checked before any work is done:
+// an InputError naming the option when they do not fit together.
+PictureOutput picture_output(const Options& options);
+
+// Draws `view` of `map` into the output file (whole, or not at all).
+void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view);
+
+}  // namespace faisceau::app
