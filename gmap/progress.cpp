@@ -7,7 +7,6 @@
 namespace faisceau {
 namespace {
 
-constexpr std::chrono::milliseconds kSilentStart{1000};  // quick runs print nothing
 constexpr std::chrono::milliseconds kRedraw{100};        // terminal bar: at most 10 redraws a second
 constexpr int kBarWidth = 30;
 
@@ -15,13 +14,15 @@ double seconds(std::chrono::steady_clock::duration d) { return std::chrono::dura
 
 }  // namespace
 
-Progress::Progress(std::string what, std::string unit, std::size_t total, bool quiet, std::FILE* to)
+Progress::Progress(std::string what, std::string unit, std::size_t total, bool quiet, std::FILE* to,
+                   std::chrono::milliseconds silent_start)
     : what_(std::move(what)),
       unit_(std::move(unit)),
       total_(total),
       to_(to),
       quiet_(quiet),
       terminal_(isatty(fileno(to)) != 0),
+      silent_start_(silent_start),
       start_(Clock::now()),
       last_draw_(start_) {}
 
@@ -31,7 +32,7 @@ void Progress::advance(std::size_t units) {
   done_ = std::min(total_, done_ + units);
   if (quiet_ || finished_) return;
   const Clock::time_point now = Clock::now();
-  if (now - start_ < kSilentStart) return;
+  if (now - start_ < silent_start_) return;
   if (terminal_) {
     if (!shown_ || now - last_draw_ >= kRedraw) show(false);
   } else if (total_ > 0 && done_ * 10 >= next_tenth_ * total_) {

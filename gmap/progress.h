@@ -13,9 +13,9 @@ namespace faisceau {
 
 class Progress {
  public:
-  // `what` says what is done ("render"), `unit` what is counted ("regions").
+  // `what` says what is done ("raster"), `unit` what is counted ("regions").
   Progress(std::string what, std::string unit, std::size_t total, bool quiet = false,
-           std::FILE* to = stderr);
+           std::FILE* to = stderr, std::chrono::milliseconds silent_start = std::chrono::milliseconds(1000));
   ~Progress();  // finish()
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
@@ -32,6 +32,7 @@ class Progress {
   std::size_t total_, done_ = 0;
   std::FILE* to_;
   bool quiet_, terminal_, shown_ = false, finished_ = false;
+  std::chrono::milliseconds silent_start_;
   Clock::time_point start_, last_draw_;
   std::size_t next_tenth_ = 1;  // plain lines: the next tenth of the work to report
 };

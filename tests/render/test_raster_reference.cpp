@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <stdexcept>
 
@@ -97,11 +98,14 @@ MapData jittered_partition(int w, int h, int cells, unsigned seed) {
 }
 
 MapData data_scene_map(const std::string& scene, const std::string& size) {
+  static std::map<std::string, MapData> made;  // tests share the maps they ask for
+  const auto known = made.find(scene + " " + size);
+  if (known != made.end()) return known->second;
   const std::string dir = scratch_dir();
   const RunResult r = run_faisceau("map '" + data_path("scenes/" + scene + ".json") + "' --size " + size + " -o " +
                                    dir + "/m.json");
   if (r.exit_code != 0) throw std::runtime_error("faisceau map failed: " + r.err);
-  return read_map_file(dir + "/m.json", nullptr);
+  return made[scene + " " + size] = read_map_file(dir + "/m.json", nullptr);
 }
 
 }  // namespace faisceau::test

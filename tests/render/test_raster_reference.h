@@ -28,7 +28,8 @@ Ring reversed(Ring r);
 // `cells` x `cells` quads (seeded), each triangle its own colour.
 MapData jittered_partition(int w, int h, int cells, unsigned seed);
 
-// The map `faisceau map` writes for a data scene at this size.
+// The map `faisceau map` writes for a data scene at this size (made once
+// per test program).
 MapData data_scene_map(const std::string& scene, const std::string& size);
 
 }  // namespace faisceau::test

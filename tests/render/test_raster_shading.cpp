@@ -1,0 +1,265 @@
+// Lit shading in the raster: each pixel part shaded at its own centroid
+// (checked against centroids and areas worked out by hand, and against
+// supersampling: the error is second order in the pixel size), smooth
+// corner normals of meshes (crease angle), and the map file's `shading`
+// member (round trip, strict reading).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "gmap/map_file.h"
+#include "render/raster.h"
+#include "render/shading.h"
+#include "render/test_raster_reference.h"
+#include "support/test_support.h"
+
+namespace faisceau {
+namespace {
+
+using test::map_of;
+using test::rect;
+using test::region_of;
+using test::reversed;
+
+// A camera at z = 5 looking down -z at two faces on the plane z = 0 (one
+// light off to the side, so that the colour varies across the screen).
+MapShading plane_shading() {
+  MapShading s;
+  s.camera.eye = {0, 0, 5};
+  s.camera.t = std::tan(20 * M_PI / 180);
+  s.lights.push_back({{1, 2, 1.5}, {1, 1, 1}, 1});
+  s.faces.push_back({0, {0, 0, 1}, 0, {0.9, 0.6, 0.3}, 0, 0, 1, {}, {}});
+  s.faces.push_back({1, {0, 0, 1}, 0, {0.2, 0.5, 0.8}, 0, 0, 1, {}, {}});
+  return s;
+}
+
+std::vector<PathElement> seen(int face) {
+  PathElement e;
+  e.face = face;
+  e.object = "plane";
+  e.lit = std::vector<double>{1};
+  return {e};
+}
+
+MapData lit_map(int w, int h, std::vector<Region> regions) {
+  MapData m = map_of(w, h, std::move(regions));
+  m.lights = 1;
+  m.shading = plane_shading();
+  return m;
+}
+
+glm::dvec3 color_at(const MapData& m, int face, glm::dvec2 s) {
+  return path_color(*m.shading, m.width, m.height, seen(face), s, m.background);
+}
+
+TEST(RasterShading, EachPixelPartIsShadedAtItsCentroid) {
+  // Face 1 is the triangle (10, 5), (11, 5), (11, 6), half of pixel (10, 5);
+  // face 0 the rest of the screen. Centroids (10 + 2/3, 5 + 1/3) and
+  // (10 + 1/3, 5 + 2/3).
+  const Ring tri{{10, 5}, {11, 5}, {11, 6}};
+  Region rest = region_of({rect(0, 0, 20, 12), reversed(tri)}, {0, 0, 0});
+  Region part = region_of({tri}, {0, 0, 0});
+  rest.path = seen(0), part.path = seen(1);
+  const MapData m = lit_map(20, 12, {rest, part});
+  const Image image = rasterize(m, ShadingMode::lit, {}, nullptr);
+  const glm::dvec3 expected =
+      0.5 * color_at(m, 1, {10 + 2.0 / 3, 5 + 1.0 / 3}) + 0.5 * color_at(m, 0, {10 + 1.0 / 3, 5 + 2.0 / 3});
+  // Rounding of the moments' sums of numbers below 1 (the centroid), then
+  // of a smooth colour: well below 1e-12.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(10, 5)[c], expected[c], 1e-12);
+  // Whole pixels at their centres.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(3, 7)[c], color_at(m, 0, {3.5, 7.5})[c], 1e-15);
+  // The same parts in a zoom: map pixel (10, 5) onto 2 x 2 output pixels.
+  // Output (1, 0) = [10.5, 11] x [5, 5.5] lies inside the triangle; output
+  // (1, 1) = [10.5, 11] x [5.5, 6] is cut by its diagonal into the halves
+  // (10.5, 5.5), (11, 5.5), (11, 6) (face 1) and (10.5, 5.5), (11, 6),
+  // (10.5, 6) (face 0).
+  const Image zoomed = rasterize(m, ShadingMode::lit, {glm::dvec4(10, 5, 11, 6), 2, 2}, nullptr);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(zoomed.at(1, 0)[c], color_at(m, 1, {10.75, 5.25})[c], 1e-12);
+  const glm::dvec3 cut = 0.5 * color_at(m, 1, {10 + 5.0 / 6, 5.5 + 1.0 / 6}) +
+                         0.5 * color_at(m, 0, {10 + 2.0 / 3, 5.5 + 1.0 / 3});
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(zoomed.at(1, 1)[c], cut[c], 1e-12);
+}
+
+// The mean of each k x k block of `fine`.
+Image box_down(const Image& fine, int k) {
+  Image out(fine.width / k, fine.height / k);
+  for (int y = 0; y < fine.height; ++y)
+    for (int x = 0; x < fine.width; ++x) out.at(x / k, y / k) += fine.at(x, y) / double(k * k);
+  return out;
+}
+
+double max_difference(const Image& a, const Image& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(a.pixels[i][c] - b.pixels[i][c]));
+  return worst;
+}
+
+TEST(RasterShading, CentroidRuleErrorIsSecondOrder) {
+  // A region boundary through pixels at an angle, lit by a near light: the
+  // raster at W x H and at 2W x 2H against 32x supersampled rasters of the
+  // same window (their own error is 1/32² of the coarse one's).
+  const Ring left{{0, 0}, {7.3, 0}, {12.9, 12}, {0, 12}}, right{{7.3, 0}, {16, 0}, {16, 12}, {12.9, 12}};
+  Region a = region_of({left}, {0, 0, 0}), b = region_of({right}, {0, 0, 0});
+  a.path = seen(0), b.path = seen(1);
+  const MapData m = lit_map(16, 12, {a, b});
+  const glm::dvec4 window(2, 1, 14, 10);  // near the light: strong curvature
+  const auto error = [&](int w, int h) {
+    const Image coarse = rasterize(m, ShadingMode::lit, {window, w, h}, nullptr);
+    const Image fine = box_down(rasterize(m, ShadingMode::lit, {window, 32 * w, 32 * h}, nullptr), 32);
+    return max_difference(coarse, fine);
+  };
+  const double e1 = error(12, 9), e2 = error(24, 18);
+  std::printf("lit raster against 32x supersampling: %.3g at 12x9, %.3g at 24x18 (ratio %.2f)\n", e1, e2, e1 / e2);
+  EXPECT_GT(e1, 0);  // the colour is not affine: there is an error to see
+  EXPECT_LT(e1, 0.02);
+  EXPECT_GT(e1 / e2, 3.0);  // 4 for a second-order error
+}
+
+std::string write_obj(const std::string& dir, const std::string& text) {
+  test::write_file(dir + "/m.obj", text);
+  return dir;
+}
+
+Scene mesh_scene(const std::string& obj) {
+  const std::string dir = write_obj(test::scratch_dir(), obj);
+  return load_scene_text(R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y_deg": 40, "width": 64, "height": 48},
+      "materials": {"white": {"color": [1, 1, 1]}},
+      "objects": [{"name": "m", "material": "white", "mesh": "m.obj"},
+                  {"name": "p", "material": "white", "polygons": [[[5, 0, 0], [6, 0, 0], [5, 1, 0]]]}]})",
+                         "s.json", dir, nullptr);
+}
+
+TEST(RasterShading, CornerNormalsBlendBelowTheCreaseAngle) {
+  // A roof folded by 20° along the edge (0,0,0)-(0,1,0), and a box corner
+  // (three faces at 90°) sharing nothing with it.
+  const double fold = 20 * M_PI / 180;
+  std::ostringstream obj;
+  obj.precision(17);
+  obj << "v 0 0 0\nv 0 1 0\nv -1 0 0\nv " << std::cos(fold) << " 0 " << std::sin(fold) << "\n"
+      << "f 1 2 3\nf 2 1 4\n"
+      << "v 10 0 0\nv 11 0 0\nv 10 1 0\nv 10 0 1\n"
+      << "f 5 7 6\nf 5 6 8\nf 5 8 7\n";
+  const Scene scene = mesh_scene(obj.str());
+  const std::vector<ShadingFace> faces = shading_faces(scene);
+  ASSERT_EQ(faces.size(), 6u);
+  const Face& f0 = scene.faces[0];
+  const Face& f1 = scene.faces[1];
+  ASSERT_LT(std::acos(glm::dot(f0.normal, f1.normal)) * 180 / M_PI, 21.0);
+  // Equal areas (1/2): the shared corners get the normalised mean.
+  const glm::dvec3 mean = glm::normalize(f0.normal + f1.normal);
+  ASSERT_EQ(faces[0].corners.size(), 3u);
+  ASSERT_EQ(faces[0].corner_normals.size(), 3u);
+  for (int k : {0, 1}) {
+    EXPECT_LT(glm::length(faces[0].corner_normals[k] - mean), 1e-15) << k;
+    EXPECT_LT(glm::length(faces[1].corner_normals[1 - k] - mean), 1e-15) << k;
+  }
+  EXPECT_LT(glm::length(faces[0].corner_normals[2] - f0.normal), 1e-15);  // its own corner
+  // Interpolation: at a corner its normal, inside the normalised
+  // barycentric mean, and the shading normal is what local_color uses.
+  EXPECT_LT(glm::length(shading_normal(faces[0], faces[0].corners[2]) - f0.normal), 1e-15);
+  const glm::dvec3 centre = (faces[0].corners[0] + faces[0].corners[1] + faces[0].corners[2]) / 3.0;
+  const glm::dvec3 expected =
+      glm::normalize(faces[0].corner_normals[0] + faces[0].corner_normals[1] + faces[0].corner_normals[2]);
+  EXPECT_LT(glm::length(shading_normal(faces[0], centre) - expected), 1e-15);
+  // The box corner: 90° between faces, every corner keeps its face's normal.
+  for (std::size_t i = 2; i < 5; ++i)
+    for (const auto& n : faces[i].corner_normals) EXPECT_LT(glm::length(n - scene.faces[i].normal), 1e-15) << i;
+  // Polygons (not a mesh) stay flat.
+  EXPECT_TRUE(faces[5].corners.empty());
+  EXPECT_TRUE(faces[5].corner_normals.empty());
+}
+
+TEST(RasterShading, QuadsInterpolateOverAFan) {
+  ShadingFace quad{0, {0, 0, 1}, 0, {1, 1, 1}, 0, 0, 1, {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}}, {}};
+  quad.corner_normals = {glm::normalize(glm::dvec3(-1, -1, 4)), glm::normalize(glm::dvec3(1, -1, 4)),
+                         glm::normalize(glm::dvec3(1, 1, 4)), glm::normalize(glm::dvec3(-1, 1, 4))};
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LT(glm::length(shading_normal(quad, quad.corners[k]) - quad.corner_normals[k]), 1e-15) << k;
+  // (0.5, 1.5) is in the second fan triangle (c0, c2, c3): barycentric
+  // (0.25, 0.25, 0.5) there.
+  const glm::dvec3 expected = glm::normalize(0.25 * quad.corner_normals[0] + 0.25 * quad.corner_normals[2] +
+                                             0.5 * quad.corner_normals[3]);
+  EXPECT_LT(glm::length(shading_normal(quad, {0.5, 1.5, 0}) - expected), 1e-15);
+}
+
+TEST(RasterShading, MapsFromScenesCarryCornerNormalsForMeshes) {
+  const MapData map = test::data_scene_map("bunny", "128x96");
+  ASSERT_TRUE(map.shading);
+  int smooth = 0, flat = 0;
+  for (const ShadingFace& f : map.shading->faces) {
+    if (f.corners.empty()) {
+      ++flat;
+    } else {
+      ++smooth;
+      EXPECT_EQ(f.corner_normals.size(), f.corners.size());
+    }
+  }
+  EXPECT_EQ(flat, 1);  // the floor, a polygon
+  EXPECT_GT(smooth, 100);
+}
+
+std::string to_text(const MapData& m) {
+  std::ostringstream out;
+  write_map_json(m, out);
+  return out.str();
+}
+
+TEST(RasterShading, MapFileCarriesTheShadingData) {
+  MapData m = lit_map(4, 3, {region_of({rect(0, 0, 4, 3)}, {0.1, 0.2, 0.3})});
+  m.regions[0].path = seen(1);
+  m.shading->camera.orthographic = true;
+  m.shading->faces[1].corners = {{0, 0, 0}, {1, 0, 0}, {0, 1.0 / 3, 0}};
+  m.shading->faces[1].corner_normals = {{0, 0, 1}, {0, 0.6, 0.8}, {0.6, 0, 0.8}};
+  m.shading->faces[1].reflect = 0.25;
+  const std::string text = to_text(m);
+  EXPECT_NE(text.find("\"shading\": {\"camera\": {\"eye\": [0, 0, 5], \"f\": [0, 0, -1], \"r\": [1, 0, 0], "
+                      "\"u\": [0, 1, 0], \"t\": 0.36397023426620234, \"orthographic\": true},\n"
+                      "    \"lights\": [{\"position\": [1, 2, 1.5], \"color\": [1, 1, 1], \"intensity\": 1}],\n"
+                      "    \"faces\": [\n"
+                      "      {\"face\": 0, \"normal\": [0, 0, 1], \"offset\": 0, \"color\": [0.9, 0.6, 0.3], "
+                      "\"reflect\": 0, \"transmit\": 0, \"ior\": 1},\n"),
+            std::string::npos)
+      << text;
+  std::vector<std::string> warnings;
+  const MapData back = read_map_json(text, "m.json", [&](const std::string& w, const std::string& what) {
+    warnings.push_back(w + ": " + what);
+  });
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(to_text(back), text);  // byte for byte
+  ASSERT_TRUE(back.shading);
+  EXPECT_TRUE(back.shading->camera.orthographic);
+  EXPECT_EQ(back.shading->faces[1].corners[2].y, 1.0 / 3);
+  EXPECT_EQ(back.shading->faces[1].corner_normals[1], glm::dvec3(0, 0.6, 0.8));
+  EXPECT_EQ(back.shading->faces[1].reflect, 0.25);
+  EXPECT_EQ(back.shading->lights[0].position, glm::dvec3(1, 2, 1.5));
+
+  const auto expect_error = [&](std::string edited, const std::string& where, const std::string& what) {
+    try {
+      read_map_json(edited, "m.json", nullptr);
+      ADD_FAILURE() << "no error for " << where;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), where) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  expect_error(replaced("\"t\": 0.36397023426620234, ", ""), "m.json#/shading/camera", "missing field \"t\"");
+  expect_error(replaced("{\"face\": 1, \"normal\"", "{\"face\": 0, \"normal\""), "m.json#/shading/faces/1/face", "increasing order");
+  expect_error(replaced(", [0.6, 0, 0.8]]", "]"), "m.json#/shading/faces/1/normals", "one normal per corner");
+  expect_error(replaced("\"intensity\": 1", "\"intensity\": \"1\""), "m.json#/shading/lights/0/intensity",
+               "expected a number");
+}
+
+}  // namespace
+}  // namespace faisceau
