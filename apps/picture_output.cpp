@@ -57,7 +57,8 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
     });
     return;
   }
-  Progress progress("raster", "regions", map.regions.size(), output.quiet);
+  const int rows = view.height != 0 ? view.height : map.height;
+  Progress progress("raster", "rows", std::size_t(rows), output.quiet);
   const Image image = rasterize(map, output.mode, view, print_warning, &progress);
   progress.finish();
   write_file_atomically(output.path, [&](std::ostream& out) {

@@ -89,14 +89,15 @@ void RegionCoverage::add_row_piece(int row, glm::dvec2 a, glm::dvec2 b, double s
   }
 }
 
-void RegionCoverage::add_edge(glm::dvec2 p, glm::dvec2 q, const RasterFrame& frame) {
+// The edge's part between the lines y = top and y = bottom (whole rows).
+void RegionCoverage::add_edge(glm::dvec2 p, glm::dvec2 q, int width, double top, double bottom) {
   if (p.y == q.y) {  // no cover, but it marks the pixels it crosses
-    if (p.y >= 0 && p.y < frame.height) add_row_piece(int(p.y), p, q, 0, frame.width);
+    if (p.y >= top && p.y < bottom) add_row_piece(int(p.y), p, q, 0, width);
     return;
   }
   double sign = -1;  // going down
   if (p.y > q.y) std::swap(p, q), sign = 1;
-  const double top = std::max(p.y, 0.0), bottom = std::min(q.y, double(frame.height));
+  top = std::max(p.y, top), bottom = std::min(q.y, bottom);
   if (!(top < bottom)) return;
   const double dxdy = (q.x - p.x) / (q.y - p.y);
   const auto x_at = [&](double y) {
@@ -108,29 +109,71 @@ void RegionCoverage::add_edge(glm::dvec2 p, glm::dvec2 q, const RasterFrame& fra
   for (int row = int(std::floor(top)); from.y < bottom; ++row) {
     const double y = std::min(bottom, double(row + 1));
     const glm::dvec2 to{x_at(y), y};
-    add_row_piece(row, from, to, sign, frame.width);
+    add_row_piece(row, from, to, sign, width);
     from = to;
   }
 }
 
+OutputRegion::OutputRegion(const Region& region, const RasterFrame& frame) {
+  rings.reserve(region.rings.size());
+  boxes.reserve(region.rings.size());
+  for (const Ring& ring : region.rings) {
+    Ring out(ring.size());
+    glm::dvec2 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      out[i] = frame.to_output(ring[i]);
+      lo = glm::min(lo, out[i]), hi = glm::max(hi, out[i]);
+    }
+    rings.push_back(std::move(out));
+    boxes.emplace_back(lo.x, lo.y, hi.x, hi.y);
+  }
+}
+
 void RegionCoverage::cover(const Region& region, const RasterFrame& frame) {
+  cover(OutputRegion(region, frame), frame.width, 0, frame.height);
+}
+
+// Pieces row by row (a counting sort: rows are few), each row left to right.
+void RegionCoverage::sort_pieces() {
+  if (pieces_.empty()) return;
+  std::uint32_t lo = UINT32_MAX, hi = 0;
+  for (const Piece& p : pieces_) {
+    const auto row = std::uint32_t(p.key >> 32);
+    lo = std::min(lo, row), hi = std::max(hi, row);
+  }
+  row_starts_.assign(std::size_t(hi - lo) + 2, 0);
+  for (const Piece& p : pieces_) ++row_starts_[std::size_t(std::uint32_t(p.key >> 32) - lo) + 1];
+  for (std::size_t r = 1; r < row_starts_.size(); ++r) row_starts_[r] += row_starts_[r - 1];
+  sorted_.resize(pieces_.size());
+  for (const Piece& p : pieces_) sorted_[row_starts_[std::size_t(std::uint32_t(p.key >> 32) - lo)]++] = p;
+  pieces_.swap(sorted_);
+  const auto by_key = [](const Piece& a, const Piece& b) { return a.key < b.key; };
+  for (std::size_t r = 0, begin = 0; r + 1 < row_starts_.size(); begin = row_starts_[r++]) {
+    const auto first = pieces_.begin() + std::ptrdiff_t(begin), last = pieces_.begin() + std::ptrdiff_t(row_starts_[r]);
+    if (last - first > 16) {
+      std::sort(first, last, by_key);
+    } else {
+      for (auto i = first + (first != last); i < last; ++i)  // insertion sort: a few pieces
+        for (auto j = i; j != first && by_key(*j, *(j - 1)); --j) std::iter_swap(j, j - 1);
+    }
+  }
+}
+
+void RegionCoverage::cover(const OutputRegion& region, int width, int first_row, int end_row) {
   pieces_.clear();
   cells_.clear();
   spans_.clear();
-  for (const Ring& ring : region.rings) {
-    points_.resize(ring.size());
-    glm::dvec2 lo(INFINITY), hi(-INFINITY);
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      points_[i] = frame.to_output(ring[i]);
-      lo = glm::min(lo, points_[i]), hi = glm::max(hi, points_[i]);
-    }
-    // A ring entirely above, below, left or right of the output covers none
-    // of it (left: its edges, moved onto x = 0, cancel).
-    if (hi.y <= 0 || lo.y >= frame.height || hi.x <= 0 || lo.x >= frame.width) continue;
-    for (std::size_t i = 0; i < points_.size(); ++i)
-      add_edge(points_[i], points_[i + 1 < points_.size() ? i + 1 : 0], frame);
+  const double top = first_row, bottom = end_row;
+  for (std::size_t k = 0; k < region.rings.size(); ++k) {
+    const glm::dvec4& box = region.boxes[k];
+    // A ring entirely above, below, left or right of the rows covers none
+    // of them (left: its edges, moved onto x = 0, cancel).
+    if (box.w <= top || box.y >= bottom || box.z <= 0 || box.x >= width) continue;
+    const Ring& ring = region.rings[k];
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      add_edge(ring[i], ring[i + 1 < ring.size() ? i + 1 : 0], width, top, bottom);
   }
-  std::sort(pieces_.begin(), pieces_.end(), [](const Piece& a, const Piece& b) { return a.key < b.key; });
+  sort_pieces();
   for (std::size_t i = 0; i < pieces_.size();) {
     const int row = int(pieces_[i].key >> 32);
     double cover = 0, cover_y = 0;  // the strips of the pieces to the left
@@ -151,7 +194,7 @@ void RegionCoverage::cover(const Region& region, const RasterFrame& frame) {
       after = column + 1;
     }
     const double strip = std::round(cover);
-    if (after < frame.width && strip != 0) spans_.push_back({row, after, frame.width, strip});
+    if (after < width && strip != 0) spans_.push_back({row, after, width, strip});
   }
 }
 
@@ -159,23 +202,74 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
                 Progress* progress) {
   const RasterFrame frame = raster_frame(map, view);
   const bool lit = usable_shading(map, mode, warn) == ShadingMode::lit;
-  Image image(frame.width, frame.height);
-  RegionCoverage coverage;
+  // The output is made in bands of rows small enough to stay in cache
+  // (about 2 MiB): every region adds to the band, then the band is appended
+  // to the image, so each output pixel goes to memory once.
+  const int band_rows = std::clamp(int((std::size_t(1) << 21) / (sizeof(glm::dvec3) * std::size_t(frame.width))), 1,
+                                   frame.height);
+  struct Extent {
+    int top, bottom;  // output rows the region's outer ring spans
+    const Region* region;
+    std::optional<OutputRegion> output;  // while the region meets the band
+  };
+  std::vector<Extent> extents;
   for (const Region& region : map.regions) {
-    coverage.cover(region, frame);
-    if (!lit || region.path.empty()) {
-      for (const auto& c : coverage.cells()) image.at(c.x, c.y) += c.area * region.color;
-      for (const auto& s : coverage.spans())
-        for (int x = s.x0; x < s.x1; ++x) image.at(x, s.y) += s.area * region.color;
-    } else {
-      const auto color_at = [&](const glm::dvec2& output) {
-        return path_color(*map.shading, map.width, map.height, region.path, frame.to_screen(output), map.background);
-      };
-      for (const auto& c : coverage.cells()) image.at(c.x, c.y) += c.area * color_at(c.centroid);
-      for (const auto& s : coverage.spans())
-        for (int x = s.x0; x < s.x1; ++x) image.at(x, s.y) += s.area * color_at({x + 0.5, s.y + 0.5});
+    if (region.rings.empty()) continue;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& p : region.rings.front()) {
+      const double y = frame.to_output(p).y;
+      lo = std::min(lo, y), hi = std::max(hi, y);
     }
-    if (progress) progress->advance();
+    if (hi <= 0 || lo >= frame.height) continue;
+    extents.push_back({int(std::max(0.0, std::floor(lo))), int(std::min(double(frame.height), std::ceil(hi))), &region,
+                       std::nullopt});
+  }
+  std::sort(extents.begin(), extents.end(), [](const Extent& a, const Extent& b) { return a.top < b.top; });
+
+  Image image;
+  image.width = frame.width, image.height = frame.height;
+  image.pixels.reserve(std::size_t(frame.width) * std::size_t(frame.height));
+  std::vector<glm::dvec3> band(std::size_t(band_rows) * std::size_t(frame.width));
+  std::vector<Extent*> active;
+  std::size_t next = 0;
+  RegionCoverage coverage;
+  for (int first = 0; first < frame.height; first += band_rows) {
+    const int end = std::min(frame.height, first + band_rows);
+    const auto done = [&](Extent* e) {
+      if (e->bottom > first) return false;
+      e->output.reset();
+      return true;
+    };
+    active.erase(std::remove_if(active.begin(), active.end(), done), active.end());
+    for (; next < extents.size() && extents[next].top < end; ++next) {
+      extents[next].output.emplace(*extents[next].region, frame);
+      active.push_back(&extents[next]);
+    }
+    std::fill(band.begin(), band.end(), glm::dvec3(0));
+    const auto pixel = [&](int x, int y) -> glm::dvec3& {
+      return band[std::size_t(y - first) * std::size_t(frame.width) + std::size_t(x)];
+    };
+    for (const Extent* e : active) {
+      const Region& region = *e->region;
+      coverage.cover(*e->output, frame.width, first, end);
+      if (!lit || region.path.empty()) {
+        for (const auto& c : coverage.cells()) pixel(c.x, c.y) += c.area * region.color;
+        for (const auto& s : coverage.spans()) {
+          const glm::dvec3 add = s.area * region.color;
+          for (glm::dvec3 *p = &pixel(s.x0, s.y), *stop = p + (s.x1 - s.x0); p != stop; ++p) *p += add;
+        }
+      } else {
+        const auto color_at = [&](const glm::dvec2& output) {
+          return path_color(*map.shading, map.width, map.height, region.path, frame.to_screen(output),
+                            map.background);
+        };
+        for (const auto& c : coverage.cells()) pixel(c.x, c.y) += c.area * color_at(c.centroid);
+        for (const auto& s : coverage.spans())
+          for (int x = s.x0; x < s.x1; ++x) pixel(x, s.y) += s.area * color_at({x + 0.5, s.y + 0.5});
+      }
+    }
+    image.pixels.insert(image.pixels.end(), band.begin(), band.begin() + std::ptrdiff_t(end - first) * frame.width);
+    if (progress) progress->advance(std::size_t(end - first));
   }
   return image;
 }

@@ -57,6 +57,14 @@ struct RasterFrame {
 // (or not finite) and for a negative size.
 RasterFrame raster_frame(const MapData& map, const RasterView& view);
 
+// A region's rings in output pixel coordinates, each with its bounding
+// box (x_lo, y_lo, x_hi, y_hi): made once, covered band after band.
+struct OutputRegion {
+  std::vector<Ring> rings;
+  std::vector<glm::dvec4> boxes;
+  OutputRegion(const Region& region, const RasterFrame& frame);
+};
+
 // One region's exact coverage of the output pixels.
 class RegionCoverage {
  public:
@@ -78,6 +86,8 @@ class RegionCoverage {
 
   // Replaces cells() and spans() by the coverage of `region` in `frame`.
   void cover(const Region& region, const RasterFrame& frame);
+  // The same in output rows [first_row, end_row) of an output `width` wide.
+  void cover(const OutputRegion& region, int width, int first_row, int end_row);
   const std::vector<Cell>& cells() const { return cells_; }
   const std::vector<Span>& spans() const { return spans_; }
 
@@ -88,18 +98,19 @@ class RegionCoverage {
     std::uint64_t key;  // row << 32 | column: sorts row by row, left to right
     double area, cover, mx, my, cover_y;
   };
-  void add_edge(glm::dvec2 p, glm::dvec2 q, const RasterFrame& frame);
+  void add_edge(glm::dvec2 p, glm::dvec2 q, int width, double top, double bottom);
   void add_row_piece(int row, glm::dvec2 a, glm::dvec2 b, double sign, int width);
   void add_piece(int column, int row, glm::dvec2 a, glm::dvec2 b, double sign);
+  void sort_pieces();
 
-  std::vector<glm::dvec2> points_;
-  std::vector<Piece> pieces_;
+  std::vector<Piece> pieces_, sorted_;
+  std::vector<std::uint32_t> row_starts_;
   std::vector<Cell> cells_;
   std::vector<Span> spans_;
 };
 
 // The exact raster of `map` through `view`. `lit` needs map.shading (else
-// flat, with a warning, as region_colors). Regions are counted on
+// flat, with a warning, as region_colors). Output rows are counted on
 // `progress` if given. Throws std::invalid_argument for a bad view.
 Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
                 Progress* progress = nullptr);
