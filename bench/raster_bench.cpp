@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sizes.empty()) sizes = {{1024, 768}, {4096, 3072}};
-  std::printf("| map | regions | size | raster flat (s) | raster lit (s) | Cairo fill (s) | flat / Cairo |\n");
-  std::printf("|---|---:|---|---:|---:|---:|---:|\n");
+  std::printf("| map | regions | size | raster flat (s) | raster lit (s) | Cairo fill (s) | flat / Cairo | double image alone (s) |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (const std::string& path : maps) {
     const MapData map = read_map_file(path, nullptr);
     const std::string name = std::filesystem::path(path).stem().string();
@@ -82,8 +82,14 @@ int main(int argc, char** argv) {
       const double flat = median_seconds(runs, [&] { rasterize(map, ShadingMode::flat, view, nullptr); });
       const double lit = median_seconds(runs, [&] { rasterize(map, ShadingMode::lit, view, nullptr); });
       const double cairo = median_seconds(runs, [&] { cairo_fill(map, w, h); });
-      std::printf("| %s | %zu | %dx%d | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), map.regions.size(), w, h, flat,
-                  lit, cairo, flat / cairo);
+      // The floor under any double-precision raster: making its W x H image.
+      const double memory = median_seconds(runs, [&] {
+        const Image image(w, h);
+        volatile double last = image.pixels.back().x;
+        (void)last;
+      });
+      std::printf("| %s | %zu | %dx%d | %.3f | %.3f | %.3f | %.2f | %.3f |\n", name.c_str(), map.regions.size(), w, h,
+                  flat, lit, cairo, flat / cairo, memory);
       std::fflush(stdout);
     }
   }

@@ -35,7 +35,7 @@ void Progress::advance(std::size_t units) {
   if (now - start_ < silent_start_) return;
   if (terminal_) {
     if (!shown_ || now - last_draw_ >= kRedraw) show(false);
-  } else if (total_ > 0 && done_ * 10 >= next_tenth_ * total_) {
+  } else if (done_ < total_ && (!shown_ || done_ * 10 >= next_tenth_ * total_)) {  // the end is finish()'s line
     show(false);
   }
 }
@@ -53,7 +53,7 @@ void Progress::show(bool last) {
   char tail[96];
   if (last) std::snprintf(tail, sizeof tail, "done in %.1f s", elapsed);
   else if (fraction > 0) std::snprintf(tail, sizeof tail, "%.1f s, about %.0f s left", elapsed,
-                                       elapsed * (1 - fraction) / fraction + 0.5);
+                                       elapsed * (1 - fraction) / fraction);
   else std::snprintf(tail, sizeof tail, "%.1f s", elapsed);
   if (terminal_) {
     const int filled = int(fraction * kBarWidth);
@@ -61,9 +61,11 @@ void Progress::show(bool last) {
     std::fprintf(to_, "\rfaisceau: %s [%s] %zu/%zu %s, %s\x1b[K%s", what_.c_str(), bar.c_str(), done_, total_, unit_.c_str(),
                  tail, last ? "\n" : "");
   } else {
-    std::fprintf(to_, "faisceau: %s: %3.0f%% (%zu/%zu %s), %s\n", what_.c_str(), 100 * fraction, done_, total_, unit_.c_str(),
-                 tail);
-    next_tenth_ = std::size_t(fraction * 10) + 1;
+    std::fprintf(to_, "faisceau: %s: %3d%% (%zu/%zu %s), %s\n", what_.c_str(), int(100 * fraction), done_, total_,
+                 unit_.c_str(), tail);
+    // The next tenth at least half a tenth away (the first line comes at
+    // any point of the work).
+    next_tenth_ = std::size_t(fraction * 10 + 0.5) + 1;
   }
   std::fflush(to_);
   shown_ = true;

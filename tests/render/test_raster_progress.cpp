@@ -26,10 +26,11 @@ std::string lines_written(std::size_t total, std::size_t steps, bool quiet, std:
 
 TEST(RasterProgress, PlainLinesAtEveryTenth) {
   const auto lines = test::lines_of(lines_written(20, 20, false, std::chrono::milliseconds(0)));
-  ASSERT_EQ(lines.size(), 11u);
-  EXPECT_EQ(lines[0].rfind("faisceau: raster:  10% (2/20 regions), ", 0), 0u) << lines[0];
-  EXPECT_EQ(lines[9].rfind("faisceau: raster: 100% (20/20 regions), ", 0), 0u) << lines[9];
-  EXPECT_NE(lines[10].find("done in"), std::string::npos) << lines[10];
+  ASSERT_EQ(lines.size(), 10u);
+  EXPECT_EQ(lines[0].rfind("faisceau: raster:   5% (1/20 regions), ", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("faisceau: raster:  20% (4/20 regions), ", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[8].rfind("faisceau: raster:  90% (18/20 regions), ", 0), 0u) << lines[8];
+  EXPECT_EQ(lines[9].rfind("faisceau: raster: 100% (20/20 regions), done in ", 0), 0u) << lines[9];
 }
 
 TEST(RasterProgress, SilentWhenQuickOrQuiet) {
