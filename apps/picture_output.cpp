@@ -57,7 +57,10 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
     });
     return;
   }
-  const int rows = view.height != 0 ? view.height : map.height;
+  const int columns = view.width != 0 ? view.width : map.width, rows = view.height != 0 ? view.height : map.height;
+  // Cairo's image surfaces, which write the PNG, stop at 32767 a side.
+  if (output.extension == ".png" && (columns > 32767 || rows > 32767))
+    throw InputError("--size", "a PNG is at most 32767 pixels a side (write a .pfm for larger rasters)");
   Progress progress("raster", "rows", std::size_t(rows), output.quiet);
   const Image image = rasterize(map, output.mode, view, print_warning, &progress);
   progress.finish();

@@ -157,7 +157,14 @@ TEST(CliZoom, BadWindowOrSizeExitsWithTwoAndWritesNothing) {
                         "0,0,1e-320,1e-320"})
     expect_refused(std::string("--window '") + w + "'", "--window");
   expect_refused("", "--window");  // required
-  for (const char* s : {"0x4", "12", "4x", "70000x10", "-3x4"}) expect_refused(std::string("--window 0,0,1,1 --size ") + s, "--size");
+  for (const char* s : {"0x4", "12", "4x", "70000x10", "-3x4"})
+    expect_refused(std::string("--window 0,0,1,1 --size ") + s, "--size");
+  // Beyond what a PNG writer takes: refused before any work.
+  const std::string dir = test::scratch_dir();
+  const auto big = run_faisceau("zoom " + cornell_map(dir) + " --window 0,0,1,1 --size 40000x2 -o " + dir + "/z.png");
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_NE(big.err.find("faisceau: error: --size: a PNG is at most 32767"), std::string::npos) << big.err;
+  EXPECT_FALSE(fs::exists(dir + "/z.png"));
   expect_refused("--window 0,0,1,1 --shading phong", "--shading");
 }
 
