@@ -68,7 +68,8 @@ void RegionCoverage::add_row_piece(int row, glm::dvec2 a, glm::dvec2 b, double s
   if (a.x > b.x) std::swap(a, b);
   if (b.x <= 0) return add_piece(0, row, {0, a.y}, {0, b.y}, sign);
   if (a.x >= width) return;
-  if (a.x == b.x) return add_piece(int(a.x), row, a, b, sign);
+  if (a.x >= 0 && b.x <= std::floor(a.x) + 1 && b.x <= width)  // within one column (most pieces)
+    return add_piece(int(a.x), row, a, b, sign);
   // y where the piece crosses x, within the piece's y range.
   const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
   const double dydx = (b.y - a.y) / (b.x - a.x);
@@ -114,23 +115,23 @@ void RegionCoverage::add_edge(glm::dvec2 p, glm::dvec2 q, int width, double top,
   }
 }
 
-OutputRegion::OutputRegion(const Region& region, const RasterFrame& frame) {
-  rings.reserve(region.rings.size());
-  boxes.reserve(region.rings.size());
+void OutputRegion::assign(const Region& region, const RasterFrame& frame) {
+  points.clear();
+  rings.clear();
   for (const Ring& ring : region.rings) {
-    Ring out(ring.size());
     glm::dvec2 lo(INFINITY), hi(-INFINITY);
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      out[i] = frame.to_output(ring[i]);
-      lo = glm::min(lo, out[i]), hi = glm::max(hi, out[i]);
+    const std::size_t begin = points.size();
+    for (const glm::dvec2& p : ring) {
+      points.push_back(frame.to_output(p));
+      lo = glm::min(lo, points.back()), hi = glm::max(hi, points.back());
     }
-    rings.push_back(std::move(out));
-    boxes.emplace_back(lo.x, lo.y, hi.x, hi.y);
+    rings.push_back({begin, points.size(), glm::dvec4(lo.x, lo.y, hi.x, hi.y)});
   }
 }
 
 void RegionCoverage::cover(const Region& region, const RasterFrame& frame) {
-  cover(OutputRegion(region, frame), frame.width, 0, frame.height);
+  output_.assign(region, frame);
+  cover(output_, frame.width, 0, frame.height);
 }
 
 // Pieces row by row (a counting sort: rows are few), each row left to right.
@@ -164,14 +165,13 @@ void RegionCoverage::cover(const OutputRegion& region, int width, int first_row,
   cells_.clear();
   spans_.clear();
   const double top = first_row, bottom = end_row;
-  for (std::size_t k = 0; k < region.rings.size(); ++k) {
-    const glm::dvec4& box = region.boxes[k];
+  for (const OutputRegion::RingSpan& ring : region.rings) {
+    const glm::dvec4& box = ring.box;
     // A ring entirely above, below, left or right of the rows covers none
     // of them (left: its edges, moved onto x = 0, cancel).
     if (box.w <= top || box.y >= bottom || box.z <= 0 || box.x >= width) continue;
-    const Ring& ring = region.rings[k];
-    for (std::size_t i = 0; i < ring.size(); ++i)
-      add_edge(ring[i], ring[i + 1 < ring.size() ? i + 1 : 0], width, top, bottom);
+    for (std::size_t i = ring.begin; i < ring.end; ++i)
+      add_edge(region.points[i], region.points[i + 1 < ring.end ? i + 1 : ring.begin], width, top, bottom);
   }
   sort_pieces();
   for (std::size_t i = 0; i < pieces_.size();) {
@@ -210,7 +210,7 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
   struct Extent {
     int top, bottom;  // output rows the region's outer ring spans
     const Region* region;
-    std::optional<OutputRegion> output;  // while the region meets the band
+    std::size_t output;  // its OutputRegion in `outputs` while it meets the band
   };
   std::vector<Extent> extents;
   for (const Region& region : map.regions) {
@@ -222,7 +222,7 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
     }
     if (hi <= 0 || lo >= frame.height) continue;
     extents.push_back({int(std::max(0.0, std::floor(lo))), int(std::min(double(frame.height), std::ceil(hi))), &region,
-                       std::nullopt});
+                       0});
   }
   std::sort(extents.begin(), extents.end(), [](const Extent& a, const Extent& b) { return a.top < b.top; });
 
@@ -231,19 +231,29 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
   image.pixels.reserve(std::size_t(frame.width) * std::size_t(frame.height));
   std::vector<glm::dvec3> band(std::size_t(band_rows) * std::size_t(frame.width));
   std::vector<Extent*> active;
+  std::vector<OutputRegion> outputs;  // as many as regions are ever active at once
+  std::vector<std::size_t> free_outputs;
   std::size_t next = 0;
   RegionCoverage coverage;
   for (int first = 0; first < frame.height; first += band_rows) {
     const int end = std::min(frame.height, first + band_rows);
     const auto done = [&](Extent* e) {
       if (e->bottom > first) return false;
-      e->output.reset();
+      free_outputs.push_back(e->output);
       return true;
     };
     active.erase(std::remove_if(active.begin(), active.end(), done), active.end());
     for (; next < extents.size() && extents[next].top < end; ++next) {
-      extents[next].output.emplace(*extents[next].region, frame);
-      active.push_back(&extents[next]);
+      Extent& e = extents[next];
+      if (free_outputs.empty()) {
+        e.output = outputs.size();
+        outputs.emplace_back();
+      } else {
+        e.output = free_outputs.back();
+        free_outputs.pop_back();
+      }
+      outputs[e.output].assign(*e.region, frame);
+      active.push_back(&e);
     }
     std::fill(band.begin(), band.end(), glm::dvec3(0));
     const auto pixel = [&](int x, int y) -> glm::dvec3& {
@@ -251,7 +261,7 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
     };
     for (const Extent* e : active) {
       const Region& region = *e->region;
-      coverage.cover(*e->output, frame.width, first, end);
+      coverage.cover(outputs[e->output], frame.width, first, end);
       if (!lit || region.path.empty()) {
         for (const auto& c : coverage.cells()) pixel(c.x, c.y) += c.area * region.color;
         for (const auto& s : coverage.spans()) {

@@ -58,11 +58,16 @@ struct RasterFrame {
 RasterFrame raster_frame(const MapData& map, const RasterView& view);
 
 // A region's rings in output pixel coordinates, each with its bounding
-// box (x_lo, y_lo, x_hi, y_hi): made once, covered band after band.
+// box: made once, covered band after band (and reused for the next
+// region: assign keeps the memory).
 struct OutputRegion {
-  std::vector<Ring> rings;
-  std::vector<glm::dvec4> boxes;
-  OutputRegion(const Region& region, const RasterFrame& frame);
+  struct RingSpan {
+    std::size_t begin, end;  // in `points`
+    glm::dvec4 box;          // x_lo, y_lo, x_hi, y_hi
+  };
+  std::vector<glm::dvec2> points;  // ring after ring
+  std::vector<RingSpan> rings;
+  void assign(const Region& region, const RasterFrame& frame);
 };
 
 // One region's exact coverage of the output pixels.
@@ -103,6 +108,7 @@ class RegionCoverage {
   void add_piece(int column, int row, glm::dvec2 a, glm::dvec2 b, double sign);
   void sort_pieces();
 
+  OutputRegion output_;  // for cover(Region, RasterFrame)
   std::vector<Piece> pieces_, sorted_;
   std::vector<std::uint32_t> row_starts_;
   std::vector<Cell> cells_;
