@@ -203,8 +203,8 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
   const RasterFrame frame = raster_frame(map, view);
   const bool lit = usable_shading(map, mode, warn) == ShadingMode::lit;
   // The output is made in bands of rows small enough to stay in cache
-  // (about 2 MiB): every region adds to the band, then the band is appended
-  // to the image, so each output pixel goes to memory once.
+  // (about 2 MiB): the image grows by a band of zeros, every region adds to
+  // it, and it goes to memory once.
   const int band_rows = std::clamp(int((std::size_t(1) << 21) / (sizeof(glm::dvec3) * std::size_t(frame.width))), 1,
                                    frame.height);
   struct Extent {
@@ -229,7 +229,6 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
   Image image;
   image.width = frame.width, image.height = frame.height;
   image.pixels.reserve(std::size_t(frame.width) * std::size_t(frame.height));
-  std::vector<glm::dvec3> band(std::size_t(band_rows) * std::size_t(frame.width));
   std::vector<Extent*> active;
   std::vector<OutputRegion> outputs;  // as many as regions are ever active at once
   std::vector<std::size_t> free_outputs;
@@ -255,10 +254,8 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
       outputs[e.output].assign(*e.region, frame);
       active.push_back(&e);
     }
-    std::fill(band.begin(), band.end(), glm::dvec3(0));
-    const auto pixel = [&](int x, int y) -> glm::dvec3& {
-      return band[std::size_t(y - first) * std::size_t(frame.width) + std::size_t(x)];
-    };
+    image.pixels.resize(std::size_t(end) * std::size_t(frame.width));  // within the capacity reserved
+    const auto pixel = [&](int x, int y) -> glm::dvec3& { return image.at(x, y); };
     for (const Extent* e : active) {
       const Region& region = *e->region;
       coverage.cover(outputs[e->output], frame.width, first, end);
@@ -278,7 +275,6 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
           for (int x = s.x0; x < s.x1; ++x) pixel(x, s.y) += s.area * color_at({x + 0.5, s.y + 0.5});
       }
     }
-    image.pixels.insert(image.pixels.end(), band.begin(), band.begin() + std::ptrdiff_t(end - first) * frame.width);
     if (progress) progress->advance(std::size_t(end - first));
   }
   return image;
