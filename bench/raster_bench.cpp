@@ -2,11 +2,14 @@
 // same regions as paths (image surface, default antialiasing, nonzero
 // winding), on map files written by `faisceau map`.
 //   raster_bench [--runs N] [--size WxH]... MAP.json...
-// Prints one Markdown table row per map and size: median wall times.
+// Prints one Markdown table row per map and size: medians of the process's
+// CPU time (user + system: page faults included), which a machine shared
+// with other jobs disturbs far less than wall time; all of it is one
+// thread.
 #include <cairo.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,13 +23,19 @@ namespace {
 
 using namespace faisceau;
 
+double cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 template <class Work>
 double median_seconds(int runs, Work work) {
   std::vector<double> t;
   for (int i = 0; i < runs; ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = cpu_seconds();
     work();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    t.push_back(cpu_seconds() - start);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];

@@ -47,8 +47,9 @@ struct MapEdge {
 };
 
 // What lit shading needs, carried by the map (an extension of CONTRACT.md
-// section 5, the `shading` member) so that `zoom` needs no scene. Plain
-// doubles: shading is never a visibility decision.
+// section 5, the `shading` member, written with shared tables of materials
+// and mesh vertices) so that `zoom` needs no scene. Plain doubles: shading
+// is never a visibility decision.
 struct ShadingCamera {
   glm::dvec3 eye{0, 0, 0}, f{0, 0, -1}, r{1, 0, 0}, u{0, 1, 0};  // the contract's frame
   double t = 1;  // tan(fov_y/2), or view_height/2

@@ -1,5 +1,6 @@
 #include "gmap/map_file.h"
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -162,17 +164,49 @@ void write_region(Writer& w, const Region& r) {
   w.raw("]}");
 }
 
-void write_vec3_list(Writer& w, const std::vector<glm::dvec3>& list) {
-  w.raw('[');
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    if (i) w.raw(", ");
-    w.vec3(list[i]);
-  }
-  w.raw(']');
+// The bits of some doubles: a key that tells -0 from 0, so that tables
+// built from it keep every value as it was.
+template <std::size_t N>
+std::array<std::uint64_t, N> bits_of(const std::array<double, N>& values) {
+  std::array<std::uint64_t, N> out;
+  for (std::size_t i = 0; i < N; ++i) std::memcpy(&out[i], &values[i], sizeof(double));
+  return out;
+}
+
+// Index of `key` in a table of first appearances.
+template <class Key>
+std::size_t index_in(std::map<Key, std::size_t>& table, const Key& key) {
+  return table.emplace(key, table.size()).first->second;
 }
 
 // The `shading` member (an extension of the contract, see map_data.h).
+// Materials and mesh vertices (a corner's point and normal) are written
+// once, in tables, and faces refer to them by index: a mesh's vertex is
+// shared by about six faces.
 void write_shading(Writer& w, const MapShading& s) {
+  using Material = std::array<std::uint64_t, 6>;
+  using Vertex = std::array<std::uint64_t, 6>;
+  std::map<Material, std::size_t> materials;
+  std::map<Vertex, std::size_t> vertices;
+  std::vector<std::size_t> face_material;
+  std::vector<std::size_t> corner_vertex;
+  std::vector<const ShadingFace*> material_faces;                      // first face of each material
+  std::vector<std::pair<const ShadingFace*, std::size_t>> vertex_at;  // first corner of each vertex
+  // Corners without one normal each are flat shading (shading_normal).
+  const auto smooth = [](const ShadingFace& f) {
+    return f.corners.size() >= 3 && f.corner_normals.size() == f.corners.size();
+  };
+  for (const ShadingFace& f : s.faces) {
+    const std::size_t m = index_in(materials, bits_of<6>({f.color.r, f.color.g, f.color.b, f.reflect, f.transmit, f.ior}));
+    if (m == material_faces.size()) material_faces.push_back(&f);
+    face_material.push_back(m);
+    for (std::size_t k = 0; smooth(f) && k < f.corners.size(); ++k) {
+      const glm::dvec3 &p = f.corners[k], &n = f.corner_normals[k];
+      const std::size_t v = index_in(vertices, bits_of<6>({p.x, p.y, p.z, n.x, n.y, n.z}));
+      if (v == vertex_at.size()) vertex_at.emplace_back(&f, k);
+      corner_vertex.push_back(v);
+    }
+  }
   const ShadingCamera& c = s.camera;
   w.raw(",\n  \"shading\": {\"camera\": {\"eye\": ");
   w.vec3(c.eye);
@@ -195,16 +229,10 @@ void write_shading(Writer& w, const MapShading& s) {
     w.number(s.lights[i].intensity);
     w.raw('}');
   }
-  w.raw("],\n    \"faces\": [");
-  for (std::size_t i = 0; i < s.faces.size(); ++i) {
-    const ShadingFace& f = s.faces[i];
-    w.raw(i ? ",\n      {\"face\": " : "\n      {\"face\": ");
-    w.integer(f.face);
-    w.raw(", \"normal\": ");
-    w.vec3(f.normal);
-    w.raw(", \"offset\": ");
-    w.number(f.offset);
-    w.raw(", \"color\": ");
+  w.raw("],\n    \"materials\": [");
+  for (std::size_t i = 0; i < material_faces.size(); ++i) {
+    const ShadingFace& f = *material_faces[i];
+    w.raw(i ? ", {\"color\": " : "{\"color\": ");
     w.vec3(f.color);
     w.raw(", \"reflect\": ");
     w.number(f.reflect);
@@ -212,11 +240,36 @@ void write_shading(Writer& w, const MapShading& s) {
     w.number(f.transmit);
     w.raw(", \"ior\": ");
     w.number(f.ior);
-    if (!f.corners.empty()) {
-      w.raw(", \"corners\": ");
-      write_vec3_list(w, f.corners);
-      w.raw(", \"normals\": ");
-      write_vec3_list(w, f.corner_normals);
+    w.raw('}');
+  }
+  w.raw("],\n    \"points\": [");
+  for (std::size_t i = 0; i < vertex_at.size(); ++i) {
+    if (i) w.raw(", ");
+    w.vec3(vertex_at[i].first->corners[vertex_at[i].second]);
+  }
+  w.raw("],\n    \"normals\": [");
+  for (std::size_t i = 0; i < vertex_at.size(); ++i) {
+    if (i) w.raw(", ");
+    w.vec3(vertex_at[i].first->corner_normals[vertex_at[i].second]);
+  }
+  w.raw("],\n    \"faces\": [");
+  for (std::size_t i = 0, corner = 0; i < s.faces.size(); ++i) {
+    const ShadingFace& f = s.faces[i];
+    w.raw(i ? ",\n      {\"face\": " : "\n      {\"face\": ");
+    w.integer(f.face);
+    w.raw(", \"normal\": ");
+    w.vec3(f.normal);
+    w.raw(", \"offset\": ");
+    w.number(f.offset);
+    w.raw(", \"material\": ");
+    w.integer(long(face_material[i]));
+    if (smooth(f)) {
+      w.raw(", \"corners\": [");
+      for (std::size_t k = 0; k < f.corners.size(); ++k, ++corner) {
+        if (k) w.raw(", ");
+        w.integer(long(corner_vertex[corner]));
+      }
+      w.raw(']');
     }
     w.raw('}');
   }
@@ -236,11 +289,11 @@ const std::set<std::string> kTopFields{"format", "version", "width", "height", "
 const std::set<std::string> kRegionFields{"id", "path", "color", "rings"};
 const std::set<std::string> kElementFields{"face", "object", "event", "lit", "truncated", "transmitted"};
 const std::set<std::string> kEdgeFields{"a", "b", "left", "right", "kind"};
-const std::set<std::string> kShadingFields{"camera", "lights", "faces"};
+const std::set<std::string> kShadingFields{"camera", "lights", "materials", "points", "normals", "faces"};
 const std::set<std::string> kCameraFields{"eye", "f", "r", "u", "t", "orthographic"};
 const std::set<std::string> kLightFields{"position", "color", "intensity"};
-const std::set<std::string> kFaceFields{"face", "normal", "offset", "color", "reflect", "transmit", "ior",
-                                        "corners", "normals"};
+const std::set<std::string> kMaterialFields{"color", "reflect", "transmit", "ior"};
+const std::set<std::string> kFaceFields{"face", "normal", "offset", "material", "corners"};
 
 int int_of(const JsonNode& node) {
   const long v = node.integer();
@@ -364,6 +417,14 @@ std::vector<glm::dvec3> vec3_list_of(const JsonNode& node) {
   return out;
 }
 
+// An index into a table of `size` entries.
+std::size_t index_of(const JsonNode& node, std::size_t size, const char* table) {
+  const long i = node.integer();
+  if (i < 0 || std::size_t(i) >= size)
+    node.fail("expected an index into \"" + std::string(table) + "\" (0 to " + std::to_string(long(size) - 1) + ")");
+  return std::size_t(i);
+}
+
 MapShading shading_of(const JsonNode& node, const WarningSink& warn) {
   node.expect_object();
   node.warn_unknown(kShadingFields, warn);
@@ -385,29 +446,46 @@ MapShading shading_of(const JsonNode& node, const WarningSink& warn) {
     l.warn_unknown(kLightFields, warn);
     s.lights.push_back({l["position"].vec3(), l["color"].vec3(), l["intensity"].number()});
   }
+  const JsonNode materials = node["materials"];
+  materials.expect_array();
+  std::vector<ShadingFace> material_of;  // the material fields only
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const JsonNode m = materials.at(i);
+    m.expect_object();
+    m.warn_unknown(kMaterialFields, warn);
+    ShadingFace f;
+    f.color = m["color"].vec3();
+    f.reflect = m["reflect"].number();
+    f.transmit = m["transmit"].number();
+    f.ior = m["ior"].number();
+    material_of.push_back(f);
+  }
+  const std::vector<glm::dvec3> points = vec3_list_of(node["points"]);
+  const std::vector<glm::dvec3> normals = vec3_list_of(node["normals"]);
+  if (normals.size() != points.size())
+    node["normals"].fail("expected one normal per point (" + std::to_string(points.size()) + ")");
   const JsonNode faces = node["faces"];
   faces.expect_array();
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const JsonNode f = faces.at(i);
     f.expect_object();
     f.warn_unknown(kFaceFields, warn);
-    ShadingFace face;
+    ShadingFace face = material_of[index_of(f["material"], material_of.size(), "materials")];
     face.face = int_of(f["face"]);
     // MapShading::find searches by face index.
     if (!s.faces.empty() && face.face <= s.faces.back().face)
       f["face"].fail("faces must be in increasing order of face index");
     face.normal = f["normal"].vec3();
     face.offset = f["offset"].number();
-    face.color = f["color"].vec3();
-    face.reflect = f["reflect"].number();
-    face.transmit = f["transmit"].number();
-    face.ior = f["ior"].number();
-    if (f.has("corners") || f.has("normals")) {
-      face.corners = vec3_list_of(f["corners"]);
-      face.corner_normals = vec3_list_of(f["normals"]);
-      if (face.corners.size() < 3) f["corners"].fail("expected at least 3 corners");
-      if (face.corner_normals.size() != face.corners.size())
-        f["normals"].fail("expected one normal per corner (" + std::to_string(face.corners.size()) + ")");
+    if (f.has("corners")) {
+      const JsonNode corners = f["corners"];
+      corners.expect_array();
+      if (corners.size() < 3) corners.fail("expected at least 3 corners");
+      for (std::size_t k = 0; k < corners.size(); ++k) {
+        const std::size_t v = index_of(corners.at(k), points.size(), "points");
+        face.corners.push_back(points[v]);
+        face.corner_normals.push_back(normals[v]);
+      }
     }
     s.faces.push_back(std::move(face));
   }

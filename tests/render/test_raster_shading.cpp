@@ -214,16 +214,27 @@ TEST(RasterShading, MapFileCarriesTheShadingData) {
   MapData m = lit_map(4, 3, {region_of({rect(0, 0, 4, 3)}, {0.1, 0.2, 0.3})});
   m.regions[0].path = seen(1);
   m.shading->camera.orthographic = true;
+  // Faces 1 and 2 share a corner (point and normal) and a material.
   m.shading->faces[1].corners = {{0, 0, 0}, {1, 0, 0}, {0, 1.0 / 3, 0}};
   m.shading->faces[1].corner_normals = {{0, 0, 1}, {0, 0.6, 0.8}, {0.6, 0, 0.8}};
-  m.shading->faces[1].reflect = 0.25;
+  ShadingFace third = m.shading->faces[1];
+  third.face = 7;
+  third.corners[0] = {2, 0, 0};
+  m.shading->faces.push_back(third);
   const std::string text = to_text(m);
-  EXPECT_NE(text.find("\"shading\": {\"camera\": {\"eye\": [0, 0, 5], \"f\": [0, 0, -1], \"r\": [1, 0, 0], "
+  EXPECT_NE(text.find(",\n  \"shading\": {\"camera\": {\"eye\": [0, 0, 5], \"f\": [0, 0, -1], \"r\": [1, 0, 0], "
                       "\"u\": [0, 1, 0], \"t\": 0.36397023426620234, \"orthographic\": true},\n"
                       "    \"lights\": [{\"position\": [1, 2, 1.5], \"color\": [1, 1, 1], \"intensity\": 1}],\n"
+                      "    \"materials\": [{\"color\": [0.9, 0.6, 0.3], \"reflect\": 0, \"transmit\": 0, \"ior\": 1}, "
+                      "{\"color\": [0.2, 0.5, 0.8], \"reflect\": 0, \"transmit\": 0, \"ior\": 1}],\n"
+                      "    \"points\": [[0, 0, 0], [1, 0, 0], [0, 0.3333333333333333, 0], [2, 0, 0]],\n"
+                      "    \"normals\": [[0, 0, 1], [0, 0.6, 0.8], [0.6, 0, 0.8], [0, 0, 1]],\n"
                       "    \"faces\": [\n"
-                      "      {\"face\": 0, \"normal\": [0, 0, 1], \"offset\": 0, \"color\": [0.9, 0.6, 0.3], "
-                      "\"reflect\": 0, \"transmit\": 0, \"ior\": 1},\n"),
+                      "      {\"face\": 0, \"normal\": [0, 0, 1], \"offset\": 0, \"material\": 0},\n"
+                      "      {\"face\": 1, \"normal\": [0, 0, 1], \"offset\": 0, \"material\": 1, \"corners\": [0, 1, 2]},\n"
+                      "      {\"face\": 7, \"normal\": [0, 0, 1], \"offset\": 0, \"material\": 1, \"corners\": [3, 1, 2]}\n"
+                      "    ]},\n"
+                      "  \"stats\""),
             std::string::npos)
       << text;
   std::vector<std::string> warnings;
@@ -234,9 +245,12 @@ TEST(RasterShading, MapFileCarriesTheShadingData) {
   EXPECT_EQ(to_text(back), text);  // byte for byte
   ASSERT_TRUE(back.shading);
   EXPECT_TRUE(back.shading->camera.orthographic);
+  ASSERT_EQ(back.shading->faces.size(), 3u);
+  EXPECT_TRUE(back.shading->faces[0].corners.empty());
   EXPECT_EQ(back.shading->faces[1].corners[2].y, 1.0 / 3);
-  EXPECT_EQ(back.shading->faces[1].corner_normals[1], glm::dvec3(0, 0.6, 0.8));
-  EXPECT_EQ(back.shading->faces[1].reflect, 0.25);
+  EXPECT_EQ(back.shading->faces[2].corners[0], glm::dvec3(2, 0, 0));
+  EXPECT_EQ(back.shading->faces[2].corner_normals[1], glm::dvec3(0, 0.6, 0.8));
+  EXPECT_EQ(back.shading->faces[2].color, glm::dvec3(0.2, 0.5, 0.8));
   EXPECT_EQ(back.shading->lights[0].position, glm::dvec3(1, 2, 1.5));
 
   const auto expect_error = [&](std::string edited, const std::string& where, const std::string& what) {
@@ -255,8 +269,14 @@ TEST(RasterShading, MapFileCarriesTheShadingData) {
     return t.replace(at, from.size(), to);
   };
   expect_error(replaced("\"t\": 0.36397023426620234, ", ""), "m.json#/shading/camera", "missing field \"t\"");
-  expect_error(replaced("{\"face\": 1, \"normal\"", "{\"face\": 0, \"normal\""), "m.json#/shading/faces/1/face", "increasing order");
-  expect_error(replaced(", [0.6, 0, 0.8]]", "]"), "m.json#/shading/faces/1/normals", "one normal per corner");
+  expect_error(replaced("{\"face\": 7,", "{\"face\": 1,"), "m.json#/shading/faces/2/face", "increasing order");
+  expect_error(replaced(", [0, 0, 1]]", "]"), "m.json#/shading/normals", "one normal per point");
+  expect_error(replaced("\"corners\": [3, 1, 2]", "\"corners\": [4, 1, 2]"), "m.json#/shading/faces/2/corners/0",
+               "index into \"points\"");
+  expect_error(replaced("\"material\": 1, \"corners\": [0", "\"material\": 2, \"corners\": [0"),
+               "m.json#/shading/faces/1/material", "index into \"materials\"");
+  expect_error(replaced("\"corners\": [0, 1, 2]", "\"corners\": [0, 1]"), "m.json#/shading/faces/1/corners",
+               "at least 3");
   expect_error(replaced("\"intensity\": 1", "\"intensity\": \"1\""), "m.json#/shading/lights/0/intensity",
                "expected a number");
 }
