@@ -1,6 +1,7 @@
 // faisceau zoom MAP.json --window X0,Y0,X1,Y1 -o OUT.svg|.pdf|.png|.pfm
 // [--size WxH] [--shading flat|lit]: any window of a saved map at any
 // resolution, from the map file alone (CONTRACT.md sections 2 and 6).
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
