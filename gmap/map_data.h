@@ -50,8 +50,9 @@ struct MapEdge {
 };
 
 // What lit shading needs, carried by the map (an extension of CONTRACT.md
-// section 5, the `shading` member) so that `zoom` needs no scene. Plain
-// doubles: shading is never a visibility decision.
+// section 5, the `shading` member, written with shared tables of materials
+// and mesh vertices) so that `zoom` needs no scene. Plain doubles: shading
+// is never a visibility decision.
 struct ShadingCamera {
   glm::dvec3 eye{0, 0, 0}, f{0, 0, -1}, r{1, 0, 0}, u{0, 1, 0};  // the contract's frame
   double t = 1;  // tan(fov_y/2), or view_height/2
@@ -70,6 +71,10 @@ struct ShadingFace {
   double offset = 0;                 // normal·x = offset on the face's plane
   glm::dvec3 color{0.8, 0.8, 0.8};
   double reflect = 0, transmit = 0, ior = 1;
+  // Smooth shading, optional (both empty: the plane's normal everywhere):
+  // the face's corners and a unit normal at each, interpolated
+  // barycentrically across the triangles of a fan from corners[0].
+  std::vector<glm::dvec3> corners, corner_normals;
 };
 
 struct MapShading {
