@@ -59,29 +59,31 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 
 // ---- Conservative affine forms --------------------------------------------
 
-// F(x) = n·(x - origin), the exact normal n known to within `error` per
-// component (see make_form); the half-space it bounds is F <= offset, with
-// `offset` an upper bound of the exact one.
+// lower <= F(x) = n·(x - O) <= upper holds on all of a segment or a beam.
+// O is the shape's origin, shared by its forms so that a box is made
+// relative to it once; the exact normal n is known to within `error` per
+// component (see make_form); lower and upper bound the exact limits (they
+// may be infinite).
 struct LinearForm {
-  Vec3 origin{0, 0, 0}, normal{0, 0, 0}, error{0, 0, 0};
-  double offset = 0;
+  Vec3 normal{0, 0, 0}, error{0, 0, 0};
+  double lower = -kInf, upper = kInf;
 };
 
 // The form whose exact normal is within [lo, hi] componentwise. Over a box,
 // F is computed per axis at the end that minimises (maximises) n_c·w,
-// w = x - origin, and summed. For each term, |computed - exact| <=
+// w = x - O, and summed. For each term, |computed - exact| <=
 // (|n - n_c| + 4u|n_c|)·|w|: the exact normal is within rad of the
-// midpoint n_c used, fl(x - o) and the product round twice, and the two
+// midpoint n_c used, fl(x - O) and the product round twice, and the two
 // additions of the sum add at most 2u of each term. error_i takes 8u|n_c|
 // and rad·(1 + 8u) so that the rounding of the slack sum itself, of rad,
-// and of |w| against the exact |w|, are covered as well; the offset grows
-// by 4u so that adding it to the slack cannot round below either. Every
+// and of |w| against the exact |w|, are covered as well; the limits move
+// out by 4u so that adding the slack to them cannot round inward. Every
 // step only overestimates under upward rounding too, so it may run inside
 // a Protect_FPU_rounding scope.
-LinearForm make_form(const Vec3& origin, const Vec3& lo, const Vec3& hi, double offset) {
+LinearForm make_form(const Vec3& lo, const Vec3& hi, double lower, double upper) {
   LinearForm f;
-  f.origin = origin;
-  f.offset = offset * (1 + 4 * kUnit) + kUnderflow;
+  f.lower = lower - 4 * kUnit * std::fabs(lower) - kUnderflow;
+  f.upper = upper + 4 * kUnit * std::fabs(upper) + kUnderflow;
   for (int i = 0; i < 3; ++i) {
     const double mid = lo[i] / 2 + hi[i] / 2;
     const double rad = std::max(hi[i] - mid, mid - lo[i]);
@@ -91,33 +93,26 @@ LinearForm make_form(const Vec3& origin, const Vec3& lo, const Vec3& hi, double 
   return f;
 }
 
-// Over a box, the exact F is within [low - slack, high + slack].
-struct FormRange {
-  double low, high, slack;
+// A box as x - O at its two ends, and the larger |x - O| per axis.
+struct RelativeBox {
+  Vec3 lo, hi, magnitude;
 };
 
-FormRange form_range(const LinearForm& f, const GridBox& b) {
-  FormRange r{0, 0, kUnderflow};
+RelativeBox relative(const GridBox& b, const Vec3& origin) {
+  const Vec3 lo = b.lo - origin, hi = b.hi - origin;
+  return {lo, hi, glm::max(glm::abs(lo), glm::abs(hi))};
+}
+
+// Certainly outside [lower, upper] on all of the box. (NaN from overflow: false.)
+bool beyond(const LinearForm& f, const RelativeBox& b) {
+  double low = 0, high = 0, slack = kUnderflow;
   for (int i = 0; i < 3; ++i) {
-    const double wl = b.lo[i] - f.origin[i], wh = b.hi[i] - f.origin[i];
-    const double pl = f.normal[i] * wl, ph = f.normal[i] * wh;
-    r.low += std::min(pl, ph);
-    r.high += std::max(pl, ph);
-    r.slack += f.error[i] * std::max(std::fabs(wl), std::fabs(wh));
+    const double pl = f.normal[i] * b.lo[i], ph = f.normal[i] * b.hi[i];
+    low += std::min(pl, ph);
+    high += std::max(pl, ph);
+    slack += f.error[i] * b.magnitude[i];
   }
-  return r;
-}
-
-// Certainly F > offset on all of the box. (NaN from overflow: false.)
-bool beyond(const LinearForm& f, const GridBox& b) {
-  const FormRange r = form_range(f, b);
-  return r.low > r.slack + f.offset;
-}
-
-// Certainly F != 0 on all of the box.
-bool off_zero(const LinearForm& f, const GridBox& b) {
-  const FormRange r = form_range(f, b);
-  return r.low > r.slack || r.high < -r.slack;
+  return low > f.upper + slack || high < f.lower - slack;
 }
 
 bool boxes_meet(const GridBox& a, const GridBox& b) {
@@ -171,7 +166,7 @@ struct SegmentShape {
   Vec3 origin{0, 0, 0}, direction{0, 0, 0};  // direction: D rounded, for the walk order only
   GridBox extent;                            // contains the clipped exact segment
   GridBox start;                             // contains its first point
-  std::array<LinearForm, 3> sides;           // the exact line is on each form's zero set
+  std::array<LinearForm, 3> sides;           // F = 0 on the exact line, O = origin
 };
 
 SegmentShape prepare_segment(const Vec3& origin, const Diff& dir, double t0, double t1, const GridBox& grid) {
@@ -228,7 +223,7 @@ SegmentShape prepare_segment(const Vec3& origin, const Diff& dir, double t0, dou
       normal_hi[i] = highs(n);
     }
   }
-  for (int i = 0; i < 3; ++i) s.sides[i] = make_form(origin, normal_lo[i], normal_hi[i], 0);
+  for (int i = 0; i < 3; ++i) s.sides[i] = make_form(normal_lo[i], normal_hi[i], 0, 0);
   return s;
 }
 
@@ -237,8 +232,9 @@ SegmentShape prepare_segment(const Vec3& origin, const Diff& dir, double t0, dou
 // crosses of the segment with them, which are the projected lines).
 bool may_touch(const SegmentShape& s, const GridBox& box) {
   if (!boxes_meet(s.extent, box)) return false;
+  const RelativeBox b = relative(box, s.origin);
   for (const LinearForm& side : s.sides)
-    if (off_zero(side, box)) return false;
+    if (beyond(side, b)) return false;
   return true;
 }
 
@@ -289,52 +285,78 @@ bool walk_segment(const SceneGrid& grid, const SegmentShape& s, IndexVisitor vis
 
 // ---- Beams -----------------------------------------------------------------
 
-// A beam as half-spaces F <= offset and a box, all containing it: its
-// faces' planes, and the separating axes of its edges with the box's edges
-// (SAT: with the box's own axes, the bounds, the test is exact up to the
-// slack). Those only thin the cells along the beam's edges, so they are
-// tested on single cells and faces only.
+// A beam as forms and a box, all containing it: its faces' planes, and the
+// separating axes of its edges with the box's edges (with the box's own
+// axes, the bounds, that is the whole separating-axis test, exact up to
+// the slack). The edge axes only thin the cells along the beam's edges, so
+// they are tested on single cells and faces only.
 struct BeamShape {
-  std::vector<LinearForm> planes;
-  std::vector<LinearForm> edge_axes;
+  Vec3 origin{0, 0, 0};  // O of every form: the apex, or the first corner
+  std::vector<LinearForm> planes, edge_axes;
   GridBox bounds;
   int axis = 0;  // the slab axis
+  // The beam as the hull of points and rays (from a point, to infinity),
+  // and every segment between two points: its edges are among these.
+  std::vector<Vec3> points;
+  std::vector<std::pair<Vec3, Vec3>> segments, rays;  // (a, b); (origin, direction)
+  // No direction the beam goes to infinity along is parallel to the slabs
+  // (the rays' directions all go the same way along the slab axis, or
+  // orthographic, d crosses the slabs): the part in a slab is bounded.
+  bool slabs_bounded = true;
 };
 
 bool may_meet(const BeamShape& s, const GridBox& box, bool single) {
   if (!boxes_meet(s.bounds, box)) return false;
+  const RelativeBox b = relative(box, s.origin);
   for (const LinearForm& plane : s.planes)
-    if (beyond(plane, box)) return false;
+    if (beyond(plane, b)) return false;
   if (single)
     for (const LinearForm& axis : s.edge_axes)
-      if (beyond(axis, box)) return false;
+      if (beyond(axis, b)) return false;
   return true;
 }
 
-// The beam's extent along an axis n (an enclosure of the exact one),
-// measured from `origin`: over its points, and to infinity along its rays.
-// Points and rays known to be at 0 (those of the edge the axis comes from)
-// are left out by the caller: an interval cannot show a 0. Adds the finite
-// sides as half-spaces n·(x - o) <= max and -n·(x - o) <= -min. Inside a
-// Protect_FPU_rounding scope.
-void add_extent(const Vec3& origin, const IVec& n, const std::vector<Vec3>& points, const std::vector<IVec>& rays,
-                std::vector<LinearForm>& out) {
-  const Vec3 n_lo = lows(n), n_hi = highs(n);
-  if (n_lo == Vec3(0) && n_hi == Vec3(0)) return;
-  const IVec o = ivec(origin);
-  double lo = 0, hi = 0;
-  for (const Vec3& p : points) {
-    const Interval v = idot(n, isub(ivec(p), o));
-    lo = std::min(lo, v.inf());
-    hi = std::max(hi, v.sup());
-  }
-  for (const IVec& r : rays) {
-    const Interval v = idot(n, r);
-    if (v.sup() > 0) hi = kInf;
-    if (v.inf() < 0) lo = -kInf;
-  }
-  if (hi < kInf) out.push_back(make_form(origin, n_lo, n_hi, hi));
-  if (lo > -kInf) out.push_back(make_form(origin, -n_hi, -n_lo, -lo));
+// A box around the part of the beam between walls w0 <= w1 of the slab
+// axis, or an empty box (lo > hi) if there is none: the bounding box of
+// the vertices of that part, which are points of the beam inside the slab
+// and crossings of its edges with the walls, if that part is bounded (else
+// the whole slab). Which of those exist is decided exactly (comparisons of
+// doubles, and signs of quotients); where they are is rounded, by at most
+// 16u of the largest coordinate involved (a + t·(b - a) with t rounded
+// twice), so the box is widened by 2^-40 of it.
+GridBox slab_box(const BeamShape& s, double w0, double w1) {
+  const int k = s.axis;
+  GridBox b{Vec3(kInf), Vec3(-kInf)};
+  double magnitude = std::max(std::fabs(w0), std::fabs(w1));
+  const auto involve = [&](const Vec3& p) { magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}); };
+  const auto add = [&](const Vec3& p) {
+    b.lo = glm::min(b.lo, p);
+    b.hi = glm::max(b.hi, p);
+    involve(p);
+  };
+  if (!s.slabs_bounded) return {Vec3(-kInf), Vec3(kInf)};
+  for (const Vec3& p : s.points)
+    if (w0 <= p[k] && p[k] <= w1) add(p);
+  for (const auto& [a, e] : s.segments)
+    for (const double w : {w0, w1})
+      if (a[k] != e[k] && std::min(a[k], e[k]) <= w && w <= std::max(a[k], e[k])) {
+        involve(a);
+        add(a + (w - a[k]) / (e[k] - a[k]) * (e - a));
+      }
+  for (const auto& [o, d] : s.rays)
+    for (const double w : {w0, w1}) {
+      const double t = (w - o[k]) / d[k];  // d[k] != 0: slabs_bounded
+      if (!(t >= 0)) continue;
+      const Vec3 p = o + t * d;
+      if (!finite(p)) return {Vec3(-kInf), Vec3(kInf)};  // overflow: give up the bound
+      involve(o);
+      add(p);
+    }
+  if (b.lo.x > b.hi.x) return b;
+  const double margin = 0x1p-40 * magnitude;
+  b.lo -= margin;
+  b.hi += margin;
+  return b;
 }
 
 // The plane through `origin` spanned by u and v; F(x) = det[u, v, x - origin].
@@ -350,10 +372,27 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
   bool ok = finite(beam.apex) && finite(beam.direction);
   for (const Vec3& p : c) ok &= finite(p);
   if (!ok) throw std::invalid_argument("ConvexBeam: a coordinate is not finite");
-  const bool ortho = beam.orthographic;
+  const bool ortho = beam.orthographic, front = beam.extent == BeamExtent::front;
   const Vec3& d = beam.direction;
   const Vec3 zero(0, 0, 0);
   BeamShape s;
+  s.origin = ortho ? c[0] : beam.apex;
+
+  // The beam's generators.
+  if (ortho) {
+    s.points = c;
+    for (const Vec3& p : c) {
+      s.rays.push_back({p, -d});
+      if (!front) s.rays.push_back({p, d});
+    }
+  } else {
+    s.points = {beam.apex};
+    if (front) s.points.insert(s.points.end(), c.begin(), c.end());
+    else
+      for (const Vec3& p : c) s.rays.push_back({beam.apex, p - beam.apex});
+  }
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    for (std::size_t j = i + 1; j < s.points.size(); ++j) s.segments.push_back({s.points[i], s.points[j]});
 
   // Side planes: through the apex and an edge, or through an edge along d.
   // Inside is the side of the other corners; an edge whose other corners
@@ -375,8 +414,8 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
     }
     if (plus != minus) sides.push_back({span, plus ? -1 : 1});
   }
-  // The polygon's plane through the corners spanning the largest triangle
-  // with corner 0 (doubles only choose), oriented away from the viewer.
+  // The polygon's normal, from the corners spanning the largest triangle
+  // with corner 0 (doubles only choose).
   std::size_t b = 1, e = 2;
   double best = -1;
   for (std::size_t i = 1; i + 1 < n; ++i)
@@ -384,59 +423,56 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
       const double area = glm::length(glm::cross(c[i] - c[0], c[j] - c[0]));
       if (area > best) best = area, b = i, e = j;
     }
-  const Diff ab{c[b], c[0]}, ae{c[e], c[0]};
-  const int viewer = ortho ? det_sign(ab, ae, {zero, d}) : det_sign(ab, ae, {beam.apex, c[0]});
 
-  const bool front = beam.extent == BeamExtent::front;
   {
     CGAL::Protect_FPU_rounding<true> upward;
-    for (const auto& [span, sign] : sides) {
-      const IVec nv = icross(idiff(span.u), idiff(span.v));
-      s.planes.push_back(sign < 0 ? make_form(span.origin, -highs(nv), -lows(nv), 0)
-                                  : make_form(span.origin, lows(nv), highs(nv), 0));
-    }
-    if (front && viewer != 0) {
-      // n·(x - c0) <= max over corners of n·(c_j - c0), n pointing away from
-      // the viewer: holds for every corner even if the polygon is not
-      // exactly planar, and the apex (or -d) is strictly on the near side.
-      IVec nv = icross(idiff(ab), idiff(ae));
-      if (viewer > 0) nv = {-nv[0], -nv[1], -nv[2]};
-      double offset = 0;
-      for (std::size_t j = 1; j < n; ++j) offset = std::max(offset, idot(nv, idiff({c[j], c[0]})).sup());
-      s.planes.push_back(make_form(c[0], lows(nv), highs(nv), offset));
-    }
-    // Edges: from the apex through each corner (orthographic: along d), and
-    // the polygon's own edges when the beam stops at it; each crossed with
-    // the three axes.
-    const IVec iapex = ivec(beam.apex), id = ivec(d);
-    std::vector<Vec3> points;
+    const IVec o = ivec(s.origin);
     std::vector<IVec> rays;
+    for (const auto& r : s.rays) rays.push_back(ivec(r.second));
+    // The range of n·(x - O) over the beam's points, to infinity along its
+    // rays but `skip` (one on which it is 0 exactly, which an interval
+    // cannot show; `every`: all are).
+    constexpr std::size_t every = std::numeric_limits<std::size_t>::max();
+    const auto extent = [&](const IVec& nv, std::size_t skip, std::vector<LinearForm>& out) {
+      if (lows(nv) == zero && highs(nv) == zero) return;
+      double lo = kInf, hi = -kInf;
+      for (const Vec3& p : s.points) {
+        const Interval v = idot(nv, isub(ivec(p), o));
+        lo = std::min(lo, v.inf());
+        hi = std::max(hi, v.sup());
+      }
+      for (std::size_t r = 0; r < rays.size() && skip != every; ++r) {
+        if (r == skip) continue;
+        const Interval v = idot(nv, rays[r]);
+        if (v.sup() > 0) hi = kInf;
+        if (v.inf() < 0) lo = -kInf;
+      }
+      if (lo > -kInf || hi < kInf) out.push_back(make_form(lows(nv), highs(nv), lo, hi));
+    };
+    for (const auto& [span, sign] : sides) {
+      // sign·n·(x - o) <= 0, so sign·n·(x - O) <= sign·n·(o - O).
+      IVec nv = icross(idiff(span.u), idiff(span.v));
+      if (sign < 0) nv = {-nv[0], -nv[1], -nv[2]};
+      s.planes.push_back(make_form(lows(nv), highs(nv), -kInf, idot(nv, isub(ivec(span.origin), o)).sup()));
+    }
+    // Along the polygon's normal: the front part is between the apex (or
+    // infinitely far) and the corners, even if they are not exactly in one
+    // plane; a whole perspective beam is beyond the apex; a flat beam (the
+    // apex in the plane) is within rounding of the plane.
+    const std::size_t none = rays.size();
+    extent(icross(isub(ivec(c[b]), ivec(c[0])), isub(ivec(c[e]), ivec(c[0]))), none, s.planes);
+    // Edges: from the apex through each corner (orthographic: along d, on
+    // which every ray is), and the polygon's own edges when the beam stops
+    // at it; each crossed with the three axes.
     for (int i = 0; i < 3; ++i) {
       IVec axis{Interval(0), Interval(0), Interval(0)};
       axis[i] = Interval(1);
-      if (ortho) {
-        points.assign(c.begin() + 1, c.end());
-        add_extent(c[0], icross(id, axis), points, {}, s.edge_axes);
-      } else {
-        for (std::size_t j = 0; j < n; ++j) {
-          points.clear();
-          rays.clear();
-          for (std::size_t k = 0; k < n; ++k)
-            if (k != j) front ? points.push_back(c[k]) : rays.push_back(isub(ivec(c[k]), iapex));
-          add_extent(beam.apex, icross(isub(ivec(c[j]), iapex), axis), points, rays, s.edge_axes);
-        }
-      }
-      if (!front) continue;
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t next = (k + 1) % n;
-        points.clear();
-        rays.clear();
-        if (ortho) rays.push_back({-id[0], -id[1], -id[2]});
-        else points.push_back(beam.apex);
-        for (std::size_t m = 0; m < n; ++m)
-          if (m != k && m != next) points.push_back(c[m]);
-        add_extent(c[k], icross(isub(ivec(c[next]), ivec(c[k])), axis), points, rays, s.edge_axes);
-      }
+      if (ortho)
+        extent(icross(ivec(d), axis), every, s.edge_axes);
+      else
+        for (std::size_t j = 0; j < n; ++j) extent(icross(isub(ivec(c[j]), ivec(beam.apex)), axis), front ? none : j, s.edge_axes);
+      if (front)
+        for (std::size_t k = 0; k < n; ++k) extent(icross(isub(ivec(c[(k + 1) % n]), ivec(c[k])), axis), none, s.edge_axes);
     }
   }
 
@@ -467,6 +503,9 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
   s.axis = 0;
   for (int i = 1; i < 3; ++i)
     if (std::fabs(along[i]) > std::fabs(along[s.axis])) s.axis = i;
+  bool up = false, down = false;
+  for (const auto& r : s.rays) up |= r.second[s.axis] >= 0, down |= r.second[s.axis] <= 0;
+  s.slabs_bounded = ortho ? d[s.axis] != 0 : !(up && down);
   return s;
 }
 
@@ -506,8 +545,10 @@ bool walk_beam(const SceneGrid& grid, const ConvexBeam& beam, const BeamShape& s
     for (int side = 0; side < (dist == 0 ? 1 : 2); ++side) {
       const int slab = side == 0 ? first + dist : first - dist;
       if (slab < lo || slab > hi) continue;
-      std::array<int, 6> block = r;
+      std::array<int, 6> block = grid.cell_range(slab_box(s, grid.wall(k, slab), grid.wall(k, slab + 1)));
+      for (int i = 0; i < 3; ++i) block[2 * i] = std::max(block[2 * i], r[2 * i]), block[2 * i + 1] = std::min(block[2 * i + 1], r[2 * i + 1]);
       block[2 * k] = block[2 * k + 1] = slab;
+      if (block[0] > block[1] || block[2] > block[3] || block[4] > block[5]) continue;
       cells.clear();
       collect_cells(grid, s, beam, block, cells);
       for (const std::uint32_t cell : cells)

@@ -14,6 +14,7 @@
 #include <CGAL/intersections.h>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include "beams/scene_grid.h"
 #include "gmap/scene.h"
@@ -384,9 +385,11 @@ TEST(SceneGrid, CandidatesAreFewOnABigScene) {
 
 // ---- Beams -------------------------------------------------------------------
 
-// The beam within `reach` times its polygon's distance, as tetrahedra, exactly.
+// The beam within `reach` times its polygon's distance (orthographic: times
+// the polygon's size, d being a unit-ish vector), as tetrahedra, exactly.
 std::vector<K::Tetrahedron_3> beam_pieces(const ConvexBeam& beam, double reach) {
   const std::vector<Vec3>& c = beam.polygon;
+  if (beam.orthographic) reach *= glm::length(c[1] - c[0]) / glm::length(beam.direction);
   std::vector<Point> near, far;  // the beam between the two polygons
   for (const Vec3& p : c) {
     if (beam.orthographic) {
@@ -486,10 +489,35 @@ TEST(SceneGrid, BeamWalkVisitsEveryCellAndFaceTheBeamMeets) {
     // With the edge axes the test is exact but for the slack: a generic beam gets no extra cell.
     EXPECT_EQ(visited, met);
   }
+  // Not convex (a dart, reflex corner first): the beam over its hull is walked.
+  SCOPED_TRACE("dart");
+  check_beam(grid, ConvexBeam::from_apex({0.5, 1.4, 0.5}, {{0.5, 0.4, 0.45}, {0.2, 0.4, 0.2}, {0.5, 0.45, 0.9}, {0.8, 0.4, 0.2}},
+                                         BeamExtent::front));
+  // Wide: the apex just above a large polygon inside the grid, so the beam
+  // spreads both ways along the slab axis.
+  SCOPED_TRACE("wide");
+  check_beam(grid, ConvexBeam::from_apex({0.5, 0.5, 0.52}, {{0.1, 0.1, 0.5}, {0.9, 0.1, 0.5}, {0.5, 0.9, 0.5}}, BeamExtent::whole));
   // A quad polygon, and an apex on a grid vertex.
   const Vec3 v(grid.wall(0, 2), grid.wall(1, 2), grid.wall(2, 2));
   check_beam(grid, ConvexBeam::from_apex(v, {{0.2, 0.1, 0.9}, {0.8, 0.1, 0.9}, {0.8, 0.7, 0.95}, {0.2, 0.7, 0.95}}, BeamExtent::whole));
   check_beam(grid, ConvexBeam::along({0, 0, -1}, {{0.2, 0.1, 0.5}, {0.8, 0.1, 0.5}, {0.8, 0.7, 0.5}, {0.2, 0.7, 0.5}}, BeamExtent::front));
+}
+
+TEST(SceneGrid, BeamsInHugeAndTinyScenes) {
+  for (const double scale : {1e30, 1e-30}) {
+    SCOPED_TRACE(scale);
+    std::mt19937_64 rng(12);
+    const Scene scene = scene_of(random_triangles(100, 0.2, rng, scale));
+    const SceneGrid grid(scene);
+    for (int i = 0; i < 8; ++i) {
+      const std::vector<Vec3> polygon = face_polygon(scene, std::uint32_t(rng() % scene.faces.size()));
+      const BeamExtent extent = i % 2 ? BeamExtent::whole : BeamExtent::front;
+      const ConvexBeam beam = i % 4 < 2 ? ConvexBeam::from_apex(scale * random_point(rng, -0.5, 1.5), polygon, extent)
+                                        : ConvexBeam::along(random_point(rng, -1, 1), polygon, extent);
+      const auto [visited, met] = check_beam(grid, beam);
+      EXPECT_EQ(visited, met) << "beam " << i;
+    }
+  }
 }
 
 TEST(SceneGrid, ABeamThroughASmallFarFaceVisitsFewCells) {
@@ -503,11 +531,17 @@ TEST(SceneGrid, ABeamThroughASmallFarFaceVisitsFewCells) {
   EXPECT_EQ(visited, met);
   EXPECT_LE(visited, 2u * grid.dim(2));  // a column or two of the 20^3 cells
   EXPECT_LT(grid.faces_in_beam(beam).size(), 20u);
-  // Degenerate: the apex in the polygon's plane gives the box around it.
+  // Degenerate: the apex in the polygon's plane; the flat triangle it spans
+  // with the polygon is walked as such (its cells touch z = 0.1, and the
+  // box of the apex and the polygon).
   const ConvexBeam flat = ConvexBeam::from_apex({0.9, 0.9, 0.1}, small, BeamExtent::front);
   const std::vector<std::uint32_t> flat_cells = beam_cells(grid, flat);
-  EXPECT_FALSE(flat_cells.empty());
-  EXPECT_LE(flat_cells.size(), std::size_t(grid.dim(0) * grid.dim(1)));
+  EXPECT_GE(flat_cells.size(), 4u);
+  EXPECT_LE(flat_cells.size(), 30u);
+  for (const std::uint32_t c : flat_cells) {
+    const GridBox box = grid.cell_box(c);
+    EXPECT_TRUE(box.lo.z <= 0.1 && 0.1 <= box.hi.z && box.hi.x >= 0.5 && box.lo.x <= 0.9 && box.hi.y >= 0.5 && box.lo.y <= 0.9);
+  }
   EXPECT_THROW(grid.faces_in_beam(ConvexBeam::from_apex(light, {{0, 0, 0}, {1, 0, 0}}, BeamExtent::front)),
                std::invalid_argument);
 }
