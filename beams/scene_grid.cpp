@@ -8,14 +8,17 @@
 //   is needed there: nothing is rounded between the face's corners and the
 //   comparison (a computed index is only a first guess, corrected against
 //   the walls).
-// - Segments and beams are tested against cell boxes with affine forms
-//   F(x) = n·(x - o) whose exact value (on the input doubles) is bounded by
-//   the computed one plus a slack proven from the rounding errors
-//   (make_form): a box is skipped only if F is certainly > 0 on all of it.
-//   The forms' normals, the clipped extent of a segment and its first point
-//   are computed in interval arithmetic (CGAL::Interval_nt), so they
-//   enclose the exact values. Decisions that fix a plane's orientation
-//   (which side is inside) are exact (det_sign: intervals, then Epeck).
+// - Segments and beams are tested against boxes with affine forms
+//   F(x) = n·(x - O) and limits lower <= F <= upper that hold on the whole
+//   segment or beam; the exact F (on the input doubles) is within the
+//   computed one plus a slack proven from the rounding errors (make_form),
+//   and a box is skipped only if F is certainly beyond a limit on all of
+//   it. The normals and limits, the clipped extent of a segment and its
+//   first point are computed in interval arithmetic (CGAL::Interval_nt),
+//   so they enclose the exact values; the decision of which side of a
+//   plane is inside is exact (det_sign: intervals, then Epeck). The forms
+//   are the separating axes of the two convex shapes (the box's axes are
+//   the bounds): the tests are exact but for that slack.
 // - The segment walk visits, from the cells around the segment's first
 //   point in the grid, the forward face neighbours (one step up on an axis
 //   the segment moves up, down where it moves down) that pass the test.
@@ -31,16 +34,15 @@
 //   rounding is monotone, so it comes first, and a cell is queued once.
 #include "beams/scene_grid.h"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <stdexcept>
-
 #include <CGAL/FPU.h>
 #include <CGAL/Interval_nt.h>
 
+#include <algorithm>
+#include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <limits>
+#include <stdexcept>
 
 #include "gmap/exact.h"
 
@@ -177,7 +179,6 @@ SegmentShape prepare_segment(const Vec3& origin, const Diff& dir, double t0, dou
     s.misses = true;
     return s;
   }
-  std::array<Vec3, 3> normal_lo, normal_hi;
   {
     CGAL::Protect_FPU_rounding<true> upward;
     const IVec o = ivec(origin), d = idiff(dir);
@@ -219,11 +220,9 @@ SegmentShape prepare_segment(const Vec3& origin, const Diff& dir, double t0, dou
       n[i] = -d[j];
       n[j] = d[i];
       n[k] = Interval(0);
-      normal_lo[i] = lows(n);
-      normal_hi[i] = highs(n);
+      s.sides[i] = make_form(lows(n), highs(n), 0, 0);
     }
   }
-  for (int i = 0; i < 3; ++i) s.sides[i] = make_form(normal_lo[i], normal_hi[i], 0, 0);
   return s;
 }
 
@@ -328,7 +327,9 @@ GridBox slab_box(const BeamShape& s, double w0, double w1) {
   const int k = s.axis;
   GridBox b{Vec3(kInf), Vec3(-kInf)};
   double magnitude = std::max(std::fabs(w0), std::fabs(w1));
-  const auto involve = [&](const Vec3& p) { magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}); };
+  const auto involve = [&](const Vec3& p) {
+    magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+  };
   const auto add = [&](const Vec3& p) {
     b.lo = glm::min(b.lo, p);
     b.hi = glm::max(b.hi, p);
@@ -387,7 +388,8 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
     }
   } else {
     s.points = {beam.apex};
-    if (front) s.points.insert(s.points.end(), c.begin(), c.end());
+    if (front)
+      s.points.insert(s.points.end(), c.begin(), c.end());
     else
       for (const Vec3& p : c) s.rays.push_back({beam.apex, p - beam.apex});
   }
@@ -404,7 +406,8 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
     const Vec3& p = c[k];
     const Vec3& q = c[(k + 1) % n];
     if (p == q) continue;
-    const PlaneSpan span = ortho ? PlaneSpan{p, {q, p}, {d, zero}} : PlaneSpan{beam.apex, {p, beam.apex}, {q, beam.apex}};
+    const PlaneSpan span =
+        ortho ? PlaneSpan{p, {q, p}, {d, zero}} : PlaneSpan{beam.apex, {p, beam.apex}, {q, beam.apex}};
     bool plus = false, minus = false;
     for (std::size_t j = 0; j < n; ++j) {
       if (j == k || j == (k + 1) % n) continue;
@@ -470,9 +473,11 @@ BeamShape prepare_beam(const ConvexBeam& beam) {
       if (ortho)
         extent(icross(ivec(d), axis), every, s.edge_axes);
       else
-        for (std::size_t j = 0; j < n; ++j) extent(icross(isub(ivec(c[j]), ivec(beam.apex)), axis), front ? none : j, s.edge_axes);
+        for (std::size_t j = 0; j < n; ++j)
+          extent(icross(isub(ivec(c[j]), ivec(beam.apex)), axis), front ? none : j, s.edge_axes);
       if (front)
-        for (std::size_t k = 0; k < n; ++k) extent(icross(isub(ivec(c[(k + 1) % n]), ivec(c[k])), axis), none, s.edge_axes);
+        for (std::size_t k = 0; k < n; ++k)
+          extent(icross(isub(ivec(c[(k + 1) % n]), ivec(c[k])), axis), none, s.edge_axes);
     }
   }
 
@@ -538,15 +543,16 @@ bool walk_beam(const SceneGrid& grid, const ConvexBeam& beam, const BeamShape& s
     if (r[2 * i] > r[2 * i + 1]) return true;
   const int k = s.axis, lo = r[2 * k], hi = r[2 * k + 1];
   // Slabs by increasing distance from the apex's slab (orthographic: from the near end).
-  const int first = beam.orthographic ? (beam.direction[k] >= 0 ? lo : hi)
-                                      : std::clamp(grid.last_cell(k, beam.apex[k]), lo, hi);
+  const int first =
+      beam.orthographic ? (beam.direction[k] >= 0 ? lo : hi) : std::clamp(grid.last_cell(k, beam.apex[k]), lo, hi);
   std::vector<std::uint32_t> cells;
   for (int dist = 0; first - dist >= lo || first + dist <= hi; ++dist)
     for (int side = 0; side < (dist == 0 ? 1 : 2); ++side) {
       const int slab = side == 0 ? first + dist : first - dist;
       if (slab < lo || slab > hi) continue;
       std::array<int, 6> block = grid.cell_range(slab_box(s, grid.wall(k, slab), grid.wall(k, slab + 1)));
-      for (int i = 0; i < 3; ++i) block[2 * i] = std::max(block[2 * i], r[2 * i]), block[2 * i + 1] = std::min(block[2 * i + 1], r[2 * i + 1]);
+      for (int i = 0; i < 3; ++i)
+        block[2 * i] = std::max(block[2 * i], r[2 * i]), block[2 * i + 1] = std::min(block[2 * i + 1], r[2 * i + 1]);
       block[2 * k] = block[2 * k + 1] = slab;
       if (block[0] > block[1] || block[2] > block[3] || block[4] > block[5]) continue;
       cells.clear();
@@ -647,7 +653,8 @@ SceneGrid::SceneGrid(const Scene& scene, const GridOptions& options) : scene_(&s
     all.lo = glm::min(all.lo, boxes[f].lo);
     all.hi = glm::max(all.hi, boxes[f].hi);
   }
-  const std::uint64_t max_entries = std::min<std::uint64_t>(options.max_entries, std::numeric_limits<std::uint32_t>::max());
+  const std::uint64_t max_entries =
+      std::min<std::uint64_t>(options.max_entries, std::numeric_limits<std::uint32_t>::max());
   double target = std::clamp(options.cells_per_face * double(face_count), 1.0, double(std::max(options.max_cells, 1u)));
   for (;;) {
     dims_ = grid_dims(all, target, std::max(options.max_cells, 1u));
@@ -667,8 +674,7 @@ SceneGrid::SceneGrid(const Scene& scene, const GridOptions& options) : scene_(&s
       total += std::uint64_t(r[1] - r[0] + 1) * (r[3] - r[2] + 1) * (r[5] - r[4] + 1);
     }
     if (total <= max_entries) break;
-    if (cell_count_ == 1)
-      throw std::length_error("SceneGrid: more faces than GridOptions::max_entries");
+    if (cell_count_ == 1) throw std::length_error("SceneGrid: more faces than GridOptions::max_entries");
     target = std::max(1.0, target / 2);
   }
   // Compressed rows: count, prefix sums, fill (faces ascending per cell).
@@ -689,7 +695,8 @@ SceneGrid::SceneGrid(const Scene& scene, const GridOptions& options) : scene_(&s
 
 GridBox SceneGrid::bounds() const {
   if (cell_count_ == 0) return {Vec3(0), Vec3(0)};
-  return {{walls_[0].front(), walls_[1].front(), walls_[2].front()}, {walls_[0].back(), walls_[1].back(), walls_[2].back()}};
+  return {{walls_[0].front(), walls_[1].front(), walls_[2].front()},
+          {walls_[0].back(), walls_[1].back(), walls_[2].back()}};
 }
 
 std::array<int, 3> SceneGrid::cell_coords(std::uint32_t cell) const {
@@ -788,7 +795,8 @@ std::vector<std::uint32_t> candidates(const SceneGrid& grid, Walk walk, Keep kee
   });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
-  out.erase(std::remove_if(out.begin(), out.end(), [&](std::uint32_t f) { return !keep(grid.face_box(f)); }), out.end());
+  out.erase(std::remove_if(out.begin(), out.end(), [&](std::uint32_t f) { return !keep(grid.face_box(f)); }),
+            out.end());
   return out;
 }
 

@@ -7,8 +7,9 @@
 // exact segment or beam touches, even only at an edge or a corner of the
 // cell, is visited, and a face is listed in every cell its bounding box
 // touches. A cell is skipped only when a test in doubles with a proven
-// error bound (scene_grid.cpp) shows it strictly apart, so the extra cells
-// are those within a few ulps of the segment or beam. No CGAL here.
+// error bound (scene_grid.cpp) shows it strictly apart; the tests are the
+// complete separating-axis tests, so the extra cells are those within a
+// few ulps of the segment or beam. No CGAL here.
 #pragma once
 
 #include <array>
@@ -77,8 +78,8 @@ struct GridOptions {
   // measured 2 as a good value for shadow rays and light beams
   // (BENCHMARKS.md, "Scene grid").
   double cells_per_face = 2;
-  std::uint32_t max_cells = 1u << 22;        // 16 MiB of cell offsets
-  std::uint64_t max_entries = 1ull << 27;    // face references (512 MiB); the grid coarsens to fit
+  std::uint32_t max_cells = 1u << 22;      // 16 MiB of cell offsets
+  std::uint64_t max_entries = 1ull << 27;  // face references (512 MiB); the grid coarsens to fit
 };
 
 // An axis-aligned box, closed; sides may be infinite where a walk needs it.
@@ -91,8 +92,8 @@ struct GridBox {
 class FaceMailbox {
  public:
   explicit FaceMailbox(std::size_t face_count) : stamps_(face_count, 0) {}
-  void clear();                           // a new walk: O(1)
-  bool first_offer(std::uint32_t face);   // true the first time since clear()
+  void clear();                          // a new walk: O(1)
+  bool first_offer(std::uint32_t face);  // true the first time since clear()
 
  private:
   std::vector<std::uint32_t> stamps_;
@@ -136,8 +137,7 @@ class SceneGrid {
   // The cells the segment {origin + t·direction : t_min <= t <= t_max}
   // touches, in order of the parameter where it enters them (t_max may be
   // +infinity: a ray). Returns false if the visitor stopped the walk.
-  bool for_each_cell(const Vec3& origin, const Vec3& direction, double t_min, double t_max,
-                     IndexVisitor visit) const;
+  bool for_each_cell(const Vec3& origin, const Vec3& direction, double t_min, double t_max, IndexVisitor visit) const;
   // The same for the segment from p to q exactly (no rounded direction).
   bool for_each_cell_on_segment(const Vec3& p, const Vec3& q, IndexVisitor visit) const;
   // The cells the beam touches, slab by slab along the axis its sight lines
@@ -146,8 +146,8 @@ class SceneGrid {
   // slabs by increasing distance from it (orthographic: from the side the
   // sight lines come from). Within a slab, halves nearer the apex first.
   // A degenerate beam (apex in the polygon's plane, or direction parallel
-  // to it) is flat; it is walked as the box around it (front) or as every
-  // cell its side planes allow (whole).
+  // to it) is flat, and walked conservatively like the others. Throws
+  // std::invalid_argument for fewer than 3 corners or a non-finite one.
   bool for_each_cell(const ConvexBeam& beam, IndexVisitor visit) const;
 
   // The cells whose closed box meets a closed box: x0, x1, y0, y1, z0, z1

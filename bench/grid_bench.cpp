@@ -11,19 +11,18 @@
 //   build/bin/grid_bench [QUERIES]     (Release, -DFAISCEAU_BENCH=ON; default 2000)
 // Prints a Markdown table (BENCHMARKS.md, "Scene grid"); every time is the
 // fastest of 5 runs.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/intersections.h>
-
-#include <glm/geometric.hpp>
 
 #include "beams/beam.h"
 #include "beams/camera_frame.h"
@@ -59,7 +58,8 @@ Vec3 centroid(const std::vector<Vec3>& corners) {
 bool segment_meets(const Scene& s, std::uint32_t f, const K::Segment_3& seg) {
   const Face& face = s.faces[f];
   for (std::uint32_t k = 1; k + 1 < face.corner_count; ++k)
-    if (CGAL::do_intersect(seg, K::Triangle_3(point(s.corner(face, 0)), point(s.corner(face, k)), point(s.corner(face, k + 1)))))
+    if (CGAL::do_intersect(
+            seg, K::Triangle_3(point(s.corner(face, 0)), point(s.corner(face, k)), point(s.corner(face, k + 1)))))
       return true;
   return false;
 }
@@ -152,7 +152,8 @@ BeamRun beams_grid(const SceneGrid& grid, const Vec3& light, const std::vector<Q
     const std::vector<Vec3> corners = corners_of(grid.scene(), q.face);
     const CameraFrame frame = light_frame(light, q.from);
     const Beam beam(frame, corners);
-    const std::vector<std::uint32_t> found = grid.faces_in_beam(ConvexBeam::from_apex(light, corners, BeamExtent::front));
+    const std::vector<std::uint32_t> found =
+        grid.faces_in_beam(ConvexBeam::from_apex(light, corners, BeamExtent::front));
     run.candidates += found.size();
     std::vector<std::uint32_t>& out = run.shadowing.emplace_back();
     for (const std::uint32_t f : found)
@@ -171,14 +172,15 @@ std::size_t missed_by_grid(const Scene& s, const Vec3& light, const std::vector<
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const std::vector<Vec3> c = corners_of(s, queries[i].face);
     std::vector<K::Tetrahedron_3> beam;
-    for (std::size_t k = 1; k + 1 < c.size(); ++k) beam.emplace_back(point(light), point(c[0]), point(c[k]), point(c[k + 1]));
+    for (std::size_t k = 1; k + 1 < c.size(); ++k)
+      beam.emplace_back(point(light), point(c[0]), point(c[k]), point(c[k + 1]));
     for (const std::uint32_t f : brute.shadowing[i]) {
       if (std::binary_search(grid.shadowing[i].begin(), grid.shadowing[i].end(), f)) continue;
       const Face& face = s.faces[f];
       for (std::uint32_t k = 1; k + 1 < face.corner_count; ++k)
         for (const K::Tetrahedron_3& t : beam)
-          missed += CGAL::do_intersect(t, K::Triangle_3(point(s.corner(face, 0)), point(s.corner(face, k)),
-                                                        point(s.corner(face, k + 1))));
+          missed += CGAL::do_intersect(
+              t, K::Triangle_3(point(s.corner(face, 0)), point(s.corner(face, k)), point(s.corner(face, k + 1))));
     }
   }
   return missed;
@@ -190,7 +192,8 @@ struct NamedScene {
 };
 
 int run(int query_count) {
-  const std::filesystem::path work = std::filesystem::temp_directory_path() / ("faisceau-grid-bench-" + std::to_string(getpid()));
+  const std::filesystem::path work =
+      std::filesystem::temp_directory_path() / ("faisceau-grid-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(work);
   std::vector<NamedScene> scenes;
   scenes.push_back({"bunny", load_scene(std::string(FAISCEAU_DATA) + "/scenes/bunny.json", nullptr)});
@@ -205,8 +208,9 @@ int run(int query_count) {
   std::filesystem::remove_all(work);
 
   bool agree = true;
-  std::printf("| scene | faces | λ | cells | entries / face | build (ms) | segment candidates | segment grid (µs) | "
-              "segment brute (µs) | speed-up | beam candidates | beam grid (µs) | beam brute (µs) | speed-up |\n");
+  std::printf(
+      "| scene | faces | λ | cells | entries / face | build (ms) | segment candidates | segment grid (µs) | "
+      "segment brute (µs) | speed-up | beam candidates | beam grid (µs) | beam brute (µs) | speed-up |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const NamedScene& named : scenes) {
     const Scene& s = named.scene;
@@ -254,11 +258,11 @@ int run(int query_count) {
       const double n = double(queries.size()), nf = double(few.size());
       const double seg_us = seg.seconds / n * 1e6, seg_brute_us = seg_brute.seconds / nf * 1e6;
       const double beam_us = beam.seconds / n * 1e6, beam_brute_us = beam_brute.seconds / nf * 1e6;
-      std::printf("| %s | %zu | %g | %u (%d×%d×%d) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f× | %.1f | %.1f | %.0f | %.0f× |\n",
-                  named.name.c_str(), s.faces.size(), lambda, grid.cell_count(), grid.dim(0), grid.dim(1), grid.dim(2),
-                  double(grid.entry_count()) / s.faces.size(), build * 1e3, seg.candidates / n, seg_us,
-                  seg_brute_us, seg_brute_us / seg_us, beam.candidates / n, beam_us, beam_brute_us,
-                  beam_brute_us / beam_us);
+      std::printf(
+          "| %s | %zu | %g | %u (%d×%d×%d) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f× | %.1f | %.1f | %.0f | %.0f× |\n",
+          named.name.c_str(), s.faces.size(), lambda, grid.cell_count(), grid.dim(0), grid.dim(1), grid.dim(2),
+          double(grid.entry_count()) / s.faces.size(), build * 1e3, seg.candidates / n, seg_us, seg_brute_us,
+          seg_brute_us / seg_us, beam.candidates / n, beam_us, beam_brute_us, beam_brute_us / beam_us);
       std::fflush(stdout);
     }
   }

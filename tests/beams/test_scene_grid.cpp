@@ -3,18 +3,16 @@
 // same doubles) is in the walk, cells come front to back, and the
 // degenerate cases: walls, corners, zero length, outside starts, huge and
 // tiny coordinates, flat and single-face scenes.
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/intersections.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
-#include <set>
-
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/intersections.h>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <random>
+#include <set>
 
 #include "beams/scene_grid.h"
 #include "gmap/scene.h"
@@ -47,7 +45,9 @@ Scene scene_of(const Polygons& polygons) {
   return s;
 }
 
-double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
 Vec3 random_point(std::mt19937_64& rng, double lo, double hi) {
   return {uniform(rng, lo, hi), uniform(rng, lo, hi), uniform(rng, lo, hi)};
 }
@@ -84,7 +84,9 @@ struct Probe {
   }
   bool touches(const std::vector<K::Triangle_3>& face) const {
     for (const K::Triangle_3& t : face)
-      if (ray ? CGAL::do_intersect(K::Ray_3(a, b), t) : a == b ? t.has_on(a) : CGAL::do_intersect(K::Segment_3(a, b), t))
+      if (ray      ? CGAL::do_intersect(K::Ray_3(a, b), t)
+          : a == b ? t.has_on(a)
+                   : CGAL::do_intersect(K::Segment_3(a, b), t))
         return true;
     return false;
   }
@@ -236,27 +238,29 @@ TEST(SceneGrid, SegmentsOnWallsEdgesAndCorners) {
   const auto vertex = [&](int i, int j, int k) { return Vec3(grid.wall(0, i), grid.wall(1, j), grid.wall(2, k)); };
   const GridBox b = grid.bounds();
   std::vector<std::pair<Vec3, Vec3>> cases = {
-      {vertex(1, 1, 1), vertex(3, 3, 3)},                               // grid vertex to vertex
-      {vertex(0, 0, 0), vertex(grid.dim(0), grid.dim(1), grid.dim(2))},  // the whole diagonal
-      {vertex(2, 1, 0), vertex(2, 1, grid.dim(2))},                     // along a cell edge line
-      {vertex(2, 0, 1), vertex(2, grid.dim(1), 3)},                     // in a wall plane
-      {vertex(1, 2, 3), vertex(3, 2, 1)},                               // in a wall plane, through a vertex
-      {vertex(2, 2, 2), vertex(2, 2, 2)},                               // zero length at a vertex: 8 cells
-      {vertex(0, 0, 0), vertex(0, 0, 0)},                               // at the grid's corner: 1 cell
-      {Vec3(0.5, 0.5, 0.5), Vec3(0.5, 0.5, 0.5)},                       // a point inside a cell
-      {b.lo - Vec3(1), b.hi + Vec3(1)},                                 // from outside to outside, through
+      {vertex(1, 1, 1), vertex(3, 3, 3)},                                    // grid vertex to vertex
+      {vertex(0, 0, 0), vertex(grid.dim(0), grid.dim(1), grid.dim(2))},      // the whole diagonal
+      {vertex(2, 1, 0), vertex(2, 1, grid.dim(2))},                          // along a cell edge line
+      {vertex(2, 0, 1), vertex(2, grid.dim(1), 3)},                          // in a wall plane
+      {vertex(1, 2, 3), vertex(3, 2, 1)},                                    // in a wall plane, through a vertex
+      {vertex(2, 2, 2), vertex(2, 2, 2)},                                    // zero length at a vertex: 8 cells
+      {vertex(0, 0, 0), vertex(0, 0, 0)},                                    // at the grid's corner: 1 cell
+      {Vec3(0.5, 0.5, 0.5), Vec3(0.5, 0.5, 0.5)},                            // a point inside a cell
+      {b.lo - Vec3(1), b.hi + Vec3(1)},                                      // from outside to outside, through
       {Vec3(b.lo.x - 1, b.lo.y, b.lo.z), Vec3(b.hi.x + 1, b.lo.y, b.lo.z)},  // grazing the grid's edge
-      {Vec3(b.lo.x - 1, 0.5, 0.5), Vec3(b.lo.x, 0.5, 0.5)},             // ending on the grid's face
-      {Vec3(b.lo.x - 2, 0.5, 0.5), Vec3(b.lo.x - 1, 0.5, 0.5)},         // outside, missing
-      {Vec3(0.3, 0.4, 0.5), Vec3(0.3, 0.4, 0.9)},                       // axis-aligned
+      {Vec3(b.lo.x - 1, 0.5, 0.5), Vec3(b.lo.x, 0.5, 0.5)},                  // ending on the grid's face
+      {Vec3(b.lo.x - 2, 0.5, 0.5), Vec3(b.lo.x - 1, 0.5, 0.5)},              // outside, missing
+      {Vec3(0.3, 0.4, 0.5), Vec3(0.3, 0.4, 0.9)},                            // axis-aligned
   };
   for (int i = 0; i < 40; ++i) {  // edges between random grid vertices, some steps apart
     const int x = int(rng() % grid.dim(0)), y = int(rng() % grid.dim(1)), z = int(rng() % grid.dim(2));
-    cases.push_back({vertex(x, y, z), vertex(std::min(x + int(rng() % 3), grid.dim(0)), std::min(y + int(rng() % 3), grid.dim(1)),
-                                             std::min(z + int(rng() % 3), grid.dim(2)))});
+    cases.push_back(
+        {vertex(x, y, z), vertex(std::min(x + int(rng() % 3), grid.dim(0)), std::min(y + int(rng() % 3), grid.dim(1)),
+                                 std::min(z + int(rng() % 3), grid.dim(2)))});
   }
   for (const auto& [p, q] : cases) {
-    SCOPED_TRACE(testing::Message() << "segment " << p.x << "," << p.y << "," << p.z << " -> " << q.x << "," << q.y << "," << q.z);
+    SCOPED_TRACE(testing::Message() << "segment " << p.x << "," << p.y << "," << p.z << " -> " << q.x << "," << q.y
+                                    << "," << q.z);
     const std::vector<std::uint32_t> cells = segment_cells(grid, p, q);
     check_walk(grid, segment_probe(p, q), cells);
     check_segment_faces(grid, p, q);
@@ -329,8 +333,9 @@ TEST(SceneGrid, SingleFaceAndEmptyScene) {
   EXPECT_EQ(empty.cell_count(), 0u);
   int visits = 0;
   EXPECT_TRUE(empty.for_each_cell_on_segment({0, 0, 0}, {1, 1, 1}, [&](std::uint32_t) { ++visits; }));
-  EXPECT_TRUE(empty.for_each_cell(ConvexBeam::from_apex({0, 0, 5}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, BeamExtent::whole),
-                                  [&](std::uint32_t) { ++visits; }));
+  EXPECT_TRUE(
+      empty.for_each_cell(ConvexBeam::from_apex({0, 0, 5}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, BeamExtent::whole),
+                          [&](std::uint32_t) { ++visits; }));
   EXPECT_EQ(visits, 0);
   Scene bad = scene_of({{{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}});
   EXPECT_THROW(SceneGrid{bad}, std::invalid_argument);
@@ -397,7 +402,8 @@ std::vector<K::Tetrahedron_3> beam_pieces(const ConvexBeam& beam, double reach) 
       far.push_back(beam.extent == BeamExtent::front ? exact(p) : exact(p) + exact_vector(beam.direction) * reach);
     } else {
       near.push_back(exact(beam.apex));
-      far.push_back(beam.extent == BeamExtent::front ? exact(p) : exact(beam.apex) + (exact(p) - exact(beam.apex)) * reach);
+      far.push_back(beam.extent == BeamExtent::front ? exact(p)
+                                                     : exact(beam.apex) + (exact(p) - exact(beam.apex)) * reach);
     }
   }
   std::vector<K::Tetrahedron_3> out;
@@ -459,7 +465,8 @@ std::pair<std::size_t, std::size_t> check_beam(const SceneGrid& grid, const Conv
   int axis = 0;
   for (int i = 1; i < 3; ++i)
     if (std::fabs(along[i]) > std::fabs(along[axis])) axis = i;
-  const int first = beam.orthographic ? (along[axis] >= 0 ? 0 : grid.dim(axis) - 1) : grid.last_cell(axis, beam.apex[axis]);
+  const int first =
+      beam.orthographic ? (along[axis] >= 0 ? 0 : grid.dim(axis) - 1) : grid.last_cell(axis, beam.apex[axis]);
   int last_distance = -1;
   for (const std::uint32_t c : cells) {
     const int distance = std::abs(grid.cell_coords(c)[axis] - first);
@@ -491,16 +498,20 @@ TEST(SceneGrid, BeamWalkVisitsEveryCellAndFaceTheBeamMeets) {
   }
   // Not convex (a dart, reflex corner first): the beam over its hull is walked.
   SCOPED_TRACE("dart");
-  check_beam(grid, ConvexBeam::from_apex({0.5, 1.4, 0.5}, {{0.5, 0.4, 0.45}, {0.2, 0.4, 0.2}, {0.5, 0.45, 0.9}, {0.8, 0.4, 0.2}},
+  check_beam(grid, ConvexBeam::from_apex({0.5, 1.4, 0.5},
+                                         {{0.5, 0.4, 0.45}, {0.2, 0.4, 0.2}, {0.5, 0.45, 0.9}, {0.8, 0.4, 0.2}},
                                          BeamExtent::front));
   // Wide: the apex just above a large polygon inside the grid, so the beam
   // spreads both ways along the slab axis.
   SCOPED_TRACE("wide");
-  check_beam(grid, ConvexBeam::from_apex({0.5, 0.5, 0.52}, {{0.1, 0.1, 0.5}, {0.9, 0.1, 0.5}, {0.5, 0.9, 0.5}}, BeamExtent::whole));
+  check_beam(grid, ConvexBeam::from_apex({0.5, 0.5, 0.52}, {{0.1, 0.1, 0.5}, {0.9, 0.1, 0.5}, {0.5, 0.9, 0.5}},
+                                         BeamExtent::whole));
   // A quad polygon, and an apex on a grid vertex.
   const Vec3 v(grid.wall(0, 2), grid.wall(1, 2), grid.wall(2, 2));
-  check_beam(grid, ConvexBeam::from_apex(v, {{0.2, 0.1, 0.9}, {0.8, 0.1, 0.9}, {0.8, 0.7, 0.95}, {0.2, 0.7, 0.95}}, BeamExtent::whole));
-  check_beam(grid, ConvexBeam::along({0, 0, -1}, {{0.2, 0.1, 0.5}, {0.8, 0.1, 0.5}, {0.8, 0.7, 0.5}, {0.2, 0.7, 0.5}}, BeamExtent::front));
+  check_beam(grid, ConvexBeam::from_apex(v, {{0.2, 0.1, 0.9}, {0.8, 0.1, 0.9}, {0.8, 0.7, 0.95}, {0.2, 0.7, 0.95}},
+                                         BeamExtent::whole));
+  check_beam(grid, ConvexBeam::along({0, 0, -1}, {{0.2, 0.1, 0.5}, {0.8, 0.1, 0.5}, {0.8, 0.7, 0.5}, {0.2, 0.7, 0.5}},
+                                     BeamExtent::front));
 }
 
 TEST(SceneGrid, BeamsInHugeAndTinyScenes) {
@@ -540,7 +551,8 @@ TEST(SceneGrid, ABeamThroughASmallFarFaceVisitsFewCells) {
   EXPECT_LE(flat_cells.size(), 30u);
   for (const std::uint32_t c : flat_cells) {
     const GridBox box = grid.cell_box(c);
-    EXPECT_TRUE(box.lo.z <= 0.1 && 0.1 <= box.hi.z && box.hi.x >= 0.5 && box.lo.x <= 0.9 && box.hi.y >= 0.5 && box.lo.y <= 0.9);
+    EXPECT_TRUE(box.lo.z <= 0.1 && 0.1 <= box.hi.z && box.hi.x >= 0.5 && box.lo.x <= 0.9 && box.hi.y >= 0.5 &&
+                box.lo.y <= 0.9);
   }
   EXPECT_THROW(grid.faces_in_beam(ConvexBeam::from_apex(light, {{0, 0, 0}, {1, 0, 0}}, BeamExtent::front)),
                std::invalid_argument);
