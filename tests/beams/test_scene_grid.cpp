@@ -225,7 +225,7 @@ TEST(SceneGrid, SegmentWalkVisitsEveryTouchedCellInOrder) {
   const Scene scene = scene_of(random_triangles(200, 0.2, rng));
   const SceneGrid grid(scene);
   // Generic segments: the conservative test keeps no extra cell.
-  EXPECT_EQ(check_random_segments(grid, 150, 1, rng), 0u);
+  EXPECT_EQ(check_random_segments(grid, 400, 1, rng), 0u);
 }
 
 TEST(SceneGrid, SegmentsOnWallsEdgesAndCorners) {
@@ -274,7 +274,7 @@ TEST(SceneGrid, RaysAndParametricSegments) {
   std::mt19937_64 rng(5);
   const Scene scene = scene_of(random_triangles(150, 0.2, rng));
   const SceneGrid grid(scene);
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 150; ++i) {
     const Vec3 o = random_point(rng, -0.5, 1.5), d = random_point(rng, -1, 1);
     const double t0 = uniform(rng, -1, 0.5), t1 = t0 + uniform(rng, 0, 2);
     check_walk(grid, parametric_probe(o, d, t0, t1), parametric_cells(grid, o, d, t0, t1));
@@ -486,7 +486,7 @@ TEST(SceneGrid, BeamWalkVisitsEveryCellAndFaceTheBeamMeets) {
   std::mt19937_64 rng(10);
   const Scene scene = scene_of(random_triangles(120, 0.2, rng));
   const SceneGrid grid(scene);
-  for (int i = 0; i < 24; ++i) {
+  for (int i = 0; i < 64; ++i) {
     SCOPED_TRACE(i);
     const std::vector<Vec3> polygon = face_polygon(scene, std::uint32_t(rng() % scene.faces.size()));
     const BeamExtent extent = i % 2 ? BeamExtent::whole : BeamExtent::front;
@@ -520,7 +520,7 @@ TEST(SceneGrid, BeamsInHugeAndTinyScenes) {
     std::mt19937_64 rng(12);
     const Scene scene = scene_of(random_triangles(100, 0.2, rng, scale));
     const SceneGrid grid(scene);
-    for (int i = 0; i < 8; ++i) {
+    for (int i = 0; i < 16; ++i) {
       const std::vector<Vec3> polygon = face_polygon(scene, std::uint32_t(rng() % scene.faces.size()));
       const BeamExtent extent = i % 2 ? BeamExtent::whole : BeamExtent::front;
       const ConvexBeam beam = i % 4 < 2 ? ConvexBeam::from_apex(scale * random_point(rng, -0.5, 1.5), polygon, extent)
@@ -540,7 +540,7 @@ TEST(SceneGrid, ABeamThroughASmallFarFaceVisitsFewCells) {
   const ConvexBeam beam = ConvexBeam::from_apex(light, small, BeamExtent::front);
   const auto [visited, met] = check_beam(grid, beam);
   EXPECT_EQ(visited, met);
-  EXPECT_LE(visited, 2u * grid.dim(2));  // a column or two of the 20^3 cells
+  EXPECT_LE(visited, 4u * grid.dim(2));  // one column of the 20^3 cells, four if along a cell edge
   EXPECT_LT(grid.faces_in_beam(beam).size(), 20u);
   // Degenerate: the apex in the polygon's plane; the flat triangle it spans
   // with the polygon is walked as such (its cells touch z = 0.1, and the
