@@ -186,6 +186,20 @@ std::size_t missed_by_grid(const Scene& s, const Vec3& light, const std::vector<
   return missed;
 }
 
+// The grid's part alone: faces_in_segment or faces_in_beam, in seconds.
+double candidates_only(const SceneGrid& grid, const Vec3& light, const std::vector<Query>& queries, bool beams) {
+  volatile std::size_t found = 0;  // keeps the calls
+  const Clock::time_point start = Clock::now();
+  for (const Query& q : queries) {
+    const std::size_t n =
+        beams ? grid.faces_in_beam(ConvexBeam::from_apex(light, corners_of(grid.scene(), q.face), BeamExtent::front))
+                    .size()
+              : grid.faces_in_segment(q.from, light).size();
+    found = found + n;
+  }
+  return seconds_since(start);
+}
+
 struct NamedScene {
   std::string name;
   Scene scene;
@@ -209,9 +223,9 @@ int run(int query_count) {
 
   bool agree = true;
   std::printf(
-      "| scene | faces | λ | cells | entries / face | build (ms) | segment candidates | segment grid (µs) | "
-      "segment brute (µs) | speed-up | beam candidates | beam grid (µs) | beam brute (µs) | speed-up |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "| scene | faces | λ | cells | entries / face | build (ms) | segment: candidates | grid (µs) | + exact (µs) | "
+      "brute (µs) | speed-up | beam: candidates | grid (µs) | + classify (µs) | brute (µs) | speed-up |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const NamedScene& named : scenes) {
     const Scene& s = named.scene;
     const Vec3 light = s.lights.at(0).position;
@@ -244,9 +258,14 @@ int run(int query_count) {
       // The fastest of a few runs: the machine is shared, slower runs measure the neighbours.
       Totals seg = segments_grid(grid, light, queries);
       BeamRun beam = beams_grid(grid, light, queries);
+      double seg_only = kInf, beam_only = kInf;
       for (int r = 1; r < kRuns; ++r) {
         seg.seconds = std::min(seg.seconds, segments_grid(grid, light, queries).seconds);
         beam.seconds = std::min(beam.seconds, beams_grid(grid, light, queries).seconds);
+      }
+      for (int r = 0; r < kRuns; ++r) {
+        seg_only = std::min(seg_only, candidates_only(grid, light, queries, false));
+        beam_only = std::min(beam_only, candidates_only(grid, light, queries, true));
       }
       const Totals seg_few = segments_grid(grid, light, few);
       const std::size_t missed = missed_by_grid(s, light, few, beam_brute, beams_grid(grid, light, few));
@@ -259,10 +278,13 @@ int run(int query_count) {
       const double seg_us = seg.seconds / n * 1e6, seg_brute_us = seg_brute.seconds / nf * 1e6;
       const double beam_us = beam.seconds / n * 1e6, beam_brute_us = beam_brute.seconds / nf * 1e6;
       std::printf(
-          "| %s | %zu | %g | %u (%d×%d×%d) | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f× | %.1f | %.1f | %.0f | %.0f× |\n",
+          "| %s | %zu | %g | %u (%d×%d×%d) | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %.0f× | %.1f | %.1f | %.1f | "
+          "%.0f | "
+          "%.0f× |\n",
           named.name.c_str(), s.faces.size(), lambda, grid.cell_count(), grid.dim(0), grid.dim(1), grid.dim(2),
-          double(grid.entry_count()) / s.faces.size(), build * 1e3, seg.candidates / n, seg_us, seg_brute_us,
-          seg_brute_us / seg_us, beam.candidates / n, beam_us, beam_brute_us, beam_brute_us / beam_us);
+          double(grid.entry_count()) / s.faces.size(), build * 1e3, seg.candidates / n, seg_only / n * 1e6, seg_us,
+          seg_brute_us, seg_brute_us / seg_us, beam.candidates / n, beam_only / n * 1e6, beam_us, beam_brute_us,
+          beam_brute_us / beam_us);
       std::fflush(stdout);
     }
   }
