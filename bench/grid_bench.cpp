@@ -10,7 +10,7 @@
 //
 //   build/bin/grid_bench [QUERIES]     (Release, -DFAISCEAU_BENCH=ON; default 2000)
 // Prints a Markdown table (BENCHMARKS.md, "Scene grid"); every time is the
-// fastest of 5 runs.
+// fastest of 9 runs.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
@@ -35,7 +35,7 @@ namespace {
 using namespace faisceau;
 using K = CGAL::Epick;
 using Clock = std::chrono::steady_clock;
-constexpr int kRuns = 5;
+constexpr int kRuns = 9;
 constexpr double kInf = 1e300;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
