@@ -222,6 +222,7 @@ int run(int query_count) {
   std::filesystem::remove_all(work);
 
   bool agree = true;
+  std::string kept_table;
   std::printf(
       "| scene | faces | λ | cells | entries / face | build (ms) | segment: candidates | grid (µs) | + exact (µs) | "
       "brute (µs) | speed-up | beam: candidates | grid (µs) | + classify (µs) | brute (µs) | speed-up |\n");
@@ -268,7 +269,19 @@ int run(int query_count) {
         beam_only = std::min(beam_only, candidates_only(grid, light, queries, true));
       }
       const Totals seg_few = segments_grid(grid, light, few);
-      const std::size_t missed = missed_by_grid(s, light, few, beam_brute, beams_grid(grid, light, few));
+      const BeamRun beam_few = beams_grid(grid, light, few);
+      const std::size_t missed = missed_by_grid(s, light, few, beam_brute, beam_few);
+      if (lambda == GridOptions().cells_per_face) {
+        const auto kept = [](const BeamRun& r) {
+          std::size_t n = 0;
+          for (const auto& faces : r.shadowing) n += faces.size();
+          return n;
+        };
+        char line[200];
+        std::snprintf(line, sizeof line, "| %s | %zu | %zu | %zu |\n", named.name.c_str(), few.size(), kept(beam_brute),
+                      kept(beam_few));
+        kept_table += line;
+      }
       if (seg_few.hits != seg_brute.hits || missed != 0) {
         std::fprintf(stderr, "grid_bench: %s, λ %g: the grid missed faces (segments: %zu hits of %zu; beams: %zu)\n",
                      named.name.c_str(), lambda, seg_few.hits, seg_brute.hits, missed);
@@ -288,6 +301,10 @@ int run(int query_count) {
       std::fflush(stdout);
     }
   }
+  std::printf(
+      "\nFaces Beam::classify keeps (not outside, in front) at the default λ:\n\n"
+      "| scene | beams | among all faces | among the grid's candidates |\n|---|---:|---:|---:|\n%s",
+      kept_table.c_str());
   return agree ? 0 : 1;
 }
 
