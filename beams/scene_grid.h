@@ -57,7 +57,8 @@ enum class BeamExtent {
 // A convex beam without a camera (beams/beam.h builds one from a camera):
 // the sight lines from an apex, or along a direction, through a convex
 // polygon; for a light beam, the apex is the light and the polygon a face.
-// The polygon has at least 3 corners, in order around it.
+// The polygon has at least 3 corners, in order around it (one that is not
+// convex is walked conservatively, as a shape containing its hull).
 struct ConvexBeam {
   bool orthographic = false;
   Vec3 apex{0, 0, 0};       // perspective
@@ -71,12 +72,12 @@ struct ConvexBeam {
 
 // How fine the grid is.
 struct GridOptions {
-  // λ: the grid has about λ·N cells for N faces (so about 1/λ faces per
-  // cell for small faces), split across the axes in proportion to the box
-  // (cells as close to cubes as the counts allow; an axis along which the
-  // scene is thinner than a cell gets one cell). bench/grid_bench.cpp
-  // measured 2 as a good value for shadow rays and light beams
-  // (BENCHMARKS.md, "Scene grid").
+  // λ: the grid has about λ·N cells for N faces, split across the axes in
+  // proportion to the box (cells as close to cubes as the counts allow; an
+  // axis along which the scene is thinner than a cell gets one cell).
+  // bench/grid_bench.cpp measured 2 as a good value for shadow segments
+  // and light beams, each face then in 2 or 3 cells (BENCHMARKS.md, "Scene
+  // grid").
   double cells_per_face = 2;
   std::uint32_t max_cells = 1u << 22;      // 16 MiB of cell offsets
   std::uint64_t max_entries = 1ull << 27;  // face references (512 MiB); the grid coarsens to fit
@@ -103,7 +104,8 @@ class FaceMailbox {
 class SceneGrid {
  public:
   // Keeps a reference to `scene` (the faces' corners), which must outlive
-  // the grid. Throws std::invalid_argument on a non-finite coordinate.
+  // the grid. Throws std::invalid_argument on a non-finite coordinate, and
+  // std::length_error if even one cell holds more than max_entries faces.
   explicit SceneGrid(const Scene& scene, const GridOptions& options = {});
 
   const Scene& scene() const { return *scene_; }
