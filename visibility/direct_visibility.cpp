@@ -71,6 +71,7 @@ bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
 // mirror's or refracting face's seen through the label `parent` (the
 // thesis's reflection and refraction beams from a virtual eye).
 struct View {
+  explicit View(CameraFrame c) : camera(std::move(c)) {}
   CameraFrame camera;
   int parent = -1;  // the label this view is seen through (-1: the eye); it paints over it
   PathEvent event = PathEvent::eye;
@@ -732,7 +733,7 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
 }
 
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height) {
-  DirectVisibility out{ImageMap(width, height), LabelTable(scene.scene().faces.size())};
+  DirectVisibility out(ImageMap(width, height), LabelTable(scene.scene().faces.size()));
   Effects(scene.scene(), width, height, out).run();
   return out;
 }

@@ -47,6 +47,7 @@ struct VisibilityStats {
 };
 
 struct DirectVisibility {
+  DirectVisibility(ImageMap m, LabelTable l) : map(std::move(m)), labels(std::move(l)) {}
   ImageMap map;        // labels: LabelTable's, or ImageMap::kBackground
   LabelTable labels;   // label f < faces: face f seen by the eye
   VisibilityStats stats;
