@@ -576,6 +576,7 @@ class Effects {
     std::map<int, std::vector<std::size_t>> behind;
     std::vector<std::pair<int, std::size_t>> cast;
     std::map<std::pair<int, std::size_t>, FaceShadow> cache;  // per face and light, whatever the view
+    const SceneGrid grid(scene_);
     for (const int b : bases) {
       const Label& info = labels[b];
       const Face& face = scene_.faces[info.face];
@@ -590,7 +591,7 @@ class Effects {
         }
         auto it = cache.find({info.face, i});
         if (it == cache.end())
-          it = cache.emplace(std::make_pair(info.face, i), shadow_of(scene_, info.face, light, out_.shadow)).first;
+          it = cache.emplace(std::make_pair(info.face, i), shadow_of(grid, info.face, light, out_.shadow)).first;
         if (it->second.covered) behind[b].push_back(i);
         else if (!it->second.polygons.empty()) cast.push_back({b, i});
       }
@@ -683,7 +684,6 @@ std::vector<PathElement> path_of(const Scene& scene, DirectVisibility& vis, int 
   for (const int l : vis.labels.chain(label)) {
     const Label& info = vis.labels[l];
     const Face& face = scene.faces[info.face];
-    const Material& material = material_of(scene, info.face);
     PathElement e;
     e.face = face.source;
     e.object = scene.objects[face.object].name;

@@ -93,7 +93,8 @@ int plane_side_toward(const Scene& scene, const Face& face, const ExactVector3& 
   return int(CGAL::sign(fan_normal(scene, face) * toward));
 }
 
-FaceShadow shadow_of(const Scene& scene, int face_index, const Vec3& light, ShadowStats& stats) {
+FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, ShadowStats& stats) {
+  const Scene& scene = grid.scene();
   const Face& face = scene.faces[std::size_t(face_index)];
   const ExactPoint3 apex = exact(light);
   FaceShadow out;
@@ -104,9 +105,6 @@ FaceShadow shadow_of(const Scene& scene, int face_index, const Vec3& light, Shad
     const Beam beam(Apex::at(light), piece);
     if (beam.degenerate()) continue;
     ++stats.beams;
-    // The beam's bounding box: that of the light and the piece (doubles, exact).
-    Vec3 lo = light, hi = light;
-    for (const auto& c : piece) lo = glm::min(lo, c), hi = glm::max(hi, c);
     // The planes that cut an occluder: the piece's (keep the light's side)
     // and one through the light per edge (keep the inside). On scene points
     // their signs are Epick orientations (exact, filtered doubles); on
@@ -129,17 +127,11 @@ FaceShadow shadow_of(const Scene& scene, int face_index, const Vec3& light, Shad
     if (cuts.front().sign == 0) continue;
     const ExactVector3 normal = cuts.front().normal;
     const ExactPoint3 on_plane = exact(piece[0]);
-    for (std::size_t g = 0; g < scene.faces.size(); ++g) {
+    for (const std::uint32_t g : grid.faces_in_beam(ConvexBeam::from_apex(light, piece, BeamExtent::front))) {
       if (int(g) == face_index) continue;
       const Face& other = scene.faces[g];
       std::vector<Vec3> corners;
-      Vec3 glo(INFINITY), ghi(-INFINITY);
-      for (std::uint32_t k = 0; k < other.corner_count; ++k) {
-        corners.push_back(scene.corner(other, k));
-        glo = glm::min(glo, corners.back());
-        ghi = glm::max(ghi, corners.back());
-      }
-      if (glo.x > hi.x || glo.y > hi.y || glo.z > hi.z || ghi.x < lo.x || ghi.y < lo.y || ghi.z < lo.z) continue;
+      for (std::uint32_t k = 0; k < other.corner_count; ++k) corners.push_back(scene.corner(other, k));
       ++stats.candidates;
       const BeamClass c = beam.classify(corners.data(), std::uint32_t(corners.size()));
       // Only what lies strictly between the light and the piece's plane blocks.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gmap/exact.h"
+#include "beams/scene_grid.h"
 #include "gmap/scene.h"
 
 namespace faisceau {
@@ -49,7 +50,9 @@ struct FaceShadow {
   bool covered = false;
   std::vector<ShadowPolygon> polygons;
 };
-FaceShadow shadow_of(const Scene& scene, int face, const Vec3& light, ShadowStats& stats);
+// Occluder candidates come from the scene's grid: the faces of the cells
+// the light beam (light to piece, front part) meets.
+FaceShadow shadow_of(const SceneGrid& grid, int face, const Vec3& light, ShadowStats& stats);
 
 // The convex pieces of a scene face: itself when convex, else triangles.
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face);
