@@ -559,6 +559,26 @@ std::set<int> ImageMap::labels() const {
   return out;
 }
 
+std::vector<ImageMap::LabelBox> ImageMap::label_boxes() const {
+  std::vector<LabelBox> out;
+  for (auto f = impl_->arr.faces_begin(); f != impl_->arr.faces_end(); ++f) {
+    if (f->data() == kOutside) continue;
+    LabelBox b{f->data(), INFINITY, INFINITY, -INFINITY, -INFINITY};
+    auto c = f->outer_ccb();
+    const auto first = c;
+    do {
+      const auto ix = CGAL::to_interval(c->target()->point().x());
+      const auto iy = CGAL::to_interval(c->target()->point().y());
+      b.x0 = std::min(b.x0, ix.first);
+      b.x1 = std::max(b.x1, ix.second);
+      b.y0 = std::min(b.y0, iy.first);
+      b.y1 = std::max(b.y1, iy.second);
+    } while (++c != first);
+    out.push_back(b);
+  }
+  return out;
+}
+
 std::size_t ImageMap::face_count() const { return impl_->arr.number_of_faces(); }
 std::size_t ImageMap::edge_count() const { return impl_->arr.number_of_edges(); }
 std::size_t ImageMap::vertex_count() const { return impl_->arr.number_of_vertices(); }

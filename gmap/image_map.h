@@ -63,6 +63,14 @@ class ImageMap {
   // The labels some face of the map carries (kOutside excluded).
   std::set<int> labels() const;
 
+  // Each face's label and a box around its outer boundary (doubles,
+  // rounded outwards): where a label may be, for culling.
+  struct LabelBox {
+    int label;
+    double x0, y0, x1, y1;
+  };
+  std::vector<LabelBox> label_boxes() const;
+
   // Removes the edges between faces whose labels have the same key (e.g.
   // the same visibility path), so that the final faces are maximal, and the
   // construction grid. Call once, after the last paint.

@@ -609,11 +609,32 @@ class Effects {
         }
         return l;
       });
+    // Where each face shows (boxes of the map's faces, by base label): a
+    // shadow polygon falling nowhere near is not painted.
+    std::map<int, std::vector<ImageMap::LabelBox>> shows;
+    if (!cast.empty())
+      for (const auto& box : out_.map.label_boxes())
+        if (box.label >= 0)
+          for (const int a : labels.chain(box.label)) shows[labels.base(a)].push_back(box);
     for (const auto& [b, i] : cast) {
       const View& view = views_.at(labels[b].parent);
+      const std::vector<ImageMap::LabelBox>& where = shows[b];
       for (const auto& polygon : cache.at({labels[b].face, i}).polygons) {
         const std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position);
         if (screen.empty()) continue;
+        double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+        for (const auto& p : screen) {
+          const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
+          x0 = std::min(x0, ix.first), x1 = std::max(x1, ix.second);
+          y0 = std::min(y0, iy.first), y1 = std::max(y1, iy.second);
+        }
+        const bool near_face = std::any_of(where.begin(), where.end(), [&](const ImageMap::LabelBox& w) {
+          return w.x0 <= x1 && x0 <= w.x1 && w.y0 <= y1 && y0 <= w.y1;
+        });
+        if (!near_face) {
+          ++out_.shadow.culled;
+          continue;
+        }
         out_.map.paint(screen, [&, b = b, i = i](int existing) {
           ImageMap::Comparison c;
           const int nl = existing < 0 ? -1 : labels.with_light_off(existing, b, i, lights_);
@@ -858,6 +879,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   out.stats.push_back({"light_candidates", double(visibility.shadow.candidates)});
   out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});
   out.stats.push_back({"light_covered_pieces", double(visibility.shadow.covered)});
+  out.stats.push_back({"shadow_polygons_culled", double(visibility.shadow.culled)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   return out;
 }

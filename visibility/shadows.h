@@ -17,6 +17,7 @@ struct ShadowStats {
   std::size_t candidates = 0;  // faces classified against them
   std::size_t polygons = 0;    // shadow polygons cast
   std::size_t covered = 0;     // pieces wholly hidden from the light by one face
+  std::size_t culled = 0;      // shadow polygons far from where their face shows
 };
 
 // A corner of a shadow polygon, given by the point of the occluder that
