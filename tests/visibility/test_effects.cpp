@@ -14,7 +14,9 @@
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
+#include "beams/scene_grid.h"
 #include "support/test_support.h"
 #include "visibility/reference_map_checks.h"
 
@@ -37,10 +39,16 @@ struct Tri {
 class ExactTracer {
  public:
   ExactTracer(const Scene& scene, int width, int height)
-      : scene_(scene), frame_(reference::contract_frame(scene.camera, width, height)) {
-    for (const Face& f : scene.faces)
-      for (std::uint32_t k = 1; k + 1 < f.corner_count; ++k)
+      : scene_(scene), frame_(reference::contract_frame(scene.camera, width, height)), grid_(scene) {
+    for (const Face& f : scene.faces) {
+      tris_of_.emplace_back();
+      for (std::uint32_t k = 1; k + 1 < f.corner_count; ++k) {
+        tris_of_.back().push_back(tris_.size());
         tris_.push_back({f.source, ex(scene.corner(f, 0)), ex(scene.corner(f, k)), ex(scene.corner(f, k + 1))});
+      }
+    }
+    const GridBox box = grid_.bounds();
+    far_ = 4 * (glm::length(box.hi - box.lo) + glm::length(frame_.eye - box.lo)) + 1;
   }
 
   struct Element {
@@ -94,9 +102,24 @@ class ExactTracer {
 
   // Nearest face along origin + t dir, t > 0 (and z >= near for the eye's
   // sight lines); ties to the lowest source index.
+  // Candidates from the scene grid (beams/scene_grid.h, itself tested
+  // against brute force): the faces along a segment well past the scene,
+  // or toward the light. The grid takes doubles: a face it missed because
+  // of that rounding would show here as a mismatch, never hide one.
+  std::vector<const Tri*> along(const P3& from, const Vec3& to) const {
+    std::vector<const Tri*> out;
+    const Vec3 p(CGAL::to_double(from.x()), CGAL::to_double(from.y()), CGAL::to_double(from.z()));
+    for (const std::uint32_t f : grid_.faces_in_segment(p, to))
+      for (const std::size_t t : tris_of_[f]) out.push_back(&tris_[t]);
+    return out;
+  }
+
   std::optional<Hit> nearest(const P3& origin, const V3& dir, bool primary) const {
     std::optional<Hit> best;
-    for (const Tri& tri : tris_) {
+    const Vec3 d(CGAL::to_double(dir.x()), CGAL::to_double(dir.y()), CGAL::to_double(dir.z()));
+    const Vec3 o(CGAL::to_double(origin.x()), CGAL::to_double(origin.y()), CGAL::to_double(origin.z()));
+    for (const Tri* candidate : along(origin, o + glm::normalize(d) * far_)) {
+      const Tri& tri = *candidate;
       const V3 n = CGAL::cross_product(tri.b - tri.a, tri.c - tri.a);
       const FT along = n * dir;
       if (CGAL::is_zero(along)) continue;
@@ -116,7 +139,8 @@ class ExactTracer {
     const P3 l = ex(light);
     if (CGAL::sign(hit.normal * (l - hit.point)) != -CGAL::sign(hit.normal * dir)) return false;
     const K::Segment_3 segment(hit.point, l);
-    for (const Tri& tri : tris_) {
+    for (const Tri* candidate : along(hit.point, light)) {
+      const Tri& tri = *candidate;
       const K::Triangle_3 t(tri.a, tri.b, tri.c);
       if (!CGAL::do_intersect(segment, t)) continue;
       const auto x = CGAL::intersection(segment, t);
@@ -132,7 +156,10 @@ class ExactTracer {
 
   const Scene& scene_;
   reference::ContractFrame frame_;
+  SceneGrid grid_;
   std::vector<Tri> tris_;
+  std::vector<std::vector<std::size_t>> tris_of_;  // per scene face
+  double far_ = 1;
 };
 
 bool inside_ring(const Ring& ring, const glm::dvec2& p) {
@@ -267,6 +294,9 @@ TEST(Effects, FacingMirrorsStopAtTheDepthLimit) {
   EXPECT_GT(truncated, 0u);
 }
 TEST(Effects, GlassSlabShadowsOnTheEyesFaces) { check_data_scene("glass-slab", 6); }
+TEST(Effects, PolyhedraShadows) { check_data_scene("polyhedra", 4); }
+TEST(Effects, TeapotShadows) { check_data_scene("teapot", 4); }
+TEST(Effects, BunnyShadows) { check_data_scene("bunny", 3); }
 
 // A hand-made scene: a floor, a box and lights, seen from above at an angle.
 std::string scene_json(const std::string& lights, const std::string& objects) {
