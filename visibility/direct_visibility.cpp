@@ -33,6 +33,7 @@ struct Piece {
   double x0, y0, x1, y1;             // screen bounding box (rounded outwards)
   double nearest = 0;                // depth of the nearest corner (ordering only)
   bool occludes = false;             // wholly beyond the near plane: a valid occluder
+  bool pending = false;              // `screen` not computed yet (the box is from doubles)
 };
 
 // The exact supporting plane of a scene face: through three of its corners.
@@ -255,6 +256,23 @@ class Pipeline {
     };
     bool all_beyond = true;
     for (const auto& p : p3) all_beyond &= kept(p) >= 0;
+    Piece piece;
+    piece.face = face;
+    piece.occludes = all_beyond;
+    piece.nearest = INFINITY;
+    for (const auto& c : corners)
+      piece.nearest = std::min(piece.nearest, glm::dot(c - camera_.camera().eye, camera_.f()));
+    // Most pieces are hidden by a beam before anything needs their exact
+    // projection: an uncut piece of the eye's view waits for it, with a
+    // box from the double projection widened by 1e-9 of the coordinates
+    // (a million times its rounding error), so that the box only skips work.
+    if (all_beyond && view_.parent < 0 && approximate_box(corners, piece)) {
+      if (piece.x1 < 0 || piece.y1 < 0 || piece.x0 > camera_.width() || piece.y0 > camera_.height()) return false;
+      piece.corners = std::move(corners);
+      piece.pending = true;
+      pieces_.push_back(std::move(piece));
+      return true;
+    }
     if (!all_beyond)
       p3 = clip_polygon(p3, kept,
                 [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
@@ -265,32 +283,66 @@ class Pipeline {
     } else {
       for (const auto& p : p3) screen.push_back(camera_.project(p));
     }
+    piece.screen = screen_cut(std::move(screen));
+    if (piece.screen.empty()) return false;
+    exact_box(piece);
+    piece.corners = std::move(corners);
+    pieces_.push_back(std::move(piece));
+    return true;
+  }
+
+  // The screen cut (and the window's, in a secondary view); empty if
+  // nothing is left.
+  std::vector<ExactPoint2> screen_cut(std::vector<ExactPoint2> screen) const {
     const ExactFT w(camera_.width()), h(camera_.height());
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
     if (!view_.window.empty() && screen.size() >= 3) screen = clip_to_convex(std::move(screen), view_.window);
-    screen = clean(std::move(screen));
-    if (screen.empty()) return false;
-    Piece piece;
-    piece.face = face;
-    piece.occludes = all_beyond;
+    return clean(std::move(screen));
+  }
+
+  static void exact_box(Piece& piece) {
     piece.x0 = piece.y0 = INFINITY;
     piece.x1 = piece.y1 = -INFINITY;
-    for (const auto& p : screen) {
+    for (const auto& p : piece.screen) {
       const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
       piece.x0 = std::min(piece.x0, ix.first);
       piece.x1 = std::max(piece.x1, ix.second);
       piece.y0 = std::min(piece.y0, iy.first);
       piece.y1 = std::max(piece.y1, iy.second);
     }
-    piece.nearest = INFINITY;
-    for (const auto& c : corners)
-      piece.nearest = std::min(piece.nearest, glm::dot(c - camera_.camera().eye, camera_.f()));
-    piece.corners = std::move(corners);
-    piece.screen = std::move(screen);
-    pieces_.push_back(std::move(piece));
+  }
+
+  bool approximate_box(const std::vector<Vec3>& corners, Piece& piece) const {
+    piece.x0 = piece.y0 = INFINITY;
+    piece.x1 = piece.y1 = -INFINITY;
+    for (const auto& c : corners) {
+      double x, y;
+      if (!camera_.project_approx(c, x, y) || !std::isfinite(x) || !std::isfinite(y)) return false;
+      const double mx = 1e-9 * (std::fabs(x) + camera_.width()), my = 1e-9 * (std::fabs(y) + camera_.height());
+      piece.x0 = std::min(piece.x0, x - mx);
+      piece.x1 = std::max(piece.x1, x + mx);
+      piece.y0 = std::min(piece.y0, y - my);
+      piece.y1 = std::max(piece.y1, y + my);
+    }
+    return true;
+  }
+
+  // The exact projection of a waiting piece; false (and the piece dropped)
+  // when nothing of it is on the screen.
+  bool ensure_screen(int i) {
+    Piece& p = pieces_[i];
+    if (!p.pending) return !p.screen.empty();
+    p.pending = false;
+    std::vector<ExactPoint2> screen;
+    for (const auto& c : p.corners) screen.push_back(view_.projected(c));
+    p.screen = screen_cut(std::move(screen));
+    if (p.screen.empty()) {
+      alive_[i] = false;
+      return false;
+    }
     return true;
   }
 
@@ -366,7 +418,8 @@ class Pipeline {
         continue;
       }
       const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
-      if ((c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) && in_front(q, p))
+      if ((c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) && ensure_screen(i) &&
+          ensure_screen(j) && in_front(pieces_[j], pieces_[i]))
         front.push_back(j);
     }
     return front;
@@ -412,6 +465,7 @@ class Pipeline {
 
   // Step 4: paint a piece, comparing depths exactly along sight lines.
   void paint(int i) {
+    if (!ensure_screen(i)) return;
     const Piece& p = pieces_[i];
     alive_[i] = false;
     ++stats_.painted;
