@@ -97,6 +97,27 @@ struct View {
   int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
 };
 
+// Do two convex polygons share interior points? Separating axes, with
+// exact orientation predicates only (no construction).
+bool overlap(const std::vector<ExactPoint2>& a, const std::vector<ExactPoint2>& b) {
+  auto separates = [](const std::vector<ExactPoint2>& p, const std::vector<ExactPoint2>& q) {
+    const CGAL::Orientation inside = CGAL::orientation(p[0], p[1], p[2]);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const ExactPoint2& u = p[k];
+      const ExactPoint2& v = p[(k + 1) % p.size()];
+      bool all_out = true;
+      for (const ExactPoint2& w : q)
+        if (CGAL::orientation(u, v, w) == inside) {
+          all_out = false;
+          break;
+        }
+      if (all_out) return true;
+    }
+    return false;
+  };
+  return !separates(a, b) && !separates(b, a);
+}
+
 // Keeps the part of a convex polygon inside the convex polygon `window`.
 std::vector<ExactPoint2> clip_to_convex(std::vector<ExactPoint2> poly, const std::vector<ExactPoint2>& window) {
   const std::size_t n = window.size();
@@ -418,8 +439,14 @@ class Pipeline {
         continue;
       }
       const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
-      if ((c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) && ensure_screen(i) &&
-          ensure_screen(j) && in_front(pieces_[j], pieces_[i]))
+      if (!(c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) || !ensure_screen(i) ||
+          !ensure_screen(j))
+        continue;
+      // Wholly in front of P1's plane (or winning the tie on it): in front
+      // wherever the two overlap; inside the beam they do.
+      const bool ahead = c.depth == DepthSide::front || tie_won;
+      if (ahead ? c.beam == BeamSide::inside || overlap(pieces_[j].screen, pieces_[i].screen)
+                : in_front(pieces_[j], pieces_[i]))
         front.push_back(j);
     }
     return front;
