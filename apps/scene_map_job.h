@@ -22,8 +22,11 @@ struct SceneMapJob {
   MapData map;
 };
 
-// Loads SCENE (the one positional argument), applies --size and
-// --max-depth, and computes the exact image map.
+// Loads SCENE (the one positional argument) and applies --max-depth;
+// `width` and `height` get the camera's size or --size.
+Scene load_scene_option(const Options& options, int& width, int& height);
+
+// load_scene_option, then the exact image map.
 SceneMapJob run_scene_map(const Options& options);
 
 }  // namespace faisceau::app

@@ -1,1 +1,1 @@
-faisceau_library(render PUBLIC faisceau_gmap PRIVATE PkgConfig::CAIRO)
+faisceau_library(render PUBLIC faisceau_gmap PRIVATE PkgConfig::CAIRO embree Threads::Threads)

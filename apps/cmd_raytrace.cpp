@@ -1,0 +1,91 @@
+// faisceau raytrace SCENE -o OUT.png|OUT.pfm --spp N [--shading flat|lit]:
+// the reference ray tracer (CONTRACT.md sections 2 and 6; render/raytracer.h).
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+
+#include "apps/command.h"
+#include "apps/scene_map_job.h"
+#include "gmap/atomic_file.h"
+#include "render/raytracer.h"
+
+namespace faisceau::app {
+namespace {
+
+const char* const kHelp =
+    "usage: faisceau raytrace SCENE.json -o OUT.png|OUT.pfm --spp N [--shading flat|lit]\n"
+    "                        [--size WxH] [--max-depth N] [--seed S] [--threads T] [--quiet]\n"
+    "Whitted ray tracing on Embree, every hit re-checked in double precision against\n"
+    "the contract's rules (near plane, backfaces, ties by lowest source face index).\n"
+    "Each pixel is the mean of k x k jittered stratified samples, k = ceil(sqrt(N)).\n"
+    "--shading lit (default): ambient + Lambert with shadow rays, mirrors and Snell\n"
+    "refraction up to --max-depth secondary sight lines; flat: the material colour\n"
+    "of the first face hit. --seed S (default 0) fixes the jitter: the image does\n"
+    "not depend on --threads (default: every core). PNG stores [0,1] x 255, no gamma;\n"
+    "PFM the floats. Progress and ray counts go to stderr unless --quiet.\n";
+
+// Prints a line per tenth of the rows, once the run has lasted a second.
+class Progress {
+ public:
+  void operator()(int done, int rows) {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int tenth = done * 10 / rows;
+    if (tenth <= printed_ || seconds < 1) return;
+    printed_ = tenth;
+    std::fprintf(stderr, "raytrace: %d%% (%d of %d rows, %.1f s)\n", tenth * 10, done, rows, seconds);
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  int printed_ = 0;
+};
+
+int run_raytrace(const Args& args) {
+  std::set<std::string> valued = kSceneOptions;
+  valued.insert({"--spp", "--shading", "--seed", "--threads"});
+  const Options options(args, valued, {"--help", "--quiet"});
+  if (options.flag("--help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  const std::string output = options.output();
+  const std::string ext = extension_of(output);
+  if (ext != ".png" && ext != ".pfm") throw InputError("-o", "expected a .png or .pfm file");
+  if (!options.value("--spp")) throw InputError("--spp", "the number of samples per pixel is required");
+  RaytraceSettings settings;
+  settings.spp = options.int_value("--spp", 1);
+  const std::string shading = options.value("--shading").value_or("lit");
+  if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit");
+  settings.mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+  const int seed = options.int_value("--seed", 0);
+  if (seed < 0) throw InputError("--seed", "must be 0 or more");
+  settings.seed = std::uint64_t(seed);
+  settings.threads = options.int_value("--threads", 0);
+  if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
+  const bool quiet = options.flag("--quiet");
+  if (!quiet) settings.progress = Progress();
+
+  const Scene scene = load_scene_option(options, settings.width, settings.height);
+  const auto start = std::chrono::steady_clock::now();
+  const RayTracer tracer(scene);
+  const RaytraceResult result = tracer.render(settings);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_file_atomically(output, [&](std::ostream& out) {
+    if (ext == ".png") write_png(result.image, out);
+    else write_pfm(result.image, out);
+  });
+  if (!quiet)
+    std::fprintf(stderr,
+                 "raytrace: %dx%d, %" PRIu64 " primary, %" PRIu64 " shadow, %" PRIu64
+                 " secondary rays, %.3f s (BVH and tracing)\n",
+                 settings.width, settings.height, result.rays.primary, result.rays.shadow, result.rays.secondary,
+                 seconds);
+  return 0;
+}
+
+}  // namespace
+
+FAISCEAU_COMMAND(raytrace, "raytrace", "reference ray tracer (Embree, checked in double) to PNG or PFM",
+                 run_raytrace);
+
+}  // namespace faisceau::app

@@ -1,0 +1,433 @@
+#include "render/raytracer.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include "gmap/polygon.h"
+
+namespace faisceau {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The contract's tie tolerance for checkers in floating point (relative to
+// the nearest hit's distance).
+constexpr double kTie = 1e-12;
+// The largest --spp: 1024 × 1024 strata per pixel.
+constexpr int kMaxSpp = 1 << 20;
+
+// A candidate hit, judged in double: the parameter on the sight line, the
+// scene face.
+struct Hit {
+  double t = kInf;
+  int face = -1;  // index into Scene::faces
+};
+
+// SplitMix64's output function (Steele, Lea and Flood 2014): fully
+// specified, so the jitter is the same on every machine.
+std::uint64_t mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// One pixel's jitter: SplitMix64 seeded from the pixel index and the seed.
+struct Jitter {
+  std::uint64_t state;
+  Jitter(std::uint64_t seed, std::uint64_t pixel) : state(mix(seed + mix(pixel + 1))) {}
+  double uniform() {  // in [0, 1)
+    state += 0x9e3779b97f4a7c15ULL;
+    return double(mix(state) >> 11) * 0x1p-53;
+  }
+};
+
+// Snell's law at `at`, with the contract's orientation: entering against
+// the face's normal (1 → ior), leaving along it (ior → 1). Total internal
+// reflection follows the mirror direction.
+SightLine snell_refracted(const SightLine& line, const ShadingFace& face, const glm::dvec3& at) {
+  const glm::dvec3 d = glm::normalize(line.direction);
+  glm::dvec3 n = face.normal;
+  double cos_in = -glm::dot(d, n), eta = 1 / face.ior;
+  if (cos_in < 0) {
+    n = -n;
+    cos_in = -cos_in;
+    eta = face.ior;
+  }
+  const double k = 1 - eta * eta * (1 - cos_in * cos_in);
+  if (k < 0) return reflected(line, face, at);
+  return {at, eta * d + (eta * cos_in - std::sqrt(k)) * n};
+}
+
+const char* embree_error_name(RTCError e) {
+  switch (e) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+    default: return "unknown error";
+  }
+}
+
+}  // namespace
+
+struct RayTracer::Impl {
+  // A scene face as the tracer judges it.
+  struct TraceFace {
+    ShadingFace shading;
+    bool culled = false;
+  };
+
+  // One ray query. Embree hands the context's address back to the filter,
+  // which finds the rest of the query behind it.
+  struct Query {
+    RTCIntersectContext context;  // first member
+    const Impl* tracer = nullptr;
+    glm::dvec3 origin{0}, direction{0};
+    double t_lo = 0, t_hi = kInf;  // the part of the line that counts, in double
+    int skip = -1;                 // the face the line leaves: a line leaving a plane never meets it again
+    bool sight = true;             // a sight line (backface rule) or a shadow ray (every face blocks)
+    // Nearest-hit queries: every admitted candidate, and the least t so far.
+    std::vector<Hit>* candidates = nullptr;
+    double t_min = kInf;
+    double start = 0, pad = 0;  // Embree's ray starts at origin + start·direction; `slack` in t
+  };
+
+  // What each thread keeps apart.
+  struct Worker {
+    std::vector<Hit> candidates;
+    std::vector<double> lit;
+    std::vector<bool> seen;
+    RaytraceCounts rays;
+  };
+
+  RTCDevice device = nullptr;
+  RTCScene rtc = nullptr;
+  std::vector<int> triangle_face;  // Embree primID -> scene face
+  std::vector<TraceFace> faces;
+  MapShading frame;  // the camera frame and the lights
+  double near = 0;
+  int width = 0, height = 0, source_count = 0, max_depth = 0;
+  glm::dvec3 background{0};
+  glm::dvec3 center{0}, box_lo{0}, box_hi{0};  // the box widened by `slack`
+  // How far Embree's float hit may lie from the double one along a ray:
+  // coordinates relative to the box centre round within 2^-24 of the box's
+  // diagonal; 2^-12 leaves 2^12 for Embree's arithmetic and grazing angles.
+  double slack = 0;
+  // How far from its start a secondary or shadow ray must meet a face:
+  // the start point and the planes round within 2^-52 of the largest
+  // coordinate; 2^-32 of it keeps faces through the point (coplanar
+  // neighbours, faces sharing an edge) from casting acne on it.
+  double clearance = 0;
+
+  explicit Impl(const Scene& scene);
+  ~Impl() {
+    if (rtc) rtcReleaseScene(rtc);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  void check_device(const char* what) const {
+    const RTCError e = rtcGetDeviceError(device);
+    if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + ": " + embree_error_name(e));
+  }
+
+  Query query(const glm::dvec3& origin, const glm::dvec3& direction, double t_lo, double t_hi, int skip,
+              bool sight) const {
+    Query q;
+    rtcInitIntersectContext(&q.context);
+    q.context.filter = &Impl::filter;
+    q.tracer = this;
+    q.origin = origin, q.direction = direction;
+    q.t_lo = t_lo, q.t_hi = t_hi;
+    q.skip = skip, q.sight = sight;
+    return q;
+  }
+
+  // The contract's rules on one candidate, in double; `t` its parameter.
+  bool admits(const Query& q, int face, double& t) const {
+    if (face == q.skip) return false;
+    const ShadingFace& f = faces[std::size_t(face)].shading;
+    const double along = glm::dot(f.normal, q.direction);
+    if (along == 0 || (q.sight && along > 0 && faces[std::size_t(face)].culled)) return false;
+    t = (f.offset - glm::dot(f.normal, q.origin)) / along;
+    return t >= q.t_lo && t <= q.t_hi;
+  }
+
+  // Embree calls this for every candidate it finds, the ray's tfar set to
+  // the candidate's float distance. A shadow ray stops at the first
+  // admitted candidate. A nearest-hit query records every admitted
+  // candidate and keeps Embree looking up to `slack` past the nearest one so
+  // far in double: on a new nearest it accepts the hit and raises tfar to
+  // there; otherwise it rejects it and Embree puts back the previous tfar.
+  // (Embree 3.13's traversal reads tfar back after each call; its manual
+  // promises only that lowering it works. The tie tests fail if raising
+  // does not.)
+  static void filter(const RTCFilterFunctionNArguments* args) {
+    Query& q = *reinterpret_cast<Query*>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+      if (args->valid[i] == 0) continue;
+      const int face = q.tracer->triangle_face[RTCHitN_primID(args->hit, args->N, i)];
+      double t = 0;
+      if (!q.tracer->admits(q, face, t)) {
+        args->valid[i] = 0;
+      } else if (q.candidates) {
+        q.candidates->push_back({t, face});
+        if (t < q.t_min) {
+          q.t_min = t;
+          RTCRayN_tfar(args->ray, args->N, i) = float(t - q.start + q.pad);
+        } else {
+          args->valid[i] = 0;
+        }
+      }
+    }
+  }
+
+  // The part [lo, hi] of the query's line inside the box, as an Embree
+  // ray starting at the box (so its float origin is within the box's size
+  // of the centre); false when the line misses the box.
+  bool embree_ray(Query& q, double lo, double hi, RTCRay& ray) const {
+    if (triangle_face.empty()) return false;
+    for (int k = 0; k < 3; ++k) {
+      const double o = q.origin[k], d = q.direction[k];
+      if (d == 0) {
+        if (o < box_lo[k] || o > box_hi[k]) return false;
+        continue;
+      }
+      double a = (box_lo[k] - o) / d, b = (box_hi[k] - o) / d;
+      if (a > b) std::swap(a, b);
+      lo = std::max(lo, a);
+      hi = std::min(hi, b);
+    }
+    if (!(lo <= hi)) return false;
+    const double pad = slack / glm::length(q.direction);
+    const double start = lo - pad;
+    q.start = start, q.pad = pad;
+    const glm::dvec3 o = q.origin + start * q.direction - center;
+    ray.org_x = float(o.x), ray.org_y = float(o.y), ray.org_z = float(o.z);
+    ray.dir_x = float(q.direction.x), ray.dir_y = float(q.direction.y), ray.dir_z = float(q.direction.z);
+    ray.tnear = 0;
+    ray.tfar = float(hi - start + pad);
+    ray.time = 0;
+    ray.mask = ~0u;
+    ray.id = 0;
+    ray.flags = 0;
+    return true;
+  }
+
+  // The nearest admitted hit, with the tie rule among the candidates.
+  Hit nearest(Query& q, std::vector<Hit>& candidates) const {
+    RTCRayHit rh;
+    if (!embree_ray(q, q.t_lo, q.t_hi, rh.ray)) return {};
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    candidates.clear();
+    q.candidates = &candidates;
+    rtcIntersect1(rtc, &q.context, &rh);
+    q.candidates = nullptr;
+    double t_min = kInf;
+    for (const Hit& c : candidates) t_min = std::min(t_min, c.t);
+    Hit best;
+    int best_source = std::numeric_limits<int>::max();
+    for (const Hit& c : candidates) {
+      if (c.t - t_min > kTie * t_min) continue;
+      const int source = faces[std::size_t(c.face)].shading.face;
+      if (source < best_source || (source == best_source && c.t < best.t)) best = c, best_source = source;
+    }
+    return best;
+  }
+
+  bool blocked(Query& q) const {
+    RTCRay ray;
+    if (!embree_ray(q, q.t_lo, q.t_hi, ray)) return false;
+    rtcOccluded1(rtc, &q.context, &ray);
+    return ray.tfar == -kInf;  // Embree's mark of an occluded ray
+  }
+
+  // The contract's light rule at a point of `face` seen along `direction`.
+  bool lit_by(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, int face,
+              const ShadingLight& light) const {
+    const ShadingFace& f = faces[std::size_t(face)].shading;
+    const double light_side = glm::dot(f.normal, light.position) - f.offset;
+    const double eye_side = -glm::dot(f.normal, direction);
+    if (light_side == 0 || (light_side > 0) != (eye_side > 0)) return false;
+    const glm::dvec3 to = light.position - at;
+    const double length = glm::length(to);
+    if (length == 0) return false;
+    ++w.rays.shadow;
+    Query q = query(at, to, clearance / length, 1 - clearance / length, face, false);
+    return !blocked(q);
+  }
+
+  // The colour seen along `line` from t_lo on; `depth` secondary sight
+  // lines followed so far.
+  glm::dvec3 radiance(Worker& w, const SightLine& line, double t_lo, int skip, int depth, ShadingMode mode) const {
+    Query q = query(line.origin, line.direction, t_lo, kInf, skip, true);
+    const Hit hit = nearest(q, w.candidates);
+    if (hit.face < 0) return background;
+    const ShadingFace& face = faces[std::size_t(hit.face)].shading;
+    if (depth == 0) w.seen[std::size_t(face.face)] = true;
+    if (mode == ShadingMode::flat) return face.color;
+    const glm::dvec3 at = line.origin + hit.t * line.direction;
+    for (std::size_t l = 0; l < frame.lights.size(); ++l)
+      w.lit[l] = lit_by(w, at, line.direction, hit.face, frame.lights[l]) ? 1 : 0;
+    glm::dvec3 color = local_color(face, at, line.direction, &w.lit, frame.lights);
+    if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth, mode);
+    if (face.transmit > 0)
+      color += face.transmit * secondary(w, snell_refracted(line, face, at), hit.face, depth, mode);
+    return color;
+  }
+
+  glm::dvec3 secondary(Worker& w, const SightLine& line, int from, int depth, ShadingMode mode) const {
+    if (depth >= max_depth) return glm::dvec3(0);  // the depth limit: black
+    ++w.rays.secondary;
+    return radiance(w, line, clearance / glm::length(line.direction), from, depth + 1, mode);
+  }
+
+  // Sight line through screen point s with the near plane: z >= near.
+  glm::dvec3 primary(Worker& w, int W, int H, const glm::dvec2& s, ShadingMode mode) const {
+    const SightLine line = sight_line(frame.camera, W, H, s);
+    const glm::dvec3& f = frame.camera.f;
+    const double t_near = (near - glm::dot(line.origin - frame.camera.eye, f)) / glm::dot(line.direction, f);
+    ++w.rays.primary;
+    return radiance(w, line, t_near, -1, 0, mode);
+  }
+
+  void render_row(Worker& w, const RaytraceSettings& s, int k, int y, Image& image) const {
+    for (int x = 0; x < image.width; ++x) {
+      Jitter jitter(s.seed, std::uint64_t(y) * std::uint64_t(image.width) + std::uint64_t(x));
+      glm::dvec3 sum(0);
+      for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b) {
+          const double u = jitter.uniform(), v = jitter.uniform();
+          sum += primary(w, image.width, image.height, {x + (b + u) / k, y + (a + v) / k}, s.mode);
+        }
+      image.at(x, y) = sum / double(k * k);
+    }
+  }
+};
+
+RayTracer::Impl::Impl(const Scene& scene) {
+  frame = shading_of(scene, MapData{});  // no map: the camera frame and the lights
+  near = scene.camera.near;
+  width = scene.camera.width, height = scene.camera.height;
+  source_count = scene.source_count;
+  max_depth = scene.max_depth;
+  background = scene.background;
+
+  glm::dvec3 lo(kInf), hi(-kInf);
+  std::vector<unsigned> triangles;
+  std::vector<glm::dvec3> corners;
+  for (std::size_t fi = 0; fi < scene.faces.size(); ++fi) {
+    const Face& f = scene.faces[fi];
+    const Object& object = scene.objects[std::size_t(f.object)];
+    faces.push_back({shading_face(scene, f), object.backfaces == Backfaces::culled});
+    corners.clear();
+    for (std::uint32_t c = 0; c < f.corner_count; ++c) {
+      corners.push_back(scene.corner(f, c));
+      lo = glm::min(lo, corners.back());
+      hi = glm::max(hi, corners.back());
+    }
+    for (const auto& tri : triangulate_polygon(corners, f.normal)) {
+      for (const int c : tri) triangles.push_back(scene.corners[f.first_corner + std::uint32_t(c)]);
+      triangle_face.push_back(int(fi));
+    }
+  }
+
+  device = rtcNewDevice(nullptr);
+  if (!device) throw std::runtime_error(std::string("Embree: cannot create a device: ") +
+                                        embree_error_name(rtcGetDeviceError(nullptr)));
+  rtc = rtcNewScene(device);
+  rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  if (!triangle_face.empty()) {
+    center = (lo + hi) / 2.0;
+    slack = 0x1p-12 * glm::length(hi - lo);
+    const glm::dvec3 magnitude = glm::max(glm::abs(lo), glm::abs(hi));
+    clearance = 0x1p-32 * std::max({magnitude.x, magnitude.y, magnitude.z});
+    box_lo = lo - slack;
+    box_hi = hi + slack;
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                                 RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                                 scene.points.size()));
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
+                                                                   RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                                   triangle_face.size()));
+    check_device("geometry buffers");
+    for (std::size_t i = 0; i < scene.points.size(); ++i) {
+      const glm::dvec3 p = scene.points[i] - center;
+      vertices[3 * i] = float(p.x), vertices[3 * i + 1] = float(p.y), vertices[3 * i + 2] = float(p.z);
+    }
+    std::copy(triangles.begin(), triangles.end(), indices);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(rtc, geometry);
+    rtcReleaseGeometry(geometry);
+  }
+  rtcCommitScene(rtc);
+  check_device("building the BVH");
+}
+
+RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+RayTracer::~RayTracer() = default;
+
+RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
+  if (s.spp < 1 || s.spp > kMaxSpp)
+    throw InputError("--spp", "must be between 1 and " + std::to_string(kMaxSpp));
+  const int W = s.width > 0 ? s.width : impl_->width, H = s.height > 0 ? s.height : impl_->height;
+  int k = 1;
+  while (k * k < s.spp) ++k;
+
+  RaytraceResult result;
+  result.image = Image(W, H);
+  result.seen.assign(std::size_t(impl_->source_count), false);
+  const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int count = std::max(1, std::min(s.threads > 0 ? s.threads : hardware, H));
+  std::vector<Impl::Worker> workers(static_cast<std::size_t>(count));
+  std::atomic<int> next_row{0};
+  std::mutex lock;
+  int rows_done = 0;
+  std::exception_ptr failure;
+  auto work = [&](Impl::Worker& w) {
+    try {
+      w.lit.assign(impl_->frame.lights.size(), 0);
+      w.seen.assign(result.seen.size(), false);
+      for (int y = next_row++; y < H; y = next_row++) {
+        impl_->render_row(w, s, k, y, result.image);
+        if (s.progress) {
+          const std::lock_guard<std::mutex> guard(lock);
+          s.progress(++rows_done, H);
+        }
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> guard(lock);
+      if (!failure) failure = std::current_exception();
+      next_row = H;  // the others stop too
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 1; i < count; ++i) threads.emplace_back(work, std::ref(workers[std::size_t(i)]));
+  work(workers[0]);
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  for (const auto& w : workers) {
+    for (std::size_t i = 0; i < w.seen.size(); ++i)
+      if (w.seen[i]) result.seen[i] = true;
+    result.rays.primary += w.rays.primary;
+    result.rays.shadow += w.rays.shadow;
+    result.rays.secondary += w.rays.secondary;
+  }
+  return result;
+}
+
+}  // namespace faisceau
