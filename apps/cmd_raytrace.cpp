@@ -7,6 +7,7 @@
 #include "apps/command.h"
 #include "apps/scene_map_job.h"
 #include "gmap/atomic_file.h"
+#include "gmap/progress.h"
 #include "render/raytracer.h"
 
 namespace faisceau::app {
@@ -23,22 +24,6 @@ const char* const kHelp =
     "of the first face hit. --seed S (default 0) fixes the jitter: the image does\n"
     "not depend on --threads (default: every core). PNG stores [0,1] x 255, no gamma;\n"
     "PFM the floats. Progress and ray counts go to stderr unless --quiet.\n";
-
-// Prints a line per tenth of the rows, once the run has lasted a second.
-class Progress {
- public:
-  void operator()(int done, int rows) {
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int tenth = done * 10 / rows;
-    if (tenth <= printed_ || seconds < 1) return;
-    printed_ = tenth;
-    std::fprintf(stderr, "raytrace: %d%% (%d of %d rows, %.1f s)\n", tenth * 10, done, rows, seconds);
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  int printed_ = 0;
-};
 
 int run_raytrace(const Args& args) {
   std::set<std::string> valued = kSceneOptions;
@@ -63,12 +48,16 @@ int run_raytrace(const Args& args) {
   settings.threads = options.int_value("--threads", 0);
   if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
   const bool quiet = options.flag("--quiet");
-  if (!quiet) settings.progress = Progress();
 
   const Scene scene = load_scene_option(options, settings.width, settings.height);
   const auto start = std::chrono::steady_clock::now();
   const RayTracer tracer(scene);
-  const RaytraceResult result = tracer.render(settings);
+  RaytraceResult result;
+  {
+    Progress progress("raytrace", "rows", std::size_t(settings.height), quiet);
+    settings.progress = &progress;
+    result = tracer.render(settings);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_file_atomically(output, [&](std::ostream& out) {
     if (ext == ".png") write_png(result.image, out);

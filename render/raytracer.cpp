@@ -16,6 +16,7 @@
 #include <glm/geometric.hpp>
 
 #include "gmap/polygon.h"
+#include "gmap/progress.h"
 
 namespace faisceau {
 namespace {
@@ -117,7 +118,8 @@ struct RayTracer::Impl {
   RTCScene rtc = nullptr;
   std::vector<int> triangle_face;  // Embree primID -> scene face
   std::vector<TraceFace> faces;
-  MapShading frame;  // the camera frame and the lights
+  ShadingCamera camera;
+  std::vector<ShadingLight> lights;
   double near = 0;
   int width = 0, height = 0, source_count = 0, max_depth = 0;
   glm::dvec3 background{0};
@@ -280,9 +282,9 @@ struct RayTracer::Impl {
     if (depth == 0) w.seen[std::size_t(face.face)] = true;
     if (mode == ShadingMode::flat) return face.color;
     const glm::dvec3 at = line.origin + hit.t * line.direction;
-    for (std::size_t l = 0; l < frame.lights.size(); ++l)
-      w.lit[l] = lit_by(w, at, line.direction, hit.face, frame.lights[l]) ? 1 : 0;
-    glm::dvec3 color = local_color(face, at, line.direction, &w.lit, frame.lights);
+    for (std::size_t l = 0; l < lights.size(); ++l)
+      w.lit[l] = lit_by(w, at, line.direction, hit.face, lights[l]) ? 1 : 0;
+    glm::dvec3 color = local_color(face, at, line.direction, &w.lit, lights);
     if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth, mode);
     if (face.transmit > 0)
       color += face.transmit * secondary(w, snell_refracted(line, face, at), hit.face, depth, mode);
@@ -297,9 +299,9 @@ struct RayTracer::Impl {
 
   // Sight line through screen point s with the near plane: z >= near.
   glm::dvec3 primary(Worker& w, int W, int H, const glm::dvec2& s, ShadingMode mode) const {
-    const SightLine line = sight_line(frame.camera, W, H, s);
-    const glm::dvec3& f = frame.camera.f;
-    const double t_near = (near - glm::dot(line.origin - frame.camera.eye, f)) / glm::dot(line.direction, f);
+    const SightLine line = sight_line(camera, W, H, s);
+    const glm::dvec3& f = camera.f;
+    const double t_near = (near - glm::dot(line.origin - camera.eye, f)) / glm::dot(line.direction, f);
     ++w.rays.primary;
     return radiance(w, line, t_near, -1, 0, mode);
   }
@@ -319,7 +321,8 @@ struct RayTracer::Impl {
 };
 
 RayTracer::Impl::Impl(const Scene& scene) {
-  frame = shading_of(scene, MapData{});  // no map: the camera frame and the lights
+  camera = shading_camera(scene.camera);
+  for (const auto& l : scene.lights) lights.push_back({l.position, l.color, l.intensity});
   near = scene.camera.near;
   width = scene.camera.width, height = scene.camera.height;
   source_count = scene.source_count;
@@ -329,10 +332,10 @@ RayTracer::Impl::Impl(const Scene& scene) {
   glm::dvec3 lo(kInf), hi(-kInf);
   std::vector<unsigned> triangles;
   std::vector<glm::dvec3> corners;
+  std::vector<ShadingFace> shading = shading_faces(scene);
   for (std::size_t fi = 0; fi < scene.faces.size(); ++fi) {
     const Face& f = scene.faces[fi];
-    const Object& object = scene.objects[std::size_t(f.object)];
-    faces.push_back({shading_face(scene, f), object.backfaces == Backfaces::culled});
+    faces.push_back({std::move(shading[fi]), scene.objects[std::size_t(f.object)].backfaces == Backfaces::culled});
     corners.clear();
     for (std::uint32_t c = 0; c < f.corner_count; ++c) {
       corners.push_back(scene.corner(f, c));
@@ -396,17 +399,16 @@ RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   std::vector<Impl::Worker> workers(static_cast<std::size_t>(count));
   std::atomic<int> next_row{0};
   std::mutex lock;
-  int rows_done = 0;
   std::exception_ptr failure;
   auto work = [&](Impl::Worker& w) {
     try {
-      w.lit.assign(impl_->frame.lights.size(), 0);
+      w.lit.assign(impl_->lights.size(), 0);
       w.seen.assign(result.seen.size(), false);
       for (int y = next_row++; y < H; y = next_row++) {
         impl_->render_row(w, s, k, y, result.image);
         if (s.progress) {
           const std::lock_guard<std::mutex> guard(lock);
-          s.progress(++rows_done, H);
+          s.progress->advance();
         }
       }
     } catch (...) {

@@ -31,7 +31,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <vector>
 
@@ -41,15 +40,15 @@
 
 namespace faisceau {
 
+class Progress;
+
 struct RaytraceSettings {
   int width = 0, height = 0;  // the image size; 0: the camera's
   int spp = 1;                // k × k jittered strata per pixel, k = ⌈√spp⌉
   ShadingMode mode = ShadingMode::lit;
   std::uint64_t seed = 0;     // the jitter: same seed, same image, any thread count
   int threads = 0;            // 0: every core
-  // Called after each finished row (rows done, rows), under a lock, from
-  // the worker threads.
-  std::function<void(int, int)> progress;
+  Progress* progress = nullptr;  // if given, counts the finished rows (of `height`)
 };
 
 struct RaytraceCounts {

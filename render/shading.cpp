@@ -115,15 +115,20 @@ ShadingFace shading_face(const Scene& scene, const Face& f) {
   return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior, {}, {}};
 }
 
+ShadingCamera shading_camera(const Camera& cam) {
+  ShadingCamera out;
+  out.eye = cam.eye;
+  out.f = glm::normalize(cam.look_at - cam.eye);
+  out.r = glm::normalize(glm::cross(out.f, cam.up));
+  out.u = glm::cross(out.r, out.f);
+  out.t = cam.orthographic ? cam.view_height / 2 : std::tan(cam.fov_y_deg * M_PI / 360.0);
+  out.orthographic = cam.orthographic;
+  return out;
+}
+
 MapShading shading_of(const Scene& scene, const MapData& map) {
   MapShading out;
-  const Camera& cam = scene.camera;
-  out.camera.eye = cam.eye;
-  out.camera.f = glm::normalize(cam.look_at - cam.eye);
-  out.camera.r = glm::normalize(glm::cross(out.camera.f, cam.up));
-  out.camera.u = glm::cross(out.camera.r, out.camera.f);
-  out.camera.t = cam.orthographic ? cam.view_height / 2 : std::tan(cam.fov_y_deg * M_PI / 360.0);
-  out.camera.orthographic = cam.orthographic;
+  out.camera = shading_camera(scene.camera);
   for (const auto& l : scene.lights) out.lights.push_back({l.position, l.color, l.intensity});
   std::vector<int> named;
   for (const auto& r : map.regions) faces_named(r.path, named);

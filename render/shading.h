@@ -54,6 +54,9 @@ ShadingFace shading_face(const Scene& scene, const Face& face);
 // the pieces of split non-planar polygons, stay flat).
 std::vector<ShadingFace> shading_faces(const Scene& scene);
 
+// The contract's camera frame (CONTRACT.md section 4).
+ShadingCamera shading_camera(const Camera& camera);
+
 // What lit shading needs about the scene: its camera, its lights, and
 // every face named in the map's paths (from shading_faces).
 MapShading shading_of(const Scene& scene, const MapData& map);

@@ -1,11 +1,14 @@
 // `raytrace` on the command line: PNG and PFM outputs, flat pixels that
 // are material colours, the same bytes on any thread count, and bad input
-// (exit 2, a one-line error naming the option, no output file).
+// (exit 2, a one-line error naming the option, no output file); and
+// `bench-error`: its table, CSV and plots.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "render/image.h"
 #include "support/test_support.h"
@@ -84,6 +87,49 @@ TEST(CliRaytrace, BadInputExitsWithTwoAndLeavesNoFile) {
   const auto help = run_faisceau("raytrace --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("usage: faisceau raytrace"), std::string::npos);
+}
+
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string field; std::getline(s, field, ',');) out.push_back(field);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+TEST(CliBenchError, TableCsvAndPlot) {
+  const std::string dir = test::scratch_dir();
+  const auto r = run_faisceau("bench-error " + cornell() + " --size 48x48 --spp 1,16 --quiet --csv " + dir +
+                              "/e.csv --plot " + dir + "/e");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("| cornell-box | exact map + raster | — |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| cornell-box | ray tracing | 16 |"), std::string::npos) << r.out;
+  const auto lines = test::lines_of(test::read_file(dir + "/e.csv"));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "scene,method,spp,seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces");
+  const auto exact = csv_fields(lines[1]), one = csv_fields(lines[2]), sixteen = csv_fields(lines[3]);
+  ASSERT_EQ(exact.size(), 9u);
+  ASSERT_EQ(sixteen.size(), 9u);
+  EXPECT_EQ(exact[1], "exact map + raster");
+  EXPECT_EQ(exact[4], "0");  // the reference against itself
+  EXPECT_EQ(one[2], "1");
+  // Against the exact image: some error, less with more samples, and the
+  // box's walls, floor, ceiling and blocks (11 faces) all hit.
+  EXPECT_GT(std::stod(one[4]), 0);
+  EXPECT_LT(std::stod(sixteen[4]), std::stod(one[4]));
+  EXPECT_LE(std::stod(sixteen[5]), 1.0);
+  EXPECT_EQ(sixteen[7], "0");
+  EXPECT_EQ(sixteen[8], "11");
+  EXPECT_NE(test::read_file(dir + "/e.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(test::read_file(dir + "/e.png").substr(1, 3), "PNG");
+
+  for (const char* bad : {"--spp 1,,4", "--spp 0", "--spp 4,x", "--runs 0"}) {
+    const auto b = run_faisceau("bench-error " + cornell() + " --size 8x8 " + bad + " --csv " + dir + "/b.csv");
+    EXPECT_EQ(b.exit_code, 2) << bad;
+    EXPECT_EQ(test::lines_of(b.err).size(), 1u) << b.err;
+    EXPECT_FALSE(fs::exists(dir + "/b.csv"));
+  }
 }
 
 }  // namespace

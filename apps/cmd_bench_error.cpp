@@ -1,0 +1,195 @@
+// faisceau bench-error SCENE [--spp 1,4,16,64,256] [--csv OUT.csv] [--plot PREFIX]:
+// speed against error. The exact flat image (the map, then its exact
+// raster) is the reference; the ray tracer at each spp is timed and
+// measured against it. A Markdown table on stdout, the same rows as CSV, a
+// log-log plot of time against RMSE (SVG and PNG).
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "apps/command.h"
+#include "apps/scene_map_job.h"
+#include "gmap/atomic_file.h"
+#include "gmap/progress.h"
+#include "render/plot.h"
+#include "render/raster.h"
+#include "render/raytracer.h"
+#include "visibility/direct_visibility.h"
+
+namespace faisceau::app {
+namespace {
+
+const char* const kHelp =
+    "usage: faisceau bench-error SCENE.json [--spp 1,4,16,64,256] [--csv OUT.csv] [--plot PREFIX]\n"
+    "                           [--size WxH] [--runs N] [--threads T] [--seed S] [--quiet]\n"
+    "Speed against error. The reference is the exact flat image: the exact map\n"
+    "(3-G-map, direct visibility) and its exact raster, timed together. Then the ray\n"
+    "tracer (--shading flat, BVH build included) at each spp. For each: the wall\n"
+    "time (median of --runs, default 1), and against the exact image the RMSE over\n"
+    "all channels, the max abs error, the pixels off by more than 1/255 in some\n"
+    "channel, and the visible faces (area > 0 in the map) that no ray sample hit.\n"
+    "Scene loading is not timed. The table goes to stdout (Markdown), --csv writes\n"
+    "it as CSV, --plot PREFIX draws time against RMSE, log-log, to PREFIX.svg and\n"
+    "PREFIX.png. --threads is the ray tracer's (default: every core; the map runs\n"
+    "on one).\n";
+
+constexpr double kOff = 1.0 / 255;  // one step of an 8-bit channel
+
+struct Row {
+  std::string method;
+  int spp = 0;  // 0: the exact method
+  double seconds = 0, rmse = 0, max_abs = 0;
+  long pixels_off = 0, faces_missed = 0;
+};
+
+std::vector<int> spp_list(const Options& options) {
+  const std::string text = options.value("--spp").value_or("1,4,16,64,256");
+  std::vector<int> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    int n = 0;
+    const auto [ptr, error] = std::from_chars(text.data() + start, text.data() + end, n);
+    if (error != std::errc() || ptr != text.data() + end || n < 1 || n > (1 << 20))
+      throw InputError("--spp", "expected a comma-separated list of integers from 1 to 1048576, got '" + text + "'");
+    out.push_back(n);
+    start = end + 1;
+  }
+  return out;
+}
+
+template <class Work>
+double median_seconds(int runs, Work work) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+void compare(const Image& image, const Image& exact, Row& row) {
+  double sum = 0;
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double e = std::fabs(image.pixels[i][c] - exact.pixels[i][c]);
+      sum += e * e;
+      worst = std::max(worst, e);
+    }
+    row.max_abs = std::max(row.max_abs, worst);
+    if (worst > kOff) ++row.pixels_off;
+  }
+  row.rmse = std::sqrt(sum / (3.0 * double(image.pixels.size())));
+}
+
+std::string number(double x) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4g", x);
+  return s;
+}
+
+int run_bench_error(const Args& args) {
+  const Options options(args, {"--size", "--max-depth", "--spp", "--csv", "--plot", "--runs", "--threads", "--seed"},
+                        {"--help", "--quiet"});
+  if (options.flag("--help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  const std::vector<int> spps = spp_list(options);
+  const int runs = options.int_value("--runs", 1);
+  if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
+  RaytraceSettings settings;
+  settings.mode = ShadingMode::flat;
+  settings.threads = options.int_value("--threads", 0);
+  if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
+  const int seed = options.int_value("--seed", 0);
+  if (seed < 0) throw InputError("--seed", "must be 0 or more");
+  settings.seed = std::uint64_t(seed);
+  const bool quiet = options.flag("--quiet");
+
+  int width = 0, height = 0;
+  Scene loaded = load_scene_option(options, width, height);
+  const std::string name = std::filesystem::path(options.positional()[0]).stem().string();
+  settings.width = width, settings.height = height;
+
+  // The exact flat image, timed from the loaded scene to the raster.
+  std::unique_ptr<SceneMap> scene;
+  MapData map;
+  Image exact;
+  Row exact_row{"exact map + raster"};
+  exact_row.seconds = median_seconds(runs, [&] {
+    scene = std::make_unique<SceneMap>(loaded);
+    DirectVisibility visibility = compute_direct_visibility(*scene, width, height);
+    map = direct_map_data(*scene, visibility, width, height);
+    exact = rasterize(map, ShadingMode::flat, RasterView{}, print_warning);
+  });
+  std::vector<double> area(std::size_t(loaded.source_count), 0.0);
+  for (const auto& region : map.regions) {
+    if (region.path.empty()) continue;
+    for (const auto& ring : region.rings) area[std::size_t(region.path.front().face)] += ring_area(ring);
+  }
+  const long visible = long(std::count_if(area.begin(), area.end(), [](double a) { return a > 0; }));
+
+  std::vector<Row> rows = {exact_row};
+  for (const int spp : spps) {
+    settings.spp = spp;
+    RaytraceResult result;
+    Row row{"ray tracing", spp};
+    row.seconds = median_seconds(runs, [&] {
+      Progress progress("raytrace --spp " + std::to_string(spp), "rows", std::size_t(height), quiet);
+      settings.progress = &progress;
+      const RayTracer tracer(scene->scene());
+      result = tracer.render(settings);
+    });
+    compare(result.image, exact, row);
+    for (std::size_t f = 0; f < area.size(); ++f)
+      if (area[f] > 0 && !result.seen[f]) ++row.faces_missed;
+    rows.push_back(row);
+  }
+
+  std::printf("%s: %dx%d, %zu scene faces, %ld visible (area > 0 in the exact map)\n\n", name.c_str(), width,
+              height, loaded.faces.size(), visible);
+  std::printf("| scene | method | spp | seconds | RMSE | max abs error | pixels off > 1/255 | visible faces missed |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "scene,method,spp,seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces\n";
+  for (const Row& r : rows) {
+    const std::string spp = r.spp ? std::to_string(r.spp) : "";
+    std::printf("| %s | %s | %s | %.3f | %s | %s | %ld | %ld |\n", name.c_str(), r.method.c_str(),
+                r.spp ? spp.c_str() : "—", r.seconds, number(r.rmse).c_str(), number(r.max_abs).c_str(), r.pixels_off,
+                r.faces_missed);
+    csv << name << "," << r.method << "," << spp << "," << r.seconds << "," << r.rmse << "," << r.max_abs << ","
+        << r.pixels_off << "," << r.faces_missed << "," << visible << "\n";
+  }
+  if (const auto path = options.value("--csv"))
+    write_file_atomically(*path, [&](std::ostream& out) { out << csv.str(); });
+  if (const auto prefix = options.value("--plot")) {
+    LogLogPlot plot;
+    plot.title = name + " (" + std::to_string(width) + "x" + std::to_string(height) + "): speed against error";
+    plot.x_label = "wall time (s)";
+    plot.y_label = "RMSE against the exact flat image";
+    PlotSeries traced{"ray tracing (Embree), flat", {0.8, 0.2, 0.1}, {}};
+    for (const Row& r : rows)
+      if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp) + " spp"});
+    plot.series.push_back(traced);
+    plot.markers.push_back({exact_row.seconds, "exact map + raster: error 0", {0.1, 0.3, 0.8}});
+    write_file_atomically(*prefix + ".svg", [&](std::ostream& out) { write_plot_svg(plot, out); });
+    write_file_atomically(*prefix + ".png", [&](std::ostream& out) { write_plot_png(plot, out); });
+  }
+  return 0;
+}
+
+}  // namespace
+
+FAISCEAU_COMMAND(bench_error, "bench-error", "speed against error: ray tracing against the exact image",
+                 run_bench_error);
+
+}  // namespace faisceau::app
