@@ -106,7 +106,6 @@ int run_bench_error(const Args& args) {
   const int runs = options.int_value("--runs", 1);
   if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
   RaytraceSettings settings;
-  settings.mode = ShadingMode::flat;
   settings.threads = options.int_value("--threads", 0);
   if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
   const int seed = options.int_value("--seed", 0);
@@ -145,7 +144,7 @@ int run_bench_error(const Args& args) {
     row.seconds = median_seconds(runs, [&] {
       Progress progress("raytrace --spp " + std::to_string(spp), "rows", std::size_t(height), quiet);
       settings.progress = &progress;
-      const RayTracer tracer(scene->scene());
+      const RayTracer tracer(scene->scene(), ShadingMode::flat);
       result = tracer.render(settings);
     });
     compare(result.image, exact, row);

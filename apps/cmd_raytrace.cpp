@@ -41,7 +41,7 @@ int run_raytrace(const Args& args) {
   settings.spp = options.int_value("--spp", 1);
   const std::string shading = options.value("--shading").value_or("lit");
   if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit");
-  settings.mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+  const ShadingMode mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
   const int seed = options.int_value("--seed", 0);
   if (seed < 0) throw InputError("--seed", "must be 0 or more");
   settings.seed = std::uint64_t(seed);
@@ -51,7 +51,7 @@ int run_raytrace(const Args& args) {
 
   const Scene scene = load_scene_option(options, settings.width, settings.height);
   const auto start = std::chrono::steady_clock::now();
-  const RayTracer tracer(scene);
+  const RayTracer tracer(scene, mode);
   RaytraceResult result;
   {
     Progress progress("raytrace", "rows", std::size_t(settings.height), quiet);

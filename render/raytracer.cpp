@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -114,6 +115,7 @@ struct RayTracer::Impl {
     RaytraceCounts rays;
   };
 
+  ShadingMode mode = ShadingMode::lit;
   RTCDevice device = nullptr;
   RTCScene rtc = nullptr;
   std::vector<int> triangle_face;  // Embree primID -> scene face
@@ -134,7 +136,7 @@ struct RayTracer::Impl {
   // neighbours, faces sharing an edge) from casting acne on it.
   double clearance = 0;
 
-  explicit Impl(const Scene& scene);
+  Impl(const Scene& scene, ShadingMode mode);
   ~Impl() {
     if (rtc) rtcReleaseScene(rtc);
     if (device) rtcReleaseDevice(device);
@@ -274,7 +276,7 @@ struct RayTracer::Impl {
 
   // The colour seen along `line` from t_lo on; `depth` secondary sight
   // lines followed so far.
-  glm::dvec3 radiance(Worker& w, const SightLine& line, double t_lo, int skip, int depth, ShadingMode mode) const {
+  glm::dvec3 radiance(Worker& w, const SightLine& line, double t_lo, int skip, int depth) const {
     Query q = query(line.origin, line.direction, t_lo, kInf, skip, true);
     const Hit hit = nearest(q, w.candidates);
     if (hit.face < 0) return background;
@@ -285,25 +287,25 @@ struct RayTracer::Impl {
     for (std::size_t l = 0; l < lights.size(); ++l)
       w.lit[l] = lit_by(w, at, line.direction, hit.face, lights[l]) ? 1 : 0;
     glm::dvec3 color = local_color(face, at, line.direction, &w.lit, lights);
-    if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth, mode);
+    if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth);
     if (face.transmit > 0)
-      color += face.transmit * secondary(w, snell_refracted(line, face, at), hit.face, depth, mode);
+      color += face.transmit * secondary(w, snell_refracted(line, face, at), hit.face, depth);
     return color;
   }
 
-  glm::dvec3 secondary(Worker& w, const SightLine& line, int from, int depth, ShadingMode mode) const {
+  glm::dvec3 secondary(Worker& w, const SightLine& line, int from, int depth) const {
     if (depth >= max_depth) return glm::dvec3(0);  // the depth limit: black
     ++w.rays.secondary;
-    return radiance(w, line, clearance / glm::length(line.direction), from, depth + 1, mode);
+    return radiance(w, line, clearance / glm::length(line.direction), from, depth + 1);
   }
 
   // Sight line through screen point s with the near plane: z >= near.
-  glm::dvec3 primary(Worker& w, int W, int H, const glm::dvec2& s, ShadingMode mode) const {
+  glm::dvec3 primary(Worker& w, int W, int H, const glm::dvec2& s) const {
     const SightLine line = sight_line(camera, W, H, s);
     const glm::dvec3& f = camera.f;
     const double t_near = (near - glm::dot(line.origin - camera.eye, f)) / glm::dot(line.direction, f);
     ++w.rays.primary;
-    return radiance(w, line, t_near, -1, 0, mode);
+    return radiance(w, line, t_near, -1, 0);
   }
 
   void render_row(Worker& w, const RaytraceSettings& s, int k, int y, Image& image) const {
@@ -313,14 +315,14 @@ struct RayTracer::Impl {
       for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b) {
           const double u = jitter.uniform(), v = jitter.uniform();
-          sum += primary(w, image.width, image.height, {x + (b + u) / k, y + (a + v) / k}, s.mode);
+          sum += primary(w, image.width, image.height, {x + (b + u) / k, y + (a + v) / k});
         }
       image.at(x, y) = sum / double(k * k);
     }
   }
 };
 
-RayTracer::Impl::Impl(const Scene& scene) {
+RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shading_mode) {
   camera = shading_camera(scene.camera);
   for (const auto& l : scene.lights) lights.push_back({l.position, l.color, l.intensity});
   near = scene.camera.near;
@@ -332,20 +334,27 @@ RayTracer::Impl::Impl(const Scene& scene) {
   glm::dvec3 lo(kInf), hi(-kInf);
   std::vector<unsigned> triangles;
   std::vector<glm::dvec3> corners;
-  std::vector<ShadingFace> shading = shading_faces(scene);
+  // Flat shading needs only the planes and materials, not smooth normals.
+  std::vector<ShadingFace> shading;
+  if (mode == ShadingMode::lit) shading = shading_faces(scene);
+  faces.reserve(scene.faces.size());
   for (std::size_t fi = 0; fi < scene.faces.size(); ++fi) {
     const Face& f = scene.faces[fi];
-    faces.push_back({std::move(shading[fi]), scene.objects[std::size_t(f.object)].backfaces == Backfaces::culled});
+    faces.push_back({mode == ShadingMode::lit ? std::move(shading[fi]) : shading_face(scene, f),
+                     scene.objects[std::size_t(f.object)].backfaces == Backfaces::culled});
     corners.clear();
     for (std::uint32_t c = 0; c < f.corner_count; ++c) {
       corners.push_back(scene.corner(f, c));
       lo = glm::min(lo, corners.back());
       hi = glm::max(hi, corners.back());
     }
-    for (const auto& tri : triangulate_polygon(corners, f.normal)) {
+    auto add = [&](const std::array<int, 3>& tri) {
       for (const int c : tri) triangles.push_back(scene.corners[f.first_corner + std::uint32_t(c)]);
       triangle_face.push_back(int(fi));
-    }
+    };
+    if (f.corner_count == 3) add({0, 1, 2});  // most mesh faces: no ear clipping
+    else
+      for (const auto& tri : triangulate_polygon(corners, f.normal)) add(tri);
   }
 
   device = rtcNewDevice(nullptr);
@@ -381,7 +390,7 @@ RayTracer::Impl::Impl(const Scene& scene) {
   check_device("building the BVH");
 }
 
-RayTracer::RayTracer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+RayTracer::RayTracer(const Scene& scene, ShadingMode mode) : impl_(std::make_unique<Impl>(scene, mode)) {}
 RayTracer::~RayTracer() = default;
 
 RaytraceResult RayTracer::render(const RaytraceSettings& s) const {

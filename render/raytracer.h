@@ -45,7 +45,6 @@ class Progress;
 struct RaytraceSettings {
   int width = 0, height = 0;  // the image size; 0: the camera's
   int spp = 1;                // k × k jittered strata per pixel, k = ⌈√spp⌉
-  ShadingMode mode = ShadingMode::lit;
   std::uint64_t seed = 0;     // the jitter: same seed, same image, any thread count
   int threads = 0;            // 0: every core
   Progress* progress = nullptr;  // if given, counts the finished rows (of `height`)
@@ -63,9 +62,10 @@ struct RaytraceResult {
 
 class RayTracer {
  public:
-  // Triangulates the scene's faces and builds Embree's BVH. The scene's
-  // max_depth is the depth limit.
-  explicit RayTracer(const Scene& scene);
+  // Triangulates the scene's faces and builds Embree's BVH; `mode` is what
+  // render() draws (lit also prepares the smooth normals of mesh faces).
+  // The scene's max_depth is the depth limit.
+  RayTracer(const Scene& scene, ShadingMode mode);
   ~RayTracer();
   RayTracer(const RayTracer&) = delete;
   RayTracer& operator=(const RayTracer&) = delete;

@@ -58,10 +58,9 @@ Scene scene_of(const std::string& json) { return load_scene_text(json, "test.jso
 RaytraceResult trace(const Scene& scene, int spp, ShadingMode mode, int threads = 0, std::uint64_t seed = 0) {
   RaytraceSettings s;
   s.spp = spp;
-  s.mode = mode;
   s.threads = threads;
   s.seed = seed;
-  return RayTracer(scene).render(s);
+  return RayTracer(scene, mode).render(s);
 }
 
 const char* const kColours =
@@ -347,7 +346,7 @@ TEST(Raytrace, SameImageOnAnyThreadCount) {
   Scene scene = load_scene(test::data_path("scenes/cornell-box.json"), nullptr);
   RaytraceSettings s;
   s.width = 48, s.height = 40, s.spp = 3;
-  const RayTracer tracer(scene);
+  const RayTracer tracer(scene, ShadingMode::lit);
   s.threads = 1;
   const RaytraceResult one = tracer.render(s);
   s.threads = 3;
@@ -360,15 +359,14 @@ TEST(Raytrace, SameImageOnAnyThreadCount) {
   s.seed = 7;
   EXPECT_NE(tracer.render(s).image.pixels, one.image.pixels);
   // Flat shading casts no shadow rays.
-  s.mode = ShadingMode::flat;
-  EXPECT_EQ(tracer.render(s).rays.shadow, 0u);
+  EXPECT_EQ(RayTracer(scene, ShadingMode::flat).render(s).rays.shadow, 0u);
 }
 
 TEST(Raytrace, BadSamplesPerPixelIsAnInputError) {
   const Scene scene = load_scene(test::data_path("scenes/cornell-box.json"), nullptr);
   RaytraceSettings s;
   s.spp = 0;
-  EXPECT_THROW(RayTracer(scene).render(s), InputError);
+  EXPECT_THROW(RayTracer(scene, ShadingMode::flat).render(s), InputError);
 }
 
 }  // namespace
