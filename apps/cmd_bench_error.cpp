@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <sys/resource.h>
+
 #include "apps/command.h"
 #include "apps/scene_map_job.h"
 #include "gmap/atomic_file.h"
@@ -29,20 +31,20 @@ const char* const kHelp =
     "Speed against error. The reference is the exact flat image: the exact map\n"
     "(3-G-map, direct visibility) and its exact raster, timed together. Then the ray\n"
     "tracer (--shading flat, BVH build included) at each spp. For each: the wall\n"
-    "time (median of --runs, default 1), and against the exact image the RMSE over\n"
-    "all channels, the max abs error, the pixels off by more than 1/255 in some\n"
-    "channel, and the visible faces (area > 0 in the map) that no ray sample hit.\n"
-    "Scene loading is not timed. The table goes to stdout (Markdown), --csv writes\n"
-    "it as CSV, --plot PREFIX draws time against RMSE, log-log, to PREFIX.svg and\n"
-    "PREFIX.png. --threads is the ray tracer's (default: every core; the map runs\n"
-    "on one).\n";
+    "time and the process CPU time (medians of --runs, default 1), and against the\n"
+    "exact image the RMSE over all channels, the max abs error, the pixels off by\n"
+    "more than 1/255 in some channel, and the visible faces (area > 0 in the map)\n"
+    "that no ray sample hit. Scene loading is not timed. The table goes to stdout\n"
+    "(Markdown), --csv writes it as CSV, --plot PREFIX draws wall time against RMSE,\n"
+    "log-log, to PREFIX.svg and PREFIX.png. --threads is the ray tracer's (default:\n"
+    "every core; the map runs on one).\n";
 
 constexpr double kOff = 1.0 / 255;  // one step of an 8-bit channel
 
 struct Row {
   std::string method;
   int spp = 0;  // 0: the exact method
-  double seconds = 0, rmse = 0, max_abs = 0;
+  double seconds = 0, cpu_seconds = 0, rmse = 0, max_abs = 0;
   long pixels_off = 0, faces_missed = 0;
 };
 
@@ -62,16 +64,28 @@ std::vector<int> spp_list(const Options& options) {
   return out;
 }
 
+// Process CPU time (every thread, user and system), in seconds.
+double cpu_seconds() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Runs `work` `runs` times; the row gets the median wall and CPU times.
 template <class Work>
-double median_seconds(int runs, Work work) {
-  std::vector<double> t;
+void time_runs(int runs, Row& row, Work work) {
+  std::vector<double> wall, cpu;
   for (int i = 0; i < runs; ++i) {
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpu_seconds();
     work();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    cpu.push_back(cpu_seconds() - cpu_start);
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  row.seconds = wall[wall.size() / 2];
+  row.cpu_seconds = cpu[cpu.size() / 2];
 }
 
 void compare(const Image& image, const Image& exact, Row& row) {
@@ -123,7 +137,7 @@ int run_bench_error(const Args& args) {
   MapData map;
   Image exact;
   Row exact_row{"exact map + raster"};
-  exact_row.seconds = median_seconds(runs, [&] {
+  time_runs(runs, exact_row, [&] {
     scene = std::make_unique<SceneMap>(loaded);
     DirectVisibility visibility = compute_direct_visibility(*scene, width, height);
     map = direct_map_data(*scene, visibility, width, height);
@@ -141,7 +155,7 @@ int run_bench_error(const Args& args) {
     settings.spp = spp;
     RaytraceResult result;
     Row row{"ray tracing", spp};
-    row.seconds = median_seconds(runs, [&] {
+    time_runs(runs, row, [&] {
       Progress progress("raytrace --spp " + std::to_string(spp), "rows", std::size_t(height), quiet);
       settings.progress = &progress;
       const RayTracer tracer(scene->scene(), ShadingMode::flat);
@@ -155,17 +169,19 @@ int run_bench_error(const Args& args) {
 
   std::printf("%s: %dx%d, %zu scene faces, %ld visible (area > 0 in the exact map)\n\n", name.c_str(), width,
               height, loaded.faces.size(), visible);
-  std::printf("| scene | method | spp | seconds | RMSE | max abs error | pixels off > 1/255 | visible faces missed |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| scene | method | spp | seconds | CPU seconds | RMSE | max abs error | pixels off > 1/255 | visible faces "
+              "missed |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
   std::ostringstream csv;
   csv.precision(17);
-  csv << "scene,method,spp,seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces\n";
+  csv << "scene,method,spp,seconds,cpu_seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces\n";
   for (const Row& r : rows) {
     const std::string spp = r.spp ? std::to_string(r.spp) : "";
-    std::printf("| %s | %s | %s | %.3f | %s | %s | %ld | %ld |\n", name.c_str(), r.method.c_str(),
-                r.spp ? spp.c_str() : "—", r.seconds, number(r.rmse).c_str(), number(r.max_abs).c_str(), r.pixels_off,
-                r.faces_missed);
-    csv << name << "," << r.method << "," << spp << "," << r.seconds << "," << r.rmse << "," << r.max_abs << ","
+    std::printf("| %s | %s | %s | %.3f | %.3f | %s | %s | %ld | %ld |\n", name.c_str(), r.method.c_str(),
+                r.spp ? spp.c_str() : "—", r.seconds, r.cpu_seconds, number(r.rmse).c_str(), number(r.max_abs).c_str(),
+                r.pixels_off, r.faces_missed);
+    csv << name << "," << r.method << "," << spp << "," << r.seconds << "," << r.cpu_seconds << "," << r.rmse << ","
+        << r.max_abs << ","
         << r.pixels_off << "," << r.faces_missed << "," << visible << "\n";
   }
   if (const auto path = options.value("--csv"))

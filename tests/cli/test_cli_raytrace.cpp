@@ -107,20 +107,20 @@ TEST(CliBenchError, TableCsvAndPlot) {
   EXPECT_NE(r.out.find("| cornell-box | ray tracing | 16 |"), std::string::npos) << r.out;
   const auto lines = test::lines_of(test::read_file(dir + "/e.csv"));
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0], "scene,method,spp,seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces");
+  EXPECT_EQ(lines[0], "scene,method,spp,seconds,cpu_seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces");
   const auto exact = csv_fields(lines[1]), one = csv_fields(lines[2]), sixteen = csv_fields(lines[3]);
-  ASSERT_EQ(exact.size(), 9u);
-  ASSERT_EQ(sixteen.size(), 9u);
+  ASSERT_EQ(exact.size(), 10u);
+  ASSERT_EQ(sixteen.size(), 10u);
   EXPECT_EQ(exact[1], "exact map + raster");
-  EXPECT_EQ(exact[4], "0");  // the reference against itself
+  EXPECT_EQ(exact[5], "0");  // the reference against itself
   EXPECT_EQ(one[2], "1");
   // Against the exact image: some error, less with more samples, and the
   // box's walls, floor, ceiling and blocks (11 faces) all hit.
-  EXPECT_GT(std::stod(one[4]), 0);
-  EXPECT_LT(std::stod(sixteen[4]), std::stod(one[4]));
-  EXPECT_LE(std::stod(sixteen[5]), 1.0);
-  EXPECT_EQ(sixteen[7], "0");
-  EXPECT_EQ(sixteen[8], "11");
+  EXPECT_GT(std::stod(one[5]), 0);
+  EXPECT_LT(std::stod(sixteen[5]), std::stod(one[5]));
+  EXPECT_LE(std::stod(sixteen[6]), 1.0);
+  EXPECT_EQ(sixteen[8], "0");
+  EXPECT_EQ(sixteen[9], "11");
   EXPECT_NE(test::read_file(dir + "/e.svg").find("<svg"), std::string::npos);
   EXPECT_EQ(test::read_file(dir + "/e.png").substr(1, 3), "PNG");
 
