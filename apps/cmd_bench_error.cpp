@@ -1,8 +1,8 @@
-// faisceau bench-error SCENE [--spp 1,4,16,64,256] [--csv OUT.csv] [--plot PREFIX]:
+// faisceau bench-error SCENE... [--spp 1,4,16,64,256] [--csv OUT.csv] [--plot PREFIX]:
 // speed against error. The exact flat image (the map, then its exact
 // raster) is the reference; the ray tracer at each spp is timed and
 // measured against it. A Markdown table on stdout, the same rows as CSV, a
-// log-log plot of time against RMSE (SVG and PNG).
+// log-log plot of time against RMSE, one series per scene (SVG and PNG).
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -26,26 +26,27 @@ namespace faisceau::app {
 namespace {
 
 const char* const kHelp =
-    "usage: faisceau bench-error SCENE.json [--spp 1,4,16,64,256] [--csv OUT.csv] [--plot PREFIX]\n"
-    "                           [--size WxH] [--runs N] [--threads T] [--seed S] [--quiet]\n"
-    "Speed against error. The reference is the exact flat image: the exact map\n"
-    "(3-G-map, direct visibility) and its exact raster, timed together. Then the ray\n"
-    "tracer (--shading flat, BVH build included) at each spp. For each: the wall\n"
-    "time and the process CPU time (medians of --runs, default 1), and against the\n"
-    "exact image the RMSE over all channels, the max abs error, the pixels off by\n"
-    "more than 1/255 in some channel, and the visible faces (area > 0 in the map)\n"
-    "that no ray sample hit. Scene loading is not timed. The table goes to stdout\n"
-    "(Markdown), --csv writes it as CSV, --plot PREFIX draws wall time against RMSE,\n"
-    "log-log, to PREFIX.svg and PREFIX.png. --threads is the ray tracer's (default:\n"
-    "every core; the map runs on one).\n";
+    "usage: faisceau bench-error SCENE.json... [--spp 1,4,16,64,256] [--csv OUT.csv]\n"
+    "                           [--plot PREFIX] [--size WxH] [--runs N] [--threads T]\n"
+    "                           [--seed S] [--quiet]\n"
+    "Speed against error, per scene. The reference is the exact flat image: the\n"
+    "exact map (3-G-map, direct visibility) and its exact raster, timed together.\n"
+    "Then the ray tracer (--shading flat, BVH build included) at each spp. For each:\n"
+    "the wall time and the process CPU time (medians of --runs, default 1), and\n"
+    "against the exact image the RMSE over all channels, the max abs error, the\n"
+    "pixels off by more than 1/255 in some channel, and the visible faces (area > 0\n"
+    "in the map) that no ray sample hit. Scene loading is not timed. The table goes\n"
+    "to stdout (Markdown), --csv writes it as CSV, --plot PREFIX draws wall time\n"
+    "against RMSE, log-log, one series per scene, to PREFIX.svg and PREFIX.png.\n"
+    "--threads is the ray tracer's (default: every core; the map runs on one).\n";
 
 constexpr double kOff = 1.0 / 255;  // one step of an 8-bit channel
 
 struct Row {
-  std::string method;
+  std::string scene, method;
   int spp = 0;  // 0: the exact method
   double seconds = 0, cpu_seconds = 0, rmse = 0, max_abs = 0;
-  long pixels_off = 0, faces_missed = 0;
+  long pixels_off = 0, faces_missed = 0, visible_faces = 0;
 };
 
 std::vector<int> spp_list(const Options& options) {
@@ -109,34 +110,18 @@ std::string number(double x) {
   return s;
 }
 
-int run_bench_error(const Args& args) {
-  const Options options(args, {"--size", "--max-depth", "--spp", "--csv", "--plot", "--runs", "--threads", "--seed"},
-                        {"--help", "--quiet"});
-  if (options.flag("--help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  const std::vector<int> spps = spp_list(options);
-  const int runs = options.int_value("--runs", 1);
-  if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
-  RaytraceSettings settings;
-  settings.threads = options.int_value("--threads", 0);
-  if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
-  const int seed = options.int_value("--seed", 0);
-  if (seed < 0) throw InputError("--seed", "must be 0 or more");
-  settings.seed = std::uint64_t(seed);
-  const bool quiet = options.flag("--quiet");
-
+// The rows of one scene: the exact method, then the ray tracer at each spp.
+std::vector<Row> bench_scene(const Options& options, const std::string& path, const std::vector<int>& spps, int runs,
+                             RaytraceSettings settings, bool quiet) {
   int width = 0, height = 0;
-  Scene loaded = load_scene_option(options, width, height);
-  const std::string name = std::filesystem::path(options.positional()[0]).stem().string();
+  const Scene loaded = load_scene_option(options, path, width, height);
   settings.width = width, settings.height = height;
+  Row exact_row{std::filesystem::path(path).stem().string(), "exact map + raster"};
 
-  // The exact flat image, timed from the loaded scene to the raster.
+  // The exact flat image, timed from a copy of the loaded scene to the raster.
   std::unique_ptr<SceneMap> scene;
   MapData map;
   Image exact;
-  Row exact_row{"exact map + raster"};
   time_runs(runs, exact_row, [&] {
     scene = std::make_unique<SceneMap>(loaded);
     DirectVisibility visibility = compute_direct_visibility(*scene, width, height);
@@ -148,17 +133,20 @@ int run_bench_error(const Args& args) {
     if (region.path.empty()) continue;
     for (const auto& ring : region.rings) area[std::size_t(region.path.front().face)] += ring_area(ring);
   }
-  const long visible = long(std::count_if(area.begin(), area.end(), [](double a) { return a > 0; }));
+  exact_row.visible_faces = long(std::count_if(area.begin(), area.end(), [](double a) { return a > 0; }));
+  std::printf("%s: %dx%d, %zu scene faces, %ld visible (area > 0 in the exact map)\n", exact_row.scene.c_str(), width,
+              height, loaded.faces.size(), exact_row.visible_faces);
 
   std::vector<Row> rows = {exact_row};
   for (const int spp : spps) {
     settings.spp = spp;
     RaytraceResult result;
-    Row row{"ray tracing", spp};
+    Row row = exact_row;
+    row.method = "ray tracing", row.spp = spp;
     time_runs(runs, row, [&] {
-      Progress progress("raytrace --spp " + std::to_string(spp), "rows", std::size_t(height), quiet);
+      Progress progress(exact_row.scene + ": raytrace --spp " + std::to_string(spp), "rows", std::size_t(height), quiet);
       settings.progress = &progress;
-      const RayTracer tracer(scene->scene(), ShadingMode::flat);
+      const RayTracer tracer(loaded, ShadingMode::flat);
       result = tracer.render(settings);
     });
     compare(result.image, exact, row);
@@ -166,36 +154,68 @@ int run_bench_error(const Args& args) {
       if (area[f] > 0 && !result.seen[f]) ++row.faces_missed;
     rows.push_back(row);
   }
+  return rows;
+}
 
-  std::printf("%s: %dx%d, %zu scene faces, %ld visible (area > 0 in the exact map)\n\n", name.c_str(), width,
-              height, loaded.faces.size(), visible);
-  std::printf("| scene | method | spp | seconds | CPU seconds | RMSE | max abs error | pixels off > 1/255 | visible faces "
-              "missed |\n");
+// One colour per scene in the plot.
+glm::dvec3 palette(std::size_t i) {
+  static const glm::dvec3 colours[] = {{0.80, 0.20, 0.10}, {0.10, 0.35, 0.80}, {0.15, 0.60, 0.20}, {0.55, 0.25, 0.65},
+                                       {0.90, 0.55, 0.00}, {0.00, 0.60, 0.65}, {0.45, 0.30, 0.15}, {0.85, 0.30, 0.60}};
+  return colours[i % (sizeof colours / sizeof colours[0])];
+}
+
+int run_bench_error(const Args& args) {
+  const Options options(args, {"--size", "--max-depth", "--spp", "--csv", "--plot", "--runs", "--threads", "--seed"},
+                        {"--help", "--quiet"});
+  if (options.flag("--help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (options.positional().empty()) throw InputError("SCENE", "missing argument");
+  const std::vector<int> spps = spp_list(options);
+  const int runs = options.int_value("--runs", 1);
+  if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
+  RaytraceSettings settings;
+  settings.threads = options.int_value("--threads", 0);
+  if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
+  const int seed = options.int_value("--seed", 0);
+  if (seed < 0) throw InputError("--seed", "must be 0 or more");
+  settings.seed = std::uint64_t(seed);
+  const bool quiet = options.flag("--quiet");
+
+  std::vector<std::vector<Row>> scenes;
+  for (const std::string& path : options.positional())
+    scenes.push_back(bench_scene(options, path, spps, runs, settings, quiet));
+
+  std::printf("\n| scene | method | spp | seconds | CPU seconds | RMSE | max abs error | pixels off > 1/255 | visible "
+              "faces missed |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
   std::ostringstream csv;
   csv.precision(17);
   csv << "scene,method,spp,seconds,cpu_seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces\n";
-  for (const Row& r : rows) {
-    const std::string spp = r.spp ? std::to_string(r.spp) : "";
-    std::printf("| %s | %s | %s | %.3f | %.3f | %s | %s | %ld | %ld |\n", name.c_str(), r.method.c_str(),
-                r.spp ? spp.c_str() : "—", r.seconds, r.cpu_seconds, number(r.rmse).c_str(), number(r.max_abs).c_str(),
-                r.pixels_off, r.faces_missed);
-    csv << name << "," << r.method << "," << spp << "," << r.seconds << "," << r.cpu_seconds << "," << r.rmse << ","
-        << r.max_abs << ","
-        << r.pixels_off << "," << r.faces_missed << "," << visible << "\n";
-  }
+  for (const auto& rows : scenes)
+    for (const Row& r : rows) {
+      const std::string spp = r.spp ? std::to_string(r.spp) : "";
+      std::printf("| %s | %s | %s | %.3f | %.3f | %s | %s | %ld | %ld |\n", r.scene.c_str(), r.method.c_str(),
+                  r.spp ? spp.c_str() : "—", r.seconds, r.cpu_seconds, number(r.rmse).c_str(),
+                  number(r.max_abs).c_str(), r.pixels_off, r.faces_missed);
+      csv << r.scene << "," << r.method << "," << spp << "," << r.seconds << "," << r.cpu_seconds << "," << r.rmse
+          << "," << r.max_abs << "," << r.pixels_off << "," << r.faces_missed << "," << r.visible_faces << "\n";
+    }
   if (const auto path = options.value("--csv"))
     write_file_atomically(*path, [&](std::ostream& out) { out << csv.str(); });
   if (const auto prefix = options.value("--plot")) {
     LogLogPlot plot;
-    plot.title = name + " (" + std::to_string(width) + "x" + std::to_string(height) + "): speed against error";
-    plot.x_label = "wall time (s)";
+    plot.title = "speed against error: ray tracing (flat, Embree) against the exact image";
+    plot.x_label = "wall time (s); points labelled with samples per pixel";
     plot.y_label = "RMSE against the exact flat image";
-    PlotSeries traced{"ray tracing (Embree), flat", {0.8, 0.2, 0.1}, {}};
-    for (const Row& r : rows)
-      if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp) + " spp"});
-    plot.series.push_back(traced);
-    plot.markers.push_back({exact_row.seconds, "exact map + raster: error 0", {0.1, 0.3, 0.8}});
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      PlotSeries traced{scenes[i].front().scene, palette(i), {}};
+      for (const Row& r : scenes[i])
+        if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp)});
+      plot.series.push_back(traced);
+      plot.markers.push_back({scenes[i].front().seconds, scenes[i].front().scene + ": exact, error 0", palette(i)});
+    }
     write_file_atomically(*prefix + ".svg", [&](std::ostream& out) { write_plot_svg(plot, out); });
     write_file_atomically(*prefix + ".png", [&](std::ostream& out) { write_plot_png(plot, out); });
   }

@@ -49,7 +49,8 @@ int run_raytrace(const Args& args) {
   if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
   const bool quiet = options.flag("--quiet");
 
-  const Scene scene = load_scene_option(options, settings.width, settings.height);
+  options.expect_positional(1, "SCENE");
+  const Scene scene = load_scene_option(options, options.positional()[0], settings.width, settings.height);
   const auto start = std::chrono::steady_clock::now();
   const RayTracer tracer(scene, mode);
   RaytraceResult result;

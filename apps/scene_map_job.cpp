@@ -7,9 +7,8 @@ namespace faisceau::app {
 
 const std::set<std::string> kSceneOptions = {"--size", "--max-depth", "--output"};
 
-Scene load_scene_option(const Options& options, int& width, int& height) {
-  options.expect_positional(1, "SCENE");
-  Scene scene = load_scene(options.positional()[0], print_warning);
+Scene load_scene_option(const Options& options, const std::string& path, int& width, int& height) {
+  Scene scene = load_scene(path, print_warning);
   width = scene.camera.width;
   height = scene.camera.height;
   image_size(options, width, height);
@@ -20,8 +19,9 @@ Scene load_scene_option(const Options& options, int& width, int& height) {
 }
 
 SceneMapJob run_scene_map(const Options& options) {
+  options.expect_positional(1, "SCENE");
   SceneMapJob job;
-  job.scene = std::make_unique<SceneMap>(load_scene_option(options, job.width, job.height));
+  job.scene = std::make_unique<SceneMap>(load_scene_option(options, options.positional()[0], job.width, job.height));
   DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   job.map.shading = shading_of(job.scene->scene(), job.map);

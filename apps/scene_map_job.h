@@ -22,11 +22,12 @@ struct SceneMapJob {
   MapData map;
 };
 
-// Loads SCENE (the one positional argument) and applies --max-depth;
-// `width` and `height` get the camera's size or --size.
-Scene load_scene_option(const Options& options, int& width, int& height);
+// Loads the scene file `path` and applies --max-depth; `width` and
+// `height` get the camera's size or --size.
+Scene load_scene_option(const Options& options, const std::string& path, int& width, int& height);
 
-// load_scene_option, then the exact image map.
+// Loads SCENE (the one positional argument) with load_scene_option, then
+// computes the exact image map.
 SceneMapJob run_scene_map(const Options& options);
 
 }  // namespace faisceau::app

@@ -12,8 +12,9 @@
 namespace faisceau {
 namespace {
 
-constexpr double kWidth = 640, kHeight = 440;
-constexpr double kLeft = 72, kRight = 20, kTop = 36, kBottom = 52;  // margins around the axes
+constexpr double kWidth = 780, kHeight = 460;
+// Margins around the axes; the legend goes in the right one.
+constexpr double kLeft = 72, kRight = 150, kTop = 36, kBottom = 52;
 
 cairo_status_t to_stream(void* closure, const unsigned char* data, unsigned int length) {
   auto& out = *static_cast<std::ostream*>(closure);
@@ -133,14 +134,14 @@ void draw(cairo_t* cr, const LogLogPlot& plot) {
     }
   }
 
-  // Legend, top right inside the axes.
+  // Legend, right of the axes.
   cairo_set_font_size(cr, 11);
-  double y = top + 10;
+  double y = top + 6;
   for (const auto& s : plot.series) {
     set_color(cr, s.color);
-    cairo_arc(cr, right - 12, y, 3, 0, 2 * M_PI);
+    cairo_arc(cr, right + 14, y, 3, 0, 2 * M_PI);
     cairo_fill(cr);
-    text_at(cr, s.name, right - 20, y, 1, 0.5);
+    text_at(cr, s.name, right + 22, y, 0, 0.5);
     y += 16;
   }
 }

@@ -35,7 +35,7 @@ struct LogLogPlot {
   std::vector<PlotMarker> markers;
 };
 
-// The plot is 640 x 440 (SVG points, PNG pixels). Both throw
+// The plot is 780 x 460 (SVG points, PNG pixels). Both throw
 // std::runtime_error if Cairo fails.
 void write_plot_svg(const LogLogPlot& plot, std::ostream& out);
 void write_plot_png(const LogLogPlot& plot, std::ostream& out);

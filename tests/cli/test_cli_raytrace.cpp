@@ -124,6 +124,14 @@ TEST(CliBenchError, TableCsvAndPlot) {
   EXPECT_NE(test::read_file(dir + "/e.svg").find("<svg"), std::string::npos);
   EXPECT_EQ(test::read_file(dir + "/e.png").substr(1, 3), "PNG");
 
+  // Several scenes: one table, one CSV, a series each.
+  const auto two = run_faisceau("bench-error " + cornell() + " '" + test::data_path("scenes/polyhedra.json") +
+                                "' --size 16x16 --spp 1 --quiet --csv " + dir + "/two.csv");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const auto rows = test::lines_of(test::read_file(dir + "/two.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[3].rfind("polyhedra,exact map + raster,", 0), 0u);
+
   for (const char* bad : {"--spp 1,,4", "--spp 0", "--spp 4,x", "--runs 0"}) {
     const auto b = run_faisceau("bench-error " + cornell() + " --size 8x8 " + bad + " --csv " + dir + "/b.csv");
     EXPECT_EQ(b.exit_code, 2) << bad;
