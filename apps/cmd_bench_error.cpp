@@ -209,12 +209,13 @@ int run_bench_error(const Args& args) {
     plot.title = "speed against error: ray tracing (flat, Embree) against the exact image";
     plot.x_label = "wall time (s); points labelled with samples per pixel";
     plot.y_label = "RMSE against the exact flat image";
+    plot.marker_legend = "exact (error 0)";
     for (std::size_t i = 0; i < scenes.size(); ++i) {
       PlotSeries traced{scenes[i].front().scene, palette(i), {}};
       for (const Row& r : scenes[i])
         if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp)});
       plot.series.push_back(traced);
-      plot.markers.push_back({scenes[i].front().seconds, scenes[i].front().scene + ": exact, error 0", palette(i)});
+      plot.markers.push_back({scenes[i].front().seconds, "", palette(i)});
     }
     write_file_atomically(*prefix + ".svg", [&](std::ostream& out) { write_plot_svg(plot, out); });
     write_file_atomically(*prefix + ".png", [&](std::ostream& out) { write_plot_png(plot, out); });

@@ -107,6 +107,7 @@ void draw(cairo_t* cr, const LogLogPlot& plot) {
     cairo_set_dash(cr, dash, 2, 0);
     cairo_move_to(cr, x, top), cairo_line_to(cr, x, bottom), cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
+    if (m.label.empty()) continue;
     cairo_save(cr);
     cairo_translate(cr, x - 3, top + 4);
     cairo_rotate(cr, -M_PI / 2);
@@ -143,6 +144,15 @@ void draw(cairo_t* cr, const LogLogPlot& plot) {
     cairo_fill(cr);
     text_at(cr, s.name, right + 22, y, 0, 0.5);
     y += 16;
+  }
+  if (!plot.marker_legend.empty()) {
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    const double dash[] = {4, 3};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_line_width(cr, 1);
+    cairo_move_to(cr, right + 14, y - 6), cairo_line_to(cr, right + 14, y + 6), cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    text_at(cr, plot.marker_legend, right + 22, y, 0, 0.5);
   }
 }
 

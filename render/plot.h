@@ -22,10 +22,10 @@ struct PlotSeries {
   std::vector<PlotPoint> points;  // joined in order
 };
 
-// A vertical line at x, e.g. a method whose error is 0.
+// A dashed vertical line at x, e.g. a method whose error is 0.
 struct PlotMarker {
   double x = 1;
-  std::string label;
+  std::string label;  // written along the line, if any
   glm::dvec3 color{0, 0, 0};
 };
 
@@ -33,6 +33,7 @@ struct LogLogPlot {
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
   std::vector<PlotMarker> markers;
+  std::string marker_legend;  // what the dashed lines are, in the legend (if any)
 };
 
 // The plot is 780 x 460 (SVG points, PNG pixels). Both throw
