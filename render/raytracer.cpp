@@ -245,7 +245,7 @@ struct RayTracer::Impl {
     Hit best;
     int best_source = std::numeric_limits<int>::max();
     for (const Hit& c : candidates) {
-      if (c.t - t_min > kTie * t_min) continue;
+      if (c.t - t_min > kTie * std::fabs(t_min)) continue;
       const int source = faces[std::size_t(c.face)].shading.face;
       if (source < best_source || (source == best_source && c.t < best.t)) best = c, best_source = source;
     }
