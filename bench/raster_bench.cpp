@@ -2,11 +2,14 @@
 // same regions as paths (image surface, default antialiasing, nonzero
 // winding), on map files written by `faisceau map`.
 //   raster_bench [--runs N] [--size WxH]... MAP.json...
-// Prints one Markdown table row per map and size: median wall times.
+// Prints one Markdown table row per map and size: medians of the process's
+// CPU time (user + system: page faults included), which a machine shared
+// with other jobs disturbs far less than wall time; all of it is one
+// thread.
 #include <cairo.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,13 +23,19 @@ namespace {
 
 using namespace faisceau;
 
+double cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 template <class Work>
 double median_seconds(int runs, Work work) {
   std::vector<double> t;
   for (int i = 0; i < runs; ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = cpu_seconds();
     work();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    t.push_back(cpu_seconds() - start);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -72,8 +81,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sizes.empty()) sizes = {{1024, 768}, {4096, 3072}};
-  std::printf("| map | regions | size | raster flat (s) | raster lit (s) | Cairo fill (s) | flat / Cairo |\n");
-  std::printf("|---|---:|---|---:|---:|---:|---:|\n");
+  std::printf("| map | regions | size | raster flat (s) | raster lit (s) | Cairo fill (s) | flat / Cairo | double image alone (s) |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
   for (const std::string& path : maps) {
     const MapData map = read_map_file(path, nullptr);
     const std::string name = std::filesystem::path(path).stem().string();
@@ -82,8 +91,14 @@ int main(int argc, char** argv) {
       const double flat = median_seconds(runs, [&] { rasterize(map, ShadingMode::flat, view, nullptr); });
       const double lit = median_seconds(runs, [&] { rasterize(map, ShadingMode::lit, view, nullptr); });
       const double cairo = median_seconds(runs, [&] { cairo_fill(map, w, h); });
-      std::printf("| %s | %zu | %dx%d | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), map.regions.size(), w, h, flat,
-                  lit, cairo, flat / cairo);
+      // The floor under any double-precision raster: making its W x H image.
+      const double memory = median_seconds(runs, [&] {
+        const Image image(w, h);
+        volatile double last = image.pixels.back().x;
+        (void)last;
+      });
+      std::printf("| %s | %zu | %dx%d | %.3f | %.3f | %.3f | %.2f | %.3f |\n", name.c_str(), map.regions.size(), w, h,
+                  flat, lit, cairo, flat / cairo, memory);
       std::fflush(stdout);
     }
   }
