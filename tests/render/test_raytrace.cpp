@@ -1,8 +1,9 @@
 // The reference ray tracer (render/raytracer.h) against results computed
 // here by hand: pixel coverage, the tie rule (also 2^20 from the origin and
 // for faces closer than float can tell apart), the near plane, culled
-// backfaces, shadows, a mirror, Snell refraction through a slab, the depth
-// limit, determinism across thread counts, and which rays a scene pays for.
+// backfaces, shadows, a mirror, Snell refraction through a slab, total
+// internal reflection, the depth limit, determinism across thread counts,
+// and which rays a scene pays for.
 #include <gtest/gtest.h>
 
 #include <algorithm>
