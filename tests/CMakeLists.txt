@@ -1,13 +1,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One test program per library folder, plus the command-line tests.
+
+# Built once, shared by several programs: the exact reference the
+# visibility and stability tests compare against (ray cast, map checks),
+# and the stability suite's generator and per-seed check (tests/hard/,
+# also used by the fuzz loop). Both call test::data_path, which each
+# program's support/test_support.cpp provides.
+add_library(test_reference STATIC support/reference_ray_cast.cpp support/reference_map_checks.cpp)
+target_include_directories(test_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_reference PUBLIC faisceau_visibility faisceau_gmap CGAL::CGAL)
+set(hard_dir ${CMAKE_CURRENT_SOURCE_DIR}/hard)
+set(hard_seed_sources ${hard_dir}/hard_scene.cpp ${hard_dir}/degenerate_scenes.cpp ${hard_dir}/seed_check.cpp)
+set(fuzz_main ${hard_dir}/fuzz_loop.cpp)
+add_library(test_hard_seeds STATIC ${hard_seed_sources})
+target_link_libraries(test_hard_seeds PUBLIC test_reference)
+set(test_libraries_visibility test_reference)
+set(test_libraries_hard test_hard_seeds)
+
+# One test program per library folder, plus the command-line tests and the
+# numerical stability suite (hard).
 # FAISCEAU_DATA and FAISCEAU_BIN let tests find data/ and the executable.
-foreach(folder gmap beams visibility render cli)
+foreach(folder gmap beams visibility render cli hard)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  list(REMOVE_ITEM sources ${hard_seed_sources} ${fuzz_main})  # built above; a main() of its own
   if(sources)
     add_executable(test_${folder} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(test_${folder} PRIVATE faisceau_visibility faisceau_render
+    target_link_libraries(test_${folder} PRIVATE ${test_libraries_${folder}} faisceau_visibility faisceau_render
       faisceau_beams faisceau_gmap CGAL::CGAL nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
     target_compile_definitions(test_${folder} PRIVATE
       FAISCEAU_DATA="${PROJECT_SOURCE_DIR}/data"
@@ -16,6 +35,14 @@ foreach(folder gmap beams visibility render cli)
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# The long stability run, outside ctest: fuzz_hard FIRST COUNT.
+add_executable(fuzz_hard ${fuzz_main} support/test_support.cpp)
+target_include_directories(fuzz_hard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fuzz_hard PRIVATE test_hard_seeds)
+target_compile_definitions(fuzz_hard PRIVATE
+  FAISCEAU_DATA="${PROJECT_SOURCE_DIR}/data"
+  FAISCEAU_BIN="$<TARGET_FILE:faisceau>")
 
 # find_package(faisceau) from an installed tree works for a C++ user.
 add_test(NAME install_and_find_package

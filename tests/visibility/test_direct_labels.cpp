@@ -1,5 +1,5 @@
 // The labels of the direct-visibility map, against an independent exact ray
-// cast (visibility/reference_ray_cast.h): on every data scene and on the
+// cast (support/reference_ray_cast.h): on every data scene and on the
 // generated sub-pixel scene.
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include "beams/camera_frame.h"
 #include "gmap/scene_generator.h"
 #include "support/test_support.h"
-#include "visibility/reference_map_checks.h"
-#include "visibility/reference_ray_cast.h"
+#include "support/reference_map_checks.h"
+#include "support/reference_ray_cast.h"
 
 namespace faisceau {
 namespace {

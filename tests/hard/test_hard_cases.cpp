@@ -12,33 +12,20 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 
-#include "visibility/reference_map_checks.h"
-#include "visibility/reference_ray_cast.h"
+#include "hard/hard_scene.h"
+#include "support/reference_map_checks.h"
+#include "support/reference_ray_cast.h"
 
 namespace faisceau {
 namespace {
 
 using namespace reference;
-using Polygon = std::vector<Vec3>;
-
-struct HardObject {
-  std::string name;
-  std::vector<Polygon> polygons;
-  bool culled = false;
-};
-
-struct HardScene {
-  Vec3 eye{0, 0, 4}, look_at{0, 0, 0}, up{0, 1, 0};
-  bool ortho = false;
-  double fov = 60, view_height = 4;
-  int width = 256, height = 192;
-  double near = 0.01;
-  std::vector<HardObject> objects;
-};
+using hard::HardObject;
+using hard::HardScene;
+using hard::Polygon;
 
 struct Variant {
   std::string name;
@@ -58,41 +45,22 @@ const Variant kVariants[] = {{"unit", 1, 0},
                              {"scaled 2^-20", 0x1p-20, 0},
                              {"scaled 2^-20 and translated 2^20", 0x1p-20, 0x1p20}};
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string vec(const Vec3& v) { return "[" + number(v.x) + ", " + number(v.y) + ", " + number(v.z) + "]"; }
-
 // The scene's JSON in a variant, or nothing if a coordinate is not exact.
 std::optional<std::string> scene_text(const HardScene& h, const Variant& v) {
-  if (!v.exact(h.eye) || !v.exact(h.look_at)) return std::nullopt;
-  std::ostringstream s;
-  s << R"({"camera": {"eye": )" << vec(v.at(h.eye)) << R"(, "look_at": )" << vec(v.at(h.look_at))
-    << R"(, "up": )" << vec(h.up) << R"(, "width": )" << h.width << R"(, "height": )" << h.height
-    << R"(, "near": )" << number(h.near * v.scale);
-  if (h.ortho)
-    s << R"(, "projection": "orthographic", "view_height": )" << number(h.view_height * v.scale);
-  else
-    s << R"(, "fov_y_deg": )" << number(h.fov);
-  s << R"(}, "materials": {"m": {"color": [0.5, 0.5, 0.5]}}, "objects": [)";
-  for (std::size_t i = 0; i < h.objects.size(); ++i) {
-    const HardObject& o = h.objects[i];
-    s << (i ? ", " : "") << R"({"name": ")" << o.name << R"(", "material": "m", )"
-      << (o.culled ? R"("backfaces": "culled", )" : "") << R"("polygons": [)";
-    for (std::size_t p = 0; p < o.polygons.size(); ++p) {
-      s << (p ? ", " : "") << "[";
-      for (std::size_t k = 0; k < o.polygons[p].size(); ++k) {
-        if (!v.exact(o.polygons[p][k])) return std::nullopt;
-        s << (k ? ", " : "") << vec(v.at(o.polygons[p][k]));
-      }
-      s << "]";
-    }
-    s << "]}";
-  }
-  s << "]}";
-  return s.str();
+  HardScene placed = h;
+  auto place = [&](Vec3& p) {
+    if (!v.exact(p)) return false;
+    p = v.at(p);
+    return true;
+  };
+  if (!place(placed.eye) || !place(placed.look_at)) return std::nullopt;
+  placed.near *= v.scale;
+  placed.view_height *= v.scale;
+  for (HardObject& o : placed.objects)
+    for (Polygon& polygon : o.polygons)
+      for (Vec3& p : polygon)
+        if (!place(p)) return std::nullopt;
+  return hard::scene_json(placed);
 }
 
 struct CaseRun {

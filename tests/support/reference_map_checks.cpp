@@ -1,4 +1,4 @@
-#include "visibility/reference_map_checks.h"
+#include "support/reference_map_checks.h"
 
 #include <algorithm>
 #include <chrono>
@@ -62,12 +62,16 @@ Scene scene_from_json(const std::string& json, std::vector<std::string>* warning
                          });
 }
 
+// Relative to the first vertex, in long double: a sub-pixel ring far from
+// the origin keeps its area (plain x_i y_{i+1} terms of ~1e4 px^2 would
+// bury an area of 1e-15 px^2 in their rounding).
 double shoelace(const Ring& ring) {
   long double twice = 0;
-  for (std::size_t k = 0; k < ring.size(); ++k) {
-    const glm::dvec2& a = ring[k];
-    const glm::dvec2& b = ring[(k + 1) % ring.size()];
-    twice += (long double)a.x * b.y - (long double)a.y * b.x;
+  const glm::dvec2& o = ring[0];
+  for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
+    const long double ax = (long double)ring[k].x - o.x, ay = (long double)ring[k].y - o.y;
+    const long double bx = (long double)ring[k + 1].x - o.x, by = (long double)ring[k + 1].y - o.y;
+    twice += ax * by - ay * bx;
   }
   return double(twice / 2);
 }

@@ -1,5 +1,5 @@
 // Checks of a direct-visibility MapData against the reference ray cast
-// (visibility/reference_ray_cast.h): validity, coverage, labels at interior
+// (support/reference_ray_cast.h): validity, coverage, labels at interior
 // points of every region, visible areas per source face, and comparison of
 // two maps region by region.
 #pragma once
@@ -11,7 +11,7 @@
 
 #include "gmap/map_data.h"
 #include "gmap/scene.h"
-#include "visibility/reference_ray_cast.h"
+#include "support/reference_ray_cast.h"
 
 namespace faisceau::reference {
 

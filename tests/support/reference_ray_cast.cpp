@@ -1,4 +1,4 @@
-#include "visibility/reference_ray_cast.h"
+#include "support/reference_ray_cast.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,47 @@
+// One seed of the stability suite: its generated scene through the direct
+// map, then every check against the reference ray cast. Shared by the
+// test program and the fuzz loop. No CGAL here.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "hard/degenerate_scenes.h"
+
+namespace faisceau::hard {
+
+struct SeedResult {
+  std::uint64_t seed = 0;
+  std::string name;  // the configuration (DegenerateScene::name)
+  std::string json;  // the scene file
+  DegeneracyCount degeneracies;
+  std::size_t polygons = 0, dropped = 0, regions = 0, label_points = 0;
+  std::size_t boundary_mismatches = 0;  // label mismatches within 1e-9 px of a region's boundary (allowed)
+  double map_seconds = 0, seconds = 0;
+  std::string failure;  // empty when every check passed, else one line per failed check
+
+  bool ok() const { return failure.empty(); }
+};
+
+// Checks, on the scene at its camera's size:
+//  - the generator's own promise: every face exactly planar;
+//  - the map is built without an exception and check_map finds it valid;
+//  - partition: the covered area (check_map's, and our own shoelace sum)
+//    is W*H within the snap tolerance;
+//  - labels: the ray cast agrees at every interior point tested (triangle
+//    centroids and random points of each region) farther than 1e-9 px
+//    from the region's boundary; paths and colours name the right faces;
+//  - visible areas: no face covers more than its exact projection (clipped
+//    to the near plane and the screen), and the ray cast on a grid of
+//    4 px cells estimates each face's area within the estimate's bound;
+//  - the ray cast at each of those cell centres sees the map's label there
+//    (unless a boundary of either passes within 1e-9 px): faces the map
+//    lost, which labels inside the map's own regions cannot show.
+// Never throws: a failure is described in SeedResult::failure. A crash
+// (SIGSEGV, SIGABRT, SIGFPE, SIGBUS) while a scene is checked first writes
+// its seed, name and JSON to stderr, then lets the previous handler run.
+SeedResult check_scene_json(const std::string& json, const std::string& name = "");
+SeedResult check_seed(std::uint64_t seed);  // the seed's scene, named after its configuration
+
+}  // namespace faisceau::hard

@@ -1,0 +1,108 @@
+// The numerical stability suite: seeded near-degenerate scenes
+// (hard/degenerate_scenes.h), each through the direct map and every check
+// of hard/seed_check.h; in batches so that ctest -j2 spreads them. Failing
+// seeds found on the way are kept below as regression tests.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "hard/degenerate_scenes.h"
+#include "hard/seed_check.h"
+#include "support/reference_map_checks.h"
+#include "support/reference_ray_cast.h"
+
+namespace faisceau::hard {
+namespace {
+
+constexpr int kBatches = 10;
+constexpr int kSeedsPerBatch = 100;
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+class StabilitySeeds : public testing::TestWithParam<int> {};
+
+TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCast) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint64_t first = 1 + std::uint64_t(GetParam()) * kSeedsPerBatch;
+  DegeneracyCount degenerate;
+  std::size_t failed = 0, regions = 0, points = 0, polygons = 0, dropped = 0, boundary = 0;
+  double map_seconds = 0;
+  for (std::uint64_t seed = first; seed < first + kSeedsPerBatch; ++seed) {
+    const SeedResult r = check_seed(seed);
+    degenerate += r.degeneracies;
+    regions += r.regions;
+    points += r.label_points;
+    polygons += r.polygons;
+    dropped += r.dropped;
+    boundary += r.boundary_mismatches;
+    map_seconds += r.map_seconds;
+    if (!r.ok()) {
+      ++failed;
+      ADD_FAILURE() << r.name << ":\n" << r.failure << "--- scene ---\n" << r.json;
+    }
+  }
+  std::printf(
+      "seeds %llu..%llu: %zu failed; %zu polygons (%zu dropped as degenerate), %zu regions, %zu label points "
+      "(%zu mismatches within 1e-9 px of a boundary); exactly degenerate predicates: collinear %zu of %zu, "
+      "coplanar %zu of %zu, edge-on faces %zu; maps %.1f s, total %.1f s\n",
+      (unsigned long long)first, (unsigned long long)(first + kSeedsPerBatch - 1), failed, polygons, dropped,
+      regions, points, boundary, degenerate.collinear, degenerate.collinear_tested, degenerate.coplanar,
+      degenerate.coplanar_tested, degenerate.edge_on, map_seconds, seconds_since(start));
+  // The generator does make exact degeneracies, of every kind counted.
+  EXPECT_GT(degenerate.collinear, 0u);
+  EXPECT_GT(degenerate.coplanar, 0u);
+  EXPECT_GT(degenerate.edge_on, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Batch, StabilitySeeds, testing::Range(0, kBatches));
+
+TEST(DegenerateScenes, SameSeedSameSceneOtherSeedOtherScene) {
+  const DegenerateScene a = degenerate_scene(17), b = degenerate_scene(17), c = degenerate_scene(18);
+  EXPECT_EQ(scene_json(a.scene), scene_json(b.scene));
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_NE(scene_json(a.scene), scene_json(c.scene));
+  EXPECT_GE(a.scene.polygon_count(), 4u);
+  EXPECT_LE(a.scene.polygon_count(), 41u);  // up to 40, plus the backdrop
+}
+
+// Counts worked out by hand on a small orthographic scene (the projection
+// is then (x, y) up to an exact affine map): a square Q, a triangle T on
+// its right edge, a triangle U at z = -1 with a corner on the line of Q's
+// bottom edge, and a triangle V in the plane y = 2, seen edge-on.
+TEST(DegenerateScenes, CountsExactlyDegeneratePredicates) {
+  HardScene h;
+  h.ortho = true;
+  h.eye = {0, 0, 4};
+  h.view_height = 8;
+  h.width = 64;
+  h.height = 48;
+  h.objects = {{"Q", {{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}}}},
+               {"T", {{{1, -1, 0}, {2, 0, 0}, {1, 1, 0}}}},
+               {"U", {{{0, -1, -1}, {0.5, -2, -1}, {-0.5, -2, -1}}}},
+               {"V", {{{-1, 2, 0}, {1, 2, 0}, {0, 2, -1}}}}};
+  const Scene scene = reference::scene_from_json(scene_json(h));
+  const reference::ReferenceRayCast ray(scene, h.width, h.height);
+  const DegeneracyCount c = count_degeneracies(scene, ray);
+  // Collinear (edge: vertices on its line): Q bottom: (0,-1); U's edge
+  // y = -2x - 1: (-1,1); U's edge y = 2x - 1: (1,1); V's three edges on
+  // y = 2: the third corner each; Q left x = -1: (-1,2); Q right x = 1:
+  // (1,2); T's edge y = 2 - x: (0,2).
+  EXPECT_EQ(c.collinear, 9u);
+  // 11 distinct points, 12 distinct edges (Q and T share one), each
+  // against the 9 points not its ends.
+  EXPECT_EQ(c.collinear_tested, 12u * 9);
+  // Coplanar (face: points on its plane): Q (z = 0): (2,0,0), (-1,2,0),
+  // (1,2,0); T: (-1,-1,0), (-1,1,0), (-1,2,0), (1,2,0); U (z = -1):
+  // (0,2,-1).
+  EXPECT_EQ(c.coplanar, 8u);
+  EXPECT_EQ(c.coplanar_tested, 7u + 8 + 8 + 8);  // each face against the points not its corners
+  EXPECT_EQ(c.edge_on, 1u);  // V
+}
+
+// --- Regressions: seeds that failed once, by configuration -----------------
+
+}  // namespace
+}  // namespace faisceau::hard
