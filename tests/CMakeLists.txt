@@ -32,7 +32,9 @@ foreach(folder gmap beams visibility render cli hard)
       FAISCEAU_DATA="${PROJECT_SOURCE_DIR}/data"
       FAISCEAU_BIN="$<TARGET_FILE:faisceau>")
     add_dependencies(test_${folder} faisceau)
-    gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # NO_PRETTY_VALUES: ctest names parameterized tests by their gtest names
+    # (e.g. hard's seed<N>_<bug>_<configuration>), not by printed values.
+    gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
 

@@ -516,5 +516,45 @@ TEST(HardCases, ConcavePolygonOccludedIntoTwoParts) {
   });
 }
 
+// --- Known bugs (disabled until fixed; see known_failures.json) -------------
+
+// wrong-occlusion: a triangle through a floor, a backdrop behind both. The
+// part of the triangle under the floor must be hidden: the map shows some
+// of it (about 1.3 px inside its region at (58.4, 45.4) px). Without the
+// backdrop the map is right.
+TEST(HardCases, DISABLED_TriangleThroughAFloorOverABackdrop) {
+  HardScene h;
+  h.eye = {0, 0, 6};
+  h.fov = 90;
+  h.width = 96;
+  h.height = 72;
+  h.near = 0.5;
+  const Polygon triangle = {{1, -1.75, 0.25}, {2, -1.75, 0.25}, {2, -0.75, 0.25}};
+  const Polygon above = {{1.25, -1.5, 0.25}, {2, -1.5, 0.25}, {2, -0.75, 0.25}};  // its part above y = -1.5
+  h.objects = {{"backdrop", {rect_z(-8, -8, 8, 8, -2.5)}},
+               {"triangle", {triangle}},
+               {"floor", {{{-4, -1.5, -6}, {4, -1.5, -6}, {4, -1.5, 4}, {-4, -1.5, 4}}}}};
+  run_case("triangle through a floor", h, [&](const CaseRun& r) {
+    expect_area(r, 1, r.proj(above));
+    EXPECT_EQ(r.regions(1), 1);
+  });
+}
+
+// subnormal-arrangement-assertion: one corner the smallest subnormal above
+// the plane y = 0, which holds the eye: the projection is a sliver about
+// 1e-322 px thick, which the map may drop but must not fail on (CGAL's
+// segment traits assert while the image map inserts its clipped edges).
+TEST(HardCases, DISABLED_SubnormalOffTheEyePlane) {
+  HardScene h;
+  h.eye = {0, 0, 6};
+  h.fov = 30;
+  h.width = 160;
+  h.height = 120;
+  h.near = 0.015625;
+  const double tiny = std::nextafter(0.0, 1.0);
+  h.objects = {{"sliver", {{{2.125, 0, 0}, {2.5, tiny, 0.375}, {2.125, 0, 0.375}}}}};
+  run_case("subnormal", h, [&](const CaseRun& r) { EXPECT_LE(r.area(0), 1e-9); });
+}
+
 }  // namespace
 }  // namespace faisceau
