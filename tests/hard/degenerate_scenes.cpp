@@ -19,7 +19,9 @@ namespace faisceau::hard {
 namespace {
 
 // Deterministic choices: only mt19937_64's bits (the standard fixes them),
-// never std:: distributions (their algorithms are the library's own).
+// never std:: distributions (their algorithms are the library's own). The
+// fan's rim rounds std::cos and std::sin to 2^-7, so a libm differing in
+// the last bit changes a scene only at an exact halfway point.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : bits_(seed) {}

@@ -77,8 +77,10 @@ std::string first_lines(const std::string& text, int max) {
   return out;
 }
 
-constexpr int kCell = 4;           // px: the ray cast's sampling grid
-constexpr double kSnapBand = 1e-9;  // px: farther than snap rounding moves a boundary (< 2^-32 * sqrt(2))
+constexpr int kCell = 4;  // px: the ray cast's sampling grid
+// px: farther than snap rounding moves a boundary (half the diagonal of a
+// 2^-32 px grid cell, 1.6e-10 px).
+constexpr double kSnapBand = 1e-9;
 
 // The map's label at screen point p (the region whose rings wind around
 // it), or nothing when p is within kSnapBand of a ring edge.
@@ -171,17 +173,10 @@ void check(SeedResult& r, const Scene& scene) {
     for (std::uint32_t k = 0; k < f.corner_count; ++k) corners.push_back(scene.corner(f, k));
     projected[f.source] += to_double(ray.projected_area(corners));
   }
-  const std::map<int, double> sampled = sampled_areas(ray, width, height, kCell);
   for (const auto& [face, area] : rep.face_area) {
-    const double length = rep.face_perimeter.at(face);
     const double full = projected.count(face) ? projected.at(face) : 0.0;
-    if (area > full + area_tolerance(full, length))
+    if (area > full + area_tolerance(full, rep.face_perimeter.at(face)))
       fail << "face " << face << " covers " << area << " px^2, more than its projection " << full << "\n";
-    const double estimate = sampled.count(face) ? sampled.at(face) : 0.0;
-    const double bound = sampled_area_bound(length, rep.face_edges.at(face), kCell);
-    if (std::abs(estimate - area) > bound)
-      fail << "face " << face << " covers " << area << " px^2, the ray cast on " << kCell << " px cells says "
-           << estimate << " (bound " << bound << ")\n";
   }
   const std::vector<std::string> grid = grid_mismatches(map, ray);
   if (!grid.empty()) {

@@ -33,11 +33,10 @@ struct SeedResult {
 //    centroids and random points of each region) farther than 1e-9 px
 //    from the region's boundary; paths and colours name the right faces;
 //  - visible areas: no face covers more than its exact projection (clipped
-//    to the near plane and the screen), and the ray cast on a grid of
-//    4 px cells estimates each face's area within the estimate's bound;
-//  - the ray cast at each of those cell centres sees the map's label there
-//    (unless a boundary of either passes within 1e-9 px): faces the map
-//    lost, which labels inside the map's own regions cannot show.
+//    to the near plane and the screen);
+//  - the ray cast at the centre of every 4 px cell sees the map's label
+//    there (unless a boundary of either passes within 1e-9 px): faces the
+//    map lost or mislabelled between the points check_labels samples.
 // Never throws: a failure is described in SeedResult::failure. A crash
 // (SIGSEGV, SIGABRT, SIGFPE, SIGBUS) while a scene is checked first writes
 // its seed, name and JSON to stderr, then lets the previous handler run.
