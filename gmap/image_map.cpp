@@ -486,13 +486,20 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, int label, const Com
     if (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::ZERO)
       crossed[f->data()].push_back(f);
   }
+  // Every split line is found before any is inserted: an insertion splits
+  // faces, and a face handle kept in `crossed` then names only part of its
+  // former face, which would cut the next line short.
+  std::vector<std::pair<ExactPoint2, ExactPoint2>> splits;
   for (const auto& [other, where] : crossed) {
     ExactPoint2 p, q;
     if (clip_line(clip_to_faces(polygon, where), verdicts[other].nearer_where, p, q)) {
-      m.insert(p, q);
-      ++counters_.depth_splits;
+      splits.emplace_back(p, q);
       crossings_.insert({label, other});
     }
+  }
+  for (const auto& [p, q] : splits) {
+    m.insert(p, q);
+    ++counters_.depth_splits;
   }
   if (!crossed.empty()) {
     wall = m.boundary(polygon);
