@@ -63,12 +63,13 @@ Vec3 nudge(Vec3 p, int axis, int ulps) {
 struct Plane {
   const char* name;
   Vec3 e1, e2, n;
-  int off_axis;  // the axis along which an ulp moves a point off the plane
+  int off_axis;       // the axis along which an ulp moves a point off the plane
+  bool axis_aligned;  // off_axis is constant on it: quads stay planar even where u, v round
 };
-const Plane kPlanes[] = {{"facing", {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 2},
-                         {"tilted", {1, 0, 0.25}, {0, 1, 0.125}, {0, 0, 1}, 2},
-                         {"steep", {1, 0, 0}, {0, 0.125, 1}, {0, 1, 0}, 1},
-                         {"edge-on", {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, 1}};
+const Plane kPlanes[] = {{"facing", {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 2, true},
+                         {"tilted", {1, 0, 0.25}, {0, 1, 0.125}, {0, 0, 1}, 2, false},
+                         {"steep", {1, 0, 0}, {0, 0.125, 1}, {0, 1, 0}, 1, false},
+                         {"edge-on", {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, 1, true}};
 
 class Builder {
  public:
@@ -209,7 +210,8 @@ void collinear(Builder& b, int budget) {
 // moved by an ulp in one of the faces sharing them (almost shared).
 void shared(Builder& b, int budget) {
   const int cols = b.rng.between(1, 3), rows = b.rng.between(1, 2);
-  const bool triangles = b.plane().off_axis != 2 || b.rng.percent(50);
+  // The top grid's vertices may round (a third of a cell): quads only where that keeps them planar.
+  const bool triangles = !b.plane().axis_aligned || b.rng.percent(50);
   const double u0 = b.rng.binary(-12, 0, 3), v0 = b.rng.binary(-12, 0, 3), cell = b.rng.binary(2, 6, 3);
   std::vector<Polygon> polygons;
   auto add_cell = [&](double ua, double va, double ub, double vb) {

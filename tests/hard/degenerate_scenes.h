@@ -11,9 +11,10 @@
 // is made after placement, in the final doubles, with std::nextafter
 // (offsets of a few ulps), so it survives the placement; exact degeneracy
 // comes from exact binary fractions, which every placement keeps (base
-// coordinates are multiples of 2^-8 below 2^6 in magnitude). Every polygon
-// is exactly planar: those moved by ulps are triangles, or quads moved as a
-// whole along an axis they are constant in.
+// coordinates are multiples of 2^-10 below 2^6 in magnitude). Every
+// polygon is exactly planar: those moved by ulps are triangles, or quads
+// moved as a whole along an axis they are constant in; quads whose
+// coordinates may round lie in a plane of constant x, y or z.
 #pragma once
 
 #include <cstddef>

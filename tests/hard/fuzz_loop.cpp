@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,7 @@ const char kUsage[] =
     "usage: fuzz_hard FIRST COUNT [--keep-going]\n"
     "       fuzz_hard --minimize SEED\n"
     "       fuzz_hard --scene SEED\n"
+    "       fuzz_hard --check SCENE.json\n"
     "Checks the stability suite's seeds FIRST .. FIRST+COUNT-1: each seed's near-degenerate\n"
     "scene goes through the direct map, which must be valid, partition the screen and agree\n"
     "with the exact reference ray cast. Progress and totals on stderr (seeds, exactly\n"
@@ -29,7 +32,8 @@ const char kUsage[] =
     "  --keep-going  check every seed; list the failing ones at the end (exit 1 if any)\n"
     "  --minimize    remove the seed's polygons one at a time while the scene still fails\n"
     "                with the same first line (numbers aside); print what is left\n"
-    "  --scene       print the seed's scene JSON (its configuration on stderr)\n";
+    "  --scene       print the seed's scene JSON (its configuration on stderr)\n"
+    "  --check       run the same checks on a scene file (e.g. a minimized one, edited); exit 1 if one fails\n";
 
 bool parse(const char* text, std::uint64_t& out) {
   char* end = nullptr;
@@ -89,7 +93,7 @@ int minimize(std::uint64_t seed) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  bool keep_going = false, minimize_seed = false, print_scene = false;
+  bool keep_going = false, minimize_seed = false, print_scene = false, check_file = false;
   std::vector<std::string> numbers;
   for (const std::string& a : args) {
     if (a == "--help" || a == "-h") {
@@ -102,10 +106,28 @@ int main(int argc, char** argv) {
       minimize_seed = true;
     else if (a == "--scene")
       print_scene = true;
+    else if (a == "--check")
+      check_file = true;
     else
       numbers.push_back(a);
   }
   std::uint64_t first = 0, count = 0;
+  if (check_file) {
+    if (numbers.size() != 1) {
+      std::fprintf(stderr, "fuzz_hard: error: --check: expected one SCENE.json\n%s", kUsage);
+      return 2;
+    }
+    std::ifstream in(numbers[0], std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) {
+      std::fprintf(stderr, "fuzz_hard: error: %s: cannot read\n", numbers[0].c_str());
+      return 2;
+    }
+    const faisceau::hard::SeedResult r = faisceau::hard::check_scene_json(text.str(), numbers[0]);
+    std::printf("%s: %s\n%s", numbers[0].c_str(), r.ok() ? "ok" : "failed", r.failure.c_str());
+    return r.ok() ? 0 : 1;
+  }
   if (minimize_seed || print_scene) {
     if (numbers.size() != 1 || !parse(numbers[0].c_str(), first)) {
       std::fprintf(stderr, "fuzz_hard: error: %s: expected one SEED\n%s", minimize_seed ? "--minimize" : "--scene",

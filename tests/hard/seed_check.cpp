@@ -106,24 +106,28 @@ std::optional<int> map_label(const MapData& map, const glm::dvec2& p) {
   return label;
 }
 
+// Whether the ray cast sees `label` at one of the corners of the square of
+// half-side kSnapBand around (x, y): a true boundary passes within
+// kSnapBand of the point, or a sliver thinner than the snap grid (which
+// the map may drop) covers it.
+bool seen_nearby(const ReferenceRayCast& ray, double x, double y, int label) {
+  const ET band(kSnapBand);
+  for (int k = 0; k < 4; ++k)
+    if (ray.cast(ExactPoint{ET(x) + (k & 1 ? band : -band), ET(y) + (k & 2 ? band : -band)}) == label) return true;
+  return false;
+}
+
 // The ray cast at the centre of every kCell px cell against the map's
 // label there: faces the map lost show up here, not in check_labels (which
-// samples the map's own regions). A centre is allowed to differ when it is
-// within kSnapBand of a map boundary, or when the ray cast sees the map's
-// label within kSnapBand of it (a true boundary through or next to the
-// centre, or a sliver thinner than the snap grid, which the map may drop).
+// samples the map's own regions). A centre may differ within kSnapBand of
+// a boundary of the map or of the truth.
 std::vector<std::string> grid_mismatches(const MapData& map, const ReferenceRayCast& ray) {
   std::vector<std::string> out;
-  const ET band(kSnapBand);
   for (int y = kCell / 2; y < map.height; y += kCell)
     for (int x = kCell / 2; x < map.width; x += kCell) {
       const int seen = ray.cast(ExactPoint{ET(x), ET(y)});
       const std::optional<int> label = map_label(map, {x, y});
-      if (!label || *label == seen) continue;
-      bool near = false;
-      for (int k = 0; k < 4 && !near; ++k)
-        near = ray.cast(ExactPoint{ET(x) + (k & 1 ? band : -band), ET(y) + (k & 2 ? band : -band)}) == *label;
-      if (near) continue;
+      if (!label || *label == seen || seen_nearby(ray, x, y, *label)) continue;
       std::ostringstream s;
       s << "(" << x << ", " << y << "): the map says face " << *label << ", the ray cast sees face " << seen;
       out.push_back(s.str());
@@ -161,8 +165,13 @@ void check(SeedResult& r, const Scene& scene) {
   if (std::abs(rep.covered_area - screen) > tolerance || std::abs(rep.own_covered_area - screen) > tolerance)
     fail << "partition: covered " << rep.covered_area << " (own sum " << rep.own_covered_area << ") of " << screen
          << " px^2\n";
-  if (!rep.far.empty())
-    fail << rep.far.size() << " label mismatches inside regions\n" << first_lines(rep.mismatch_text(5), 5);
+  // check_labels measures the distance to the map's boundary only; a
+  // mismatch next to a true boundary is allowed too.
+  LabelReport inside;  // only its mismatches, for mismatch_text
+  for (const Mismatch& m : rep.far)
+    if (!seen_nearby(ray, m.x, m.y, m.expected)) inside.far.push_back(m);
+  if (!inside.far.empty())
+    fail << inside.far.size() << " label mismatches inside regions\n" << first_lines(inside.mismatch_text(5), 5);
   std::string paths;
   if (check_paths(map, scene, &paths)) fail << "paths:\n" << first_lines(paths, 5);
 

@@ -31,7 +31,10 @@ struct SeedResult {
 //    is W*H within the snap tolerance;
 //  - labels: the ray cast agrees at every interior point tested (triangle
 //    centroids and random points of each region) farther than 1e-9 px
-//    from the region's boundary; paths and colours name the right faces;
+//    from the region's boundary and from a true one (where the ray cast
+//    sees the region's face 1e-9 px away, the map may have snapped a
+//    boundary or dropped a sliver thinner than its grid); paths and colours
+//    name the right faces;
 //  - visible areas: no face covers more than its exact projection (clipped
 //    to the near plane and the screen);
 //  - the ray cast at the centre of every 4 px cell sees the map's label

@@ -516,13 +516,13 @@ TEST(HardCases, ConcavePolygonOccludedIntoTwoParts) {
   });
 }
 
-// --- Known bugs (disabled until fixed; see known_failures.json) -------------
+// --- Found by the stability suite ---------------------------------------------
 
-// wrong-occlusion: a triangle through a floor, a backdrop behind both. The
-// part of the triangle under the floor must be hidden: the map shows some
-// of it (about 1.3 px inside its region at (58.4, 45.4) px). Without the
-// backdrop the map is right.
-TEST(HardCases, DISABLED_TriangleThroughAFloorOverABackdrop) {
+// A triangle through a floor, a backdrop behind both that the floor also
+// crosses: the part of the triangle under the floor is hidden. (The image
+// map once inserted the two depth-split lines one after the other and cut
+// the second one short: 8.6 px^2 of the triangle showed under the floor.)
+TEST(HardCases, TriangleThroughAFloorOverABackdrop) {
   HardScene h;
   h.eye = {0, 0, 6};
   h.fov = 90;
@@ -540,6 +540,7 @@ TEST(HardCases, DISABLED_TriangleThroughAFloorOverABackdrop) {
   });
 }
 
+// Disabled until fixed (known_failures.json, "bugs"):
 // subnormal-arrangement-assertion: one corner the smallest subnormal above
 // the plane y = 0, which holds the eye: the projection is a sliver about
 // 1e-322 px thick, which the map may drop but must not fail on (CGAL's

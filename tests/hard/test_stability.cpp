@@ -159,9 +159,7 @@ TEST_P(KnownFailures, SeedAndItsMinimizedScenePass) {
 
 // Disabled (the suite's name starts with DISABLED_, which is what ctest
 // also reads): each seed shows a known bug, named in its test name and
-// described in known_failures.json's "bugs" (wrong-occlusion:
-// direct_visibility.cpp; subnormal-arrangement-assertion: CGAL's segment
-// traits in the image map).
+// described in known_failures.json's "bugs".
 INSTANTIATE_TEST_SUITE_P(DISABLED_Regression, KnownFailures, testing::ValuesIn(known_failures()),
                          [](const testing::TestParamInfo<KnownFailure>& info) {
                            std::string name = "seed" + std::to_string(info.param.seed) + "_" + info.param.bug + "_" +
