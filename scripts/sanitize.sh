@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer: the
 # Check flags (-O2, every assertion on) plus -fsanitize=address,undefined,
-# built in build-asan/, then ctest. Slow (the sanitizers cost 2-4x); not in
-# CI. Extra arguments go to ctest, e.g. scripts/sanitize.sh -R 'HardCases|Batch'.
-# The install test is left out: it builds an example without the sanitizers
-# against the instrumented libraries, which cannot link.
+# built in build-asan/, then ctest. Slow (the sanitizers cost 2-4x, and the
+# whole tree is built again); not in CI. Arguments go to ctest, e.g.
+#   scripts/sanitize.sh -R 'HardCases|Batch'
+# SANITIZE_TARGETS="test_hard" builds only those programs (with -R to run
+# only their tests). The install test is left out: it builds an example
+# without the sanitizers against the instrumented libraries, which cannot link.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer"
@@ -12,7 +14,9 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Check -DFAISCEAU_TESTS=ON "${launcher[@]}" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
-cmake --build build-asan -j2
+targets=()
+for t in ${SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build build-asan -j2 "${targets[@]}"
 cd build-asan
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}

@@ -15,6 +15,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <CGAL/intersections.h>
+
 #include "hard/hard_scene.h"
 #include "support/reference_map_checks.h"
 #include "support/reference_ray_cast.h"
@@ -555,6 +557,23 @@ TEST(HardCases, DISABLED_SubnormalOffTheEyePlane) {
   const double tiny = std::nextafter(0.0, 1.0);
   h.objects = {{"sliver", {{{2.125, 0, 0}, {2.5, tiny, 0.375}, {2.125, 0, 0.375}}}}};
   run_case("subnormal", h, [&](const CaseRun& r) { EXPECT_LE(r.area(0), 1e-9); });
+}
+
+// The cause, in CGAL 5.5 alone: two Epeck lines through a common point,
+// almost parallel (their determinant is 3.5e-323, a subnormal), have no
+// intersection according to CGAL::intersection. The interval filter
+// divides by an interval of subnormals, overflows, takes the infinite
+// point for "no intersection", and the lazy kernel trusts it without an
+// exact check. Arr_segment_traits_2 then asserts that two segments which
+// meet have intersecting lines.
+TEST(HardCases, DISABLED_CgalIntersectsLinesWithASubnormalDeterminant) {
+  using K = CGAL::Epeck;
+  const ET x = ET(384480725473170800.0) / ET(2413471766374059.0);  // a screen x where the image map failed
+  const ET tiny = ET(1e-322) / 3;                                 // not a double
+  const K::Point_2 b(EFT(x), 60), a(160, 60), c(160, EFT(ET(60) - tiny));
+  const K::Line_2 ab(a, b), bc(b, c);
+  ASSERT_NE(CGAL::exact(ab.a()) * CGAL::exact(bc.b()) - CGAL::exact(bc.a()) * CGAL::exact(ab.b()), 0);
+  EXPECT_TRUE(bool(CGAL::intersection(ab, bc)));
 }
 
 }  // namespace
