@@ -34,6 +34,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 struct KnownFailure {
   std::uint64_t seed = 0;
   std::string bug, name;  // the bug's key in the file's "bugs", the minimized configuration
+  std::string failure;    // how the bug shows: the first line of SeedResult::failure
   std::string minimized;  // scene JSON
 };
 
@@ -45,8 +46,9 @@ const std::vector<KnownFailure>& known_failures() {
     const nlohmann::json file = nlohmann::json::parse(test::read_file(test::data_path("../tests/hard/known_failures.json")));
     std::vector<KnownFailure> out;
     for (const nlohmann::json& f : file.at("failures")) {
-      if (!file.at("bugs").contains(f.at("bug").get<std::string>())) throw std::runtime_error("unknown bug " + f.at("bug").dump());
-      out.push_back({f.at("seed").get<std::uint64_t>(), f.at("bug"), f.at("name"), f.at("scene").dump()});
+      const std::string bug = f.at("bug");
+      if (!file.at("bugs").contains(bug)) throw std::runtime_error("known_failures.json: unknown bug " + bug);
+      out.push_back({f.at("seed"), bug, f.at("name"), file.at("bugs").at(bug).at("failure"), f.at("scene").dump()});
     }
     return out;
   }();
@@ -80,9 +82,9 @@ TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCast) {
     if (k && r.ok()) {
       std::printf("seed %llu, listed as failing (%s), passes now: drop it from known_failures.json if its "
                   "minimized scene passes too\n", (unsigned long long)seed, k->bug.c_str());
-    } else if (k) {
+    } else if (k && r.failure.compare(0, k->failure.size(), k->failure) == 0) {
       ++known;
-    } else if (!r.ok()) {
+    } else if (!r.ok()) {  // a new failure, or a known seed failing in a new way
       ++failed;
       ADD_FAILURE() << r.name << ":\n" << r.failure << "--- scene ---\n" << r.json;
     }
