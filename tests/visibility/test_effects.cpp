@@ -18,7 +18,7 @@
 
 #include "beams/scene_grid.h"
 #include "support/test_support.h"
-#include "visibility/reference_map_checks.h"
+#include "support/reference_map_checks.h"
 
 namespace faisceau {
 namespace {

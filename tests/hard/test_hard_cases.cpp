@@ -12,33 +12,22 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 
-#include "visibility/reference_map_checks.h"
-#include "visibility/reference_ray_cast.h"
+#include <CGAL/intersections.h>
+
+#include "hard/hard_scene.h"
+#include "support/reference_map_checks.h"
+#include "support/reference_ray_cast.h"
 
 namespace faisceau {
 namespace {
 
 using namespace reference;
-using Polygon = std::vector<Vec3>;
-
-struct HardObject {
-  std::string name;
-  std::vector<Polygon> polygons;
-  bool culled = false;
-};
-
-struct HardScene {
-  Vec3 eye{0, 0, 4}, look_at{0, 0, 0}, up{0, 1, 0};
-  bool ortho = false;
-  double fov = 60, view_height = 4;
-  int width = 256, height = 192;
-  double near = 0.01;
-  std::vector<HardObject> objects;
-};
+using hard::HardObject;
+using hard::HardScene;
+using hard::Polygon;
 
 struct Variant {
   std::string name;
@@ -58,41 +47,22 @@ const Variant kVariants[] = {{"unit", 1, 0},
                              {"scaled 2^-20", 0x1p-20, 0},
                              {"scaled 2^-20 and translated 2^20", 0x1p-20, 0x1p20}};
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string vec(const Vec3& v) { return "[" + number(v.x) + ", " + number(v.y) + ", " + number(v.z) + "]"; }
-
 // The scene's JSON in a variant, or nothing if a coordinate is not exact.
 std::optional<std::string> scene_text(const HardScene& h, const Variant& v) {
-  if (!v.exact(h.eye) || !v.exact(h.look_at)) return std::nullopt;
-  std::ostringstream s;
-  s << R"({"camera": {"eye": )" << vec(v.at(h.eye)) << R"(, "look_at": )" << vec(v.at(h.look_at))
-    << R"(, "up": )" << vec(h.up) << R"(, "width": )" << h.width << R"(, "height": )" << h.height
-    << R"(, "near": )" << number(h.near * v.scale);
-  if (h.ortho)
-    s << R"(, "projection": "orthographic", "view_height": )" << number(h.view_height * v.scale);
-  else
-    s << R"(, "fov_y_deg": )" << number(h.fov);
-  s << R"(}, "materials": {"m": {"color": [0.5, 0.5, 0.5]}}, "objects": [)";
-  for (std::size_t i = 0; i < h.objects.size(); ++i) {
-    const HardObject& o = h.objects[i];
-    s << (i ? ", " : "") << R"({"name": ")" << o.name << R"(", "material": "m", )"
-      << (o.culled ? R"("backfaces": "culled", )" : "") << R"("polygons": [)";
-    for (std::size_t p = 0; p < o.polygons.size(); ++p) {
-      s << (p ? ", " : "") << "[";
-      for (std::size_t k = 0; k < o.polygons[p].size(); ++k) {
-        if (!v.exact(o.polygons[p][k])) return std::nullopt;
-        s << (k ? ", " : "") << vec(v.at(o.polygons[p][k]));
-      }
-      s << "]";
-    }
-    s << "]}";
-  }
-  s << "]}";
-  return s.str();
+  HardScene placed = h;
+  auto place = [&](Vec3& p) {
+    if (!v.exact(p)) return false;
+    p = v.at(p);
+    return true;
+  };
+  if (!place(placed.eye) || !place(placed.look_at)) return std::nullopt;
+  placed.near *= v.scale;
+  placed.view_height *= v.scale;
+  for (HardObject& o : placed.objects)
+    for (Polygon& polygon : o.polygons)
+      for (Vec3& p : polygon)
+        if (!place(p)) return std::nullopt;
+  return hard::scene_json(placed);
 }
 
 struct CaseRun {
@@ -546,6 +516,64 @@ TEST(HardCases, ConcavePolygonOccludedIntoTwoParts) {
     EXPECT_EQ(r.regions(1), 2);  // one region per visible connected part
     EXPECT_EQ(r.regions(2), 1);
   });
+}
+
+// --- Found by the stability suite ---------------------------------------------
+
+// A triangle through a floor, a backdrop behind both that the floor also
+// crosses: the part of the triangle under the floor is hidden. (The image
+// map once inserted the two depth-split lines one after the other and cut
+// the second one short: 8.6 px^2 of the triangle showed under the floor.)
+TEST(HardCases, TriangleThroughAFloorOverABackdrop) {
+  HardScene h;
+  h.eye = {0, 0, 6};
+  h.fov = 90;
+  h.width = 96;
+  h.height = 72;
+  h.near = 0.5;
+  const Polygon triangle = {{1, -1.75, 0.25}, {2, -1.75, 0.25}, {2, -0.75, 0.25}};
+  const Polygon above = {{1.25, -1.5, 0.25}, {2, -1.5, 0.25}, {2, -0.75, 0.25}};  // its part above y = -1.5
+  h.objects = {{"backdrop", {rect_z(-8, -8, 8, 8, -2.5)}},
+               {"triangle", {triangle}},
+               {"floor", {{{-4, -1.5, -6}, {4, -1.5, -6}, {4, -1.5, 4}, {-4, -1.5, 4}}}}};
+  run_case("triangle through a floor", h, [&](const CaseRun& r) {
+    expect_area(r, 1, r.proj(above));
+    EXPECT_EQ(r.regions(1), 1);
+  });
+}
+
+// Disabled until fixed (known_failures.json, "bugs"):
+// subnormal-arrangement-assertion: one corner the smallest subnormal above
+// the plane y = 0, which holds the eye: the projection is a sliver about
+// 1e-322 px thick, which the map may drop but must not fail on (CGAL's
+// segment traits assert while the image map inserts its clipped edges).
+TEST(HardCases, DISABLED_SubnormalOffTheEyePlane) {
+  HardScene h;
+  h.eye = {0, 0, 6};
+  h.fov = 30;
+  h.width = 160;
+  h.height = 120;
+  h.near = 0.015625;
+  const double tiny = std::nextafter(0.0, 1.0);
+  h.objects = {{"sliver", {{{2.125, 0, 0}, {2.5, tiny, 0.375}, {2.125, 0, 0.375}}}}};
+  run_case("subnormal", h, [&](const CaseRun& r) { EXPECT_LE(r.area(0), 1e-9); });
+}
+
+// The cause, in CGAL 5.5 alone: two Epeck lines through a common point,
+// almost parallel (their determinant is 3.5e-323, a subnormal), have no
+// intersection according to CGAL::intersection. The interval filter
+// divides by an interval of subnormals, overflows, takes the infinite
+// point for "no intersection", and the lazy kernel trusts it without an
+// exact check. Arr_segment_traits_2 then asserts that two segments which
+// meet have intersecting lines.
+TEST(HardCases, DISABLED_CgalIntersectsLinesWithASubnormalDeterminant) {
+  using K = CGAL::Epeck;
+  const ET x = ET(384480725473170800.0) / ET(2413471766374059.0);  // a screen x where the image map failed
+  const ET tiny = ET(1e-322) / 3;                                 // not a double
+  const K::Point_2 b(EFT(x), 60), a(160, 60), c(160, EFT(ET(60) - tiny));
+  const K::Line_2 ab(a, b), bc(b, c);
+  ASSERT_NE(CGAL::exact(ab.a()) * CGAL::exact(bc.b()) - CGAL::exact(bc.a()) * CGAL::exact(ab.b()), 0);
+  EXPECT_TRUE(bool(CGAL::intersection(ab, bc)));
 }
 
 }  // namespace
