@@ -22,15 +22,8 @@ echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
 for scene in data/scenes/cornell-box.json data/scenes/cornell-mirror.json data/scenes/facing-mirrors.json \
              data/scenes/glass-slab.json data/scenes/polyhedra.json data/scenes/teapot.json data/scenes/bunny.json; do
   name=$(basename "$scene" .json)
-  plain="$(dirname "$scene")/.plain-$name.json"
-  python3 - "$scene" "$plain" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-s["lights"] = []
-for m in s.get("materials", {}).values():
-    m.pop("reflect", None); m.pop("transmit", None)
-json.dump(s, open(sys.argv[2], "w"))
-PY
+  plain="$(dirname "$scene")/.plain-$name.json"  # beside it, so that mesh paths hold
+  bench/plain_scene.py "$scene" "$plain"
   full=$(for i in $(seq "$runs"); do seconds $bin map "$scene" -o "$work/m.json"; done | median)
   direct=$(for i in $(seq "$runs"); do seconds $bin map "$plain" -o "$work/d.json"; done | median)
   rm -f "$plain"

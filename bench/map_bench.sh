@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Speed of the exact image map (issue: direct visibility, item 8).
 #   bench/map_bench.sh [RUNS]     (Release build in build/, default 3 runs)
-# For each benchmark scene: the median wall time of `faisceau map` over RUNS
+# For each benchmark scene, without its lights (the direct map; shadows
+# are measured by bench/effects_bench.sh): the median wall time of `faisceau map` over RUNS
 # runs, its stages from the map's own stats, faces classified against faces
 # visible, and as a baseline measured in the same script the median time of
 # `faisceau info` (load + 3-G-map) on the same scene. Prints a Markdown table.
@@ -19,6 +20,11 @@ for n in 1000 10000; do
   done
 done
 $bin generate subpixel -o "$work/subpixel.json" >/dev/null
+# The direct map alone: the generated scenes lose their lights (shadows
+# are bench/effects_bench.sh's); the bunny's plain copy sits beside it.
+for scene in "$work"/*.json; do bench/plain_scene.py "$scene" "$scene"; done
+bench/plain_scene.py data/scenes/bunny.json data/scenes/.plain-bunny.json
+trap 'rm -rf "$work" data/scenes/.plain-bunny.json' EXIT
 
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 seconds() { local s=$(date +%s.%N); "$@" >/dev/null 2>&1; echo "$(date +%s.%N) - $s" | bc -l; }
@@ -26,9 +32,9 @@ stat() { grep -o "\"$1\": [-0-9.e+]*" "$2" | head -n 1 | awk '{print $2}'; }
 
 echo "| scene | triangles | info (s) | map (s) | map / info | prepare | order+beams+paint | output | faces classified | regions | classified / region |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-for scene in data/scenes/bunny.json "$work/sphere75k.json" "$work/city1000-street.json" "$work/city10000-street.json" \
+for scene in data/scenes/.plain-bunny.json "$work/sphere75k.json" "$work/city1000-street.json" "$work/city10000-street.json" \
              "$work/city1000-above.json" "$work/city10000-above.json" "$work/subpixel.json"; do
-  name=$(basename "$scene" .json)
+  name=$(basename "$scene" .json); name=${name#.plain-}
   info=$(for i in $(seq "$runs"); do seconds $bin info "$scene"; done | median)
   map=$(for i in $(seq "$runs"); do seconds $bin map "$scene" -o "$work/m.json"; done | median)
   faces=$(stat scene_faces "$work/m.json")

@@ -164,6 +164,17 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
   if (node.has("polygons") == node.has("mesh"))
     node.fail("an object needs exactly one of \"polygons\" and \"mesh\"");
 
+  // Subnormal coordinates (below 2^-1022 in magnitude) become 0: CGAL's
+  // interval filters are not sound on them (an Epeck intersection of two
+  // lines with a subnormal determinant is found empty, and the image map's
+  // arrangement asserts), and such a coordinate moves by less than 2^-1022.
+  std::size_t flushed = 0;
+  auto placed = [&](const glm::dvec3& p) {
+    glm::dvec3 q = transform(p);
+    for (int k = 0; k < 3; ++k)
+      if (std::fpclassify(q[k]) == FP_SUBNORMAL) q[k] = 0, ++flushed;
+    return q;
+  };
   const int index = int(scene.objects.size());
   o.first_source = scene.source_count;
   int dropped = 0;
@@ -180,7 +191,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
       if (polygon.size() < 3) polygon.fail("a polygon needs at least 3 vertices");
       std::vector<glm::dvec3> points;
       for (std::size_t k = 0; k < polygon.size(); ++k)
-        points.push_back(transform(polygon.at(k).vec3()));
+        points.push_back(placed(polygon.at(k).vec3()));
       const int source = scene.source_count++;
       if (!add_polygon(scene, index, source, std::move(points))) note_dropped(polygon.where(), source);
     }
@@ -190,7 +201,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
     const MeshData mesh = read_mesh(path.string(), path.string());
     std::vector<glm::dvec3> transformed;
-    for (const auto& p : mesh.vertices) transformed.push_back(transform(p));
+    for (const auto& p : mesh.vertices) transformed.push_back(placed(p));
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
       std::vector<glm::dvec3> points;
       for (std::uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k)
@@ -202,6 +213,8 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
   }
   if (dropped > kMaxWarningsPerObject && warn)
     warn(node.where(), std::to_string(dropped) + " degenerate polygons dropped in all");
+  if (flushed > 0 && warn)
+    warn(node.where(), std::to_string(flushed) + " subnormal coordinates (below 2^-1022) flushed to 0");
   o.source_count = scene.source_count - o.first_source;
   scene.objects.push_back(o);
 }

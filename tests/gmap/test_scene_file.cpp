@@ -238,3 +238,23 @@ TEST(SceneFile, DataScenesLoad) {
 
 }  // namespace
 }  // namespace faisceau
+
+namespace faisceau {
+namespace {
+
+// CGAL's interval filters are not sound on subnormals: the loader flushes
+// them to 0, says so, and leaves normal tiny numbers alone.
+TEST(SceneFile, SubnormalCoordinatesAreFlushedToZeroWithAWarning) {
+  Collected c;
+  const Scene s = load(std::string(kWhite) + R"(, "objects": [{"name": "t", "material": "white",
+      "polygons": [[[0, 0, 0], [1, 5e-324, 0], [0, 1, 1e-300]]]}])", &c);
+  ASSERT_EQ(s.faces.size(), 1u);
+  EXPECT_EQ(s.corner(s.faces[0], 1).y, 0.0);
+  EXPECT_EQ(s.corner(s.faces[0], 2).z, 1e-300);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("/objects/0: 1 subnormal coordinates (below 2^-1022) flushed to 0"), std::string::npos)
+      << c.warnings[0];
+}
+
+}  // namespace
+}  // namespace faisceau

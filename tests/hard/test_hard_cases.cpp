@@ -542,12 +542,12 @@ TEST(HardCases, TriangleThroughAFloorOverABackdrop) {
   });
 }
 
-// Disabled until fixed (known_failures.json, "bugs"):
-// subnormal-arrangement-assertion: one corner the smallest subnormal above
-// the plane y = 0, which holds the eye: the projection is a sliver about
-// 1e-322 px thick, which the map may drop but must not fail on (CGAL's
-// segment traits assert while the image map inserts its clipped edges).
-TEST(HardCases, DISABLED_SubnormalOffTheEyePlane) {
+// subnormal-arrangement-assertion (known_failures.json, "bugs"): one corner
+// the smallest subnormal above the plane y = 0, which holds the eye: the
+// projection was a sliver about 1e-322 px thick on which CGAL's segment
+// traits asserted; the loader now flushes subnormals to 0 (the polygon is
+// then degenerate and dropped).
+TEST(HardCases, SubnormalOffTheEyePlane) {
   HardScene h;
   h.eye = {0, 0, 6};
   h.fov = 30;

@@ -2,8 +2,8 @@
 // (hard/degenerate_scenes.h), each through the direct map and every check
 // of hard/seed_check.h; in batches so that ctest -j2 spreads them. Seeds
 // known to fail (hard/known_failures.json, with the bug each shows and its
-// minimized scene) are reported but not counted; each is a DISABLED_
-// regression test until its bug is fixed.
+// minimized scene) are reported but not counted while their bug is open;
+// each is a regression test, skipped until its bug is fixed.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -36,6 +36,7 @@ struct KnownFailure {
   std::string bug, name;  // the bug's key in the file's "bugs", the minimized configuration
   std::string failure;    // how the bug shows: the first line of SeedResult::failure
   std::string minimized;  // scene JSON
+  bool fixed = false;     // its bug has a "fixed" entry: a regression test that must pass
 };
 
 void PrintTo(const KnownFailure& k, std::ostream* out) { *out << "seed " << k.seed << " (" << k.bug << ")"; }
@@ -48,16 +49,18 @@ const std::vector<KnownFailure>& known_failures() {
     for (const nlohmann::json& f : file.at("failures")) {
       const std::string bug = f.at("bug");
       if (!file.at("bugs").contains(bug)) throw std::runtime_error("known_failures.json: unknown bug " + bug);
-      out.push_back({f.at("seed"), bug, f.at("name"), file.at("bugs").at(bug).at("failure"), f.at("scene").dump()});
+      const nlohmann::json& about = file.at("bugs").at(bug);
+      out.push_back({f.at("seed"), bug, f.at("name"), about.at("failure"), f.at("scene").dump(), about.contains("fixed")});
     }
     return out;
   }();
   return list;
 }
 
+// The seed's entry while its bug is not fixed.
 const KnownFailure* known_failure(std::uint64_t seed) {
   for (const KnownFailure& k : known_failures())
-    if (k.seed == seed) return &k;
+    if (k.seed == seed && !k.fixed) return &k;
   return nullptr;
 }
 
@@ -153,16 +156,16 @@ class KnownFailures : public testing::TestWithParam<KnownFailure> {};
 
 TEST_P(KnownFailures, SeedAndItsMinimizedScenePass) {
   const KnownFailure& k = GetParam();
+  if (!k.fixed) GTEST_SKIP() << "known bug, not fixed yet: " << k.bug;
   const SeedResult seed = check_seed(k.seed);
   EXPECT_TRUE(seed.ok()) << seed.name << ":\n" << seed.failure;
   const SeedResult minimized = check_scene_json(k.minimized, "seed " + std::to_string(k.seed) + " minimized");
   EXPECT_TRUE(minimized.ok()) << minimized.failure << "--- scene ---\n" << minimized.json;
 }
 
-// Disabled (the suite's name starts with DISABLED_, which is what ctest
-// also reads): each seed shows a known bug, named in its test name and
-// described in known_failures.json's "bugs".
-INSTANTIATE_TEST_SUITE_P(DISABLED_Regression, KnownFailures, testing::ValuesIn(known_failures()),
+// Each seed showed a bug, named in its test name and described in
+// known_failures.json's "bugs"; skipped until that bug is fixed.
+INSTANTIATE_TEST_SUITE_P(Regression, KnownFailures, testing::ValuesIn(known_failures()),
                          [](const testing::TestParamInfo<KnownFailure>& info) {
                            std::string name = "seed" + std::to_string(info.param.seed) + "_" + info.param.bug + "_" +
                                               info.param.name;
