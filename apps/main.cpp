@@ -47,7 +47,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "faisceau: error: %s: out of memory\n", name.c_str());
       return 1;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "faisceau: error: %s: %s\n", name.c_str(), e.what());
+      // One line, as the contract wants, even for CGAL's multi-line
+      // assertion messages.
+      std::string what = e.what();
+      for (char& ch : what)
+        if (ch == '\n' || ch == '\r') ch = ' ';
+      while (!what.empty() && what.back() == ' ') what.pop_back();
+      std::fprintf(stderr, "faisceau: error: %s: %s\n", name.c_str(), what.c_str());
       return 1;
     }
   }
