@@ -13,6 +13,12 @@
 //    exact line of equal depth.
 // 4. P1 is painted into the image map: its projection cuts the map and
 //    corefines with it, each part keeping the nearer face.
+// 5. Algorithm 4-1's effects (SEED-NOTES section 3): every mirror or glass
+//    piece that shows gets a secondary view, the same steps with a virtual
+//    camera beyond its plane, painted over its label only (to
+//    render.max_depth); then the shadows of every light on every face some
+//    path meets (visibility/shadows.h), painted over that face's labels.
+//    Labels are paths (visibility/labels.h).
 #pragma once
 
 #include <set>
