@@ -700,8 +700,9 @@ class Effects {
     for (const auto& [b, i] : cast) {
       const View& view = views_.at(labels[b].parent);
       const std::vector<ImageMap::LabelBox>& where = shows[b];
+      ShadowPoints shared;
       for (const auto& polygon : cache.at({labels[b].face, i}).polygons) {
-        const std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position);
+        const std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared);
         if (screen.empty()) continue;
         double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
         for (const auto& p : screen) {
@@ -729,7 +730,13 @@ class Effects {
 
   // A 3D polygon on a face seen in `view`, as the view shows it: cut where
   // the view's sight lines begin, projected, cut by the screen.
-  std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon, const Vec3& light) const {
+  // Occluder corners' shadows on one face from one light, as one view
+  // shows them: computed once, so that the polygons of neighbouring
+  // occluders share their corners' exact values (see View::projected).
+  using ShadowPoints = std::unordered_map<PointKey, ExactPoint2, PointKeyHash>;
+
+  std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon, const Vec3& light,
+                                   ShadowPoints& shared) const {
     // Homogeneous corners (n, d > 0): the cut is linear in them.
     struct H {
       ExactVector3 n;
@@ -763,7 +770,15 @@ class Effects {
     if (cut.size() < 3) return {};
     std::vector<ExactPoint2> screen;
     for (const H& h : cut)
-      screen.push_back(h.corner && h.corner->on_plane ? view.projected(h.corner->original) : view.camera.project(h.n, h.d));
+      if (h.corner && h.corner->on_plane) {
+        screen.push_back(view.projected(h.corner->original));
+      } else if (h.corner && h.corner->scene_point) {
+        auto it = shared.find(PointKey(h.corner->original));
+        if (it == shared.end()) it = shared.emplace(PointKey(h.corner->original), view.camera.project(h.n, h.d)).first;
+        screen.push_back(it->second);
+      } else {
+        screen.push_back(view.camera.project(h.n, h.d));
+      }
     const ExactFT w(view.camera.width()), h(view.camera.height());
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
