@@ -384,5 +384,19 @@ TEST(Effects, MirrorShowsTheBoxAndItsShadow) {
   EXPECT_GT(a.reflected, 0u);
 }
 
+TEST(Effects, OrthographicViewWithAMirrorAndShadows) {
+  std::string json = scene_json(R"({"position": [1, 4, 2]})", std::string(kFloor) + "," + kBox + "," +
+      R"({"name": "mirror", "material": "mirror", "polygons": [[[-3, 0, -2], [3, 0, -2], [3, 3, -2], [-3, 3, -2]]]})");
+  const std::string fov = "\"fov_y_deg\": 45";
+  json.replace(json.find(fov), fov.size(), "\"projection\": \"orthographic\", \"view_height\": 7");
+  const Scene scene = reference::scene_from_json(json);
+  ASSERT_TRUE(scene.camera.orthographic);
+  const MapData map = reference::direct_map(scene, 200, 150);
+  const Agreement a = check_effects(scene, map);
+  EXPECT_EQ(a.mismatches, 0u) << a.first;
+  EXPECT_GT(a.reflected, 0u);
+  EXPECT_GT(a.shadowed, 0u);
+}
+
 }  // namespace
 }  // namespace faisceau
