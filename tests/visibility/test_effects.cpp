@@ -293,6 +293,22 @@ TEST(Effects, FacingMirrorsStopAtTheDepthLimit) {
   EXPECT_EQ(deepest, std::size_t(scene.max_depth) + 1);  // a mirror seen in a mirror at depth 3
   EXPECT_GT(truncated, 0u);
 }
+TEST(Effects, DepthZeroFollowsNoMirror) {
+  Scene scene = load_scene(test::data_path("scenes/cornell-mirror.json"), nullptr);
+  scene.max_depth = 0;
+  const MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height);
+  std::size_t mirror_regions = 0;
+  for (const Region& r : map.regions) {
+    EXPECT_LE(r.path.size(), 1u);
+    if (!r.path.empty() && r.path[0].object == "mirror") {
+      ++mirror_regions;
+      EXPECT_TRUE(r.path[0].truncated);
+    }
+  }
+  EXPECT_GT(mirror_regions, 0u);
+  EXPECT_EQ(check_effects(scene, map).mismatches, 0u);
+}
+
 TEST(Effects, GlassSlabShadowsOnTheEyesFaces) { check_data_scene("glass-slab", 6); }
 TEST(Effects, PolyhedraShadows) { check_data_scene("polyhedra", 4); }
 TEST(Effects, TeapotShadows) { check_data_scene("teapot", 4); }
