@@ -35,22 +35,6 @@
 
 namespace faisceau {
 
-RasterFrame raster_frame(const MapData& map, const RasterView& view) {
-  if (view.width < 0 || view.height < 0) throw std::invalid_argument("raster: negative size");
-  RasterFrame f;
-  f.width = view.width != 0 ? view.width : map.width;
-  f.height = view.height != 0 ? view.height : map.height;
-  if (f.width <= 0 || f.height <= 0) throw std::invalid_argument("raster: the output size must be positive");
-  const glm::dvec4 w = view.window.value_or(glm::dvec4(0, 0, map.width, map.height));
-  if (!(w.z > w.x && w.w > w.y) || !std::isfinite(w.z - w.x) || !std::isfinite(w.w - w.y))
-    throw std::invalid_argument("raster: the window must have X1 > X0 and Y1 > Y0");
-  f.origin = {w.x, w.y};
-  f.scale = {f.width / (w.z - w.x), f.height / (w.w - w.y)};
-  if (!std::isfinite(f.scale.x) || !std::isfinite(f.scale.y))
-    throw std::invalid_argument("raster: the window is too small for a double");
-  return f;
-}
-
 void RegionCoverage::add_piece(int column, int row, glm::dvec2 a, glm::dvec2 b, double sign) {
   const double u0 = a.x - column, v0 = a.y - row, u1 = b.x - column, v1 = b.y - row;
   if (a == b) return;  // a point: no boundary inside the pixel

@@ -29,6 +29,7 @@
 
 #include "gmap/diagnostics.h"
 #include "gmap/map_data.h"
+#include "render/view_frame.h"
 #include "render/image.h"
 #include "render/shading.h"
 
@@ -44,18 +45,11 @@ struct RasterView {
   int width = 0, height = 0;
 };
 
-// A view resolved: output pixel coordinates q = (screen - origin) · scale,
-// output pixel (i, j) is [i, i+1] x [j, j+1].
-struct RasterFrame {
-  glm::dvec2 origin{0, 0}, scale{1, 1};
-  int width = 0, height = 0;
-  glm::dvec2 to_output(const glm::dvec2& screen) const { return (screen - origin) * scale; }
-  glm::dvec2 to_screen(const glm::dvec2& output) const { return origin + output / scale; }
-};
-
-// Throws std::invalid_argument for a window without X1 > X0 and Y1 > Y0
-// (or not finite) and for a negative size.
-RasterFrame raster_frame(const MapData& map, const RasterView& view);
+// A view resolved (render/view_frame.h).
+using RasterFrame = ViewFrame;
+inline RasterFrame raster_frame(const MapData& map, const RasterView& view) {
+  return view_frame(map, view.window, view.width, view.height);
+}
 
 // A region's rings in output pixel coordinates, each with its bounding
 // box: made once, covered band after band (and reused for the next

@@ -42,6 +42,7 @@
 // scale of 1/1000 rather than 1/1024 keeps the `cm` operand itself within
 // 5 fractional digits.
 #include "render/vector_picture.h"
+#include "render/view_frame.h"
 
 #include <array>
 #include <charconv>
@@ -61,25 +62,7 @@ namespace {
 constexpr std::size_t kEdgeKinds = static_cast<std::size_t>(EdgeKind::screen) + 1;
 
 // Map screen coordinates to page pixels.
-struct Frame {
-  glm::dvec2 origin{0, 0}, scale{1, 1};
-  int width = 0, height = 0;
-  glm::dvec2 operator()(glm::dvec2 p) const { return (p - origin) * scale; }
-};
-
-Frame make_frame(const MapData& map, const VectorStyle& style) {
-  Frame f;
-  f.width = style.width != 0 ? style.width : map.width;
-  f.height = style.height != 0 ? style.height : map.height;
-  if (f.width <= 0 || f.height <= 0)
-    throw std::invalid_argument("vector picture: page size must be positive");
-  const glm::dvec4 w = style.window.value_or(glm::dvec4(0, 0, map.width, map.height));
-  if (!(w.z > w.x && w.w > w.y) || !std::isfinite(w.z - w.x) || !std::isfinite(w.w - w.y))
-    throw std::invalid_argument("vector picture: the window must have X1 > X0 and Y1 > Y0");
-  f.origin = {w.x, w.y};
-  f.scale = {f.width / (w.z - w.x), f.height / (w.w - w.y)};
-  return f;
-}
+using Frame = ViewFrame;
 
 double channel(double c) { return c > 0 ? (c < 1 ? c : 1) : 0; }  // NaN -> 0
 
@@ -115,7 +98,7 @@ void append_points(std::string& out, const glm::dvec2* p, std::size_t n, bool cl
                    const Frame& frame, const Syntax& syntax) {
   for (std::size_t i = 0; i < n; ++i) {
     const auto& op = i == 0 ? syntax.move : syntax.line;
-    const glm::dvec2 q = frame(p[i]) * syntax.unit;
+    const glm::dvec2 q = frame.to_output(p[i]) * syntax.unit;
     out += op[0];
     syntax.number(out, q.x);
     out += ' ';
@@ -131,7 +114,7 @@ bool on_page(const glm::dvec2* p, std::size_t n, const Frame& frame, double marg
   if (n == 0) return false;
   glm::dvec2 lo = p[0], hi = p[0];
   for (std::size_t i = 1; i < n; ++i) lo = glm::min(lo, p[i]), hi = glm::max(hi, p[i]);
-  lo = frame(lo), hi = frame(hi);
+  lo = frame.to_output(lo), hi = frame.to_output(hi);
   return hi.x >= -margin && hi.y >= -margin && lo.x <= frame.width + margin &&
          lo.y <= frame.height + margin;
 }
@@ -157,7 +140,7 @@ Picture make_picture(const MapData& map, const VectorStyle& style, const Syntax&
       !std::isfinite(style.edge_width) || !std::isfinite(style.underlay_width))
     throw std::invalid_argument("vector picture: stroke widths must be finite and >= 0");
   Picture pic;
-  pic.frame = make_frame(map, style);
+  pic.frame = view_frame(map, style.window, style.width, style.height);
   // One pixel more than the strokes reach, for antialiasing.
   const double region_margin = (style.underlay ? style.underlay_width / 2 : 0) + 1;
   for (std::size_t i = 0; i < map.regions.size(); ++i) {
