@@ -6,7 +6,7 @@
 #   scripts/sanitize.sh -R 'HardCases|Batch'
 # SANITIZE_TARGETS="test_hard" builds only those programs (with -R to run
 # only their tests). scripts/ubsan.supp silences one report inside CGAL's
-# own headers (see there). The install test is left out: it builds an example
+# own headers, scripts/lsan.supp fontconfig's cache (see there). The install test is left out: it builds an example
 # without the sanitizers against the instrumented libraries, which cannot link.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,5 +20,6 @@ for t in ${SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
 cmake --build build-asan -j2 "${targets[@]}"
 cd build-asan
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/../scripts/lsan.supp}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$PWD/../scripts/ubsan.supp}
 ctest --output-on-failure -j2 --timeout 3600 -E install_and_find_package "$@"
