@@ -6,8 +6,9 @@
 #   scripts/sanitize.sh -R 'HardCases|Batch'
 # SANITIZE_TARGETS="test_hard" builds only those programs (with -R to run
 # only their tests). scripts/ubsan.supp silences one report inside CGAL's
-# own headers, scripts/lsan.supp fontconfig's cache (see there). The install test is left out: it builds an example
-# without the sanitizers against the instrumented libraries, which cannot link.
+# own headers, scripts/lsan.supp fontconfig's cache (see there). The
+# install test is left out: it builds an example without the sanitizers
+# against the instrumented libraries, which cannot link.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer"
