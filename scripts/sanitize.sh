@@ -21,6 +21,6 @@ for t in ${SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
 cmake --build build-asan -j2 "${targets[@]}"
 cd build-asan
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/../scripts/lsan.supp}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/../scripts/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$PWD/../scripts/ubsan.supp}
 ctest --output-on-failure -j2 --timeout 3600 -E install_and_find_package "$@"
