@@ -12,7 +12,6 @@
 #include "gmap/point_key.h"
 #include "gmap/snap_rounding.h"
 #include "visibility/visible_edges.h"
-#include "gmap/polygon.h"
 #include <map>
 #include <memory>
 #include <optional>
@@ -57,15 +56,6 @@ std::vector<ExactPoint2> clean(std::vector<ExactPoint2> p) {
   }
   if (p.size() < 3) p.clear();
   return p;
-}
-
-bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
-  const std::size_t n = corners.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3 e1 = corners[(k + 1) % n] - corners[k], e2 = corners[(k + 2) % n] - corners[(k + 1) % n];
-    if (glm::dot(glm::cross(e1, e2), normal) < 0) return false;
-  }
-  return true;
 }
 
 // One view of the scene painted into the image map: the eye's, or a
@@ -189,20 +179,14 @@ class Pipeline {
         ++stats_.backfaces;
         continue;
       }
-      const bool is_convex = convex(corners, face.normal);
+      std::vector<std::vector<Vec3>> pieces = convex_pieces(scene_, face);
+      const bool is_convex = pieces.size() == 1;
       if (scene_.objects[face.object].backfaces == Backfaces::culled &&
-          !(is_convex ? beam.apex_side() > 0 : front_facing(corners))) {
+          !(is_convex ? beam.apex_side() > 0 : front_facing(face))) {
         ++stats_.backfaces;
         continue;
       }
       planes_[f] = plane_of(corners);
-      std::vector<std::vector<Vec3>> pieces;
-      if (is_convex) {
-        pieces.push_back(corners);
-      } else {
-        for (const auto& tri : triangulate_polygon(corners, face.normal))
-          pieces.push_back({corners[tri[0]], corners[tri[1]], corners[tri[2]]});
-      }
       bool visible = false;
       for (auto& corners3 : pieces) visible |= add_piece(f, std::move(corners3));
       if (!visible) ++stats_.culled_by_frustum;
@@ -244,13 +228,10 @@ class Pipeline {
   // The `backfaces: culled` rule: the eye on the side of the normal (right-
   // hand rule on the vertex order), the normal being the exact sum of the
   // fan's cross products (twice the vector area).
-  bool front_facing(const std::vector<Vec3>& corners) const {
-    ExactVector3 sum(0, 0, 0);
-    for (std::size_t k = 1; k + 1 < corners.size(); ++k)
-      sum = sum + CGAL::cross_product(exact(corners[k]) - exact(corners[0]),
-                                      exact(corners[k + 1]) - exact(corners[0]));
+  bool front_facing(const Face& face) const {
+    const ExactVector3 sum = fan_normal(scene_, face);
     const ExactFT side = camera_.orthographic() ? -(sum * camera_.apex().direction)
-                                                : sum * (camera_.eye_exact() - exact(corners[0]));
+                                                : sum * (camera_.eye_exact() - exact(scene_.corner(face, 0)));
     return side > 0;
   }
 
@@ -618,9 +599,7 @@ class Effects {
     const Face& f = scene_.faces[face];
     const Material& m = material_of(scene_, face);
     const ExactPoint3 at = exact(scene_.corner(f, 0));
-    ExactVector3 n(0, 0, 0);
-    for (std::uint32_t k = 1; k + 1 < f.corner_count; ++k)
-      n = n + CGAL::cross_product(exact(scene_.corner(f, k)) - at, exact(scene_.corner(f, k + 1)) - at);
+    const ExactVector3 n = fan_normal(scene_, f);
     const Apex apex = parent.camera.apex();
     const int apex_side = apex.orthographic ? int(CGAL::sign(-(n * apex.direction))) : int(CGAL::sign(n * (apex.point - at)));
     const bool reflect = m.reflect > 0;

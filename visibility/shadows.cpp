@@ -21,14 +21,6 @@ int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 ExactPoint3 lerp3(const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; }
 
-ExactVector3 fan_normal(const Scene& scene, const Face& face) {
-  ExactVector3 sum(0, 0, 0);
-  const ExactPoint3 o = exact(scene.corner(face, 0));
-  for (std::uint32_t k = 1; k + 1 < face.corner_count; ++k)
-    sum = sum + CGAL::cross_product(exact(scene.corner(face, k)) - o, exact(scene.corner(face, k + 1)) - o);
-  return sum;
-}
-
 bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
   const std::size_t n = corners.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -73,6 +65,14 @@ void ShadowPolygon::shadow(std::size_t k, const ExactPoint3& light, ExactVector3
     n = -n;
     d = -d;
   }
+}
+
+ExactVector3 fan_normal(const Scene& scene, const Face& face) {
+  ExactVector3 sum(0, 0, 0);
+  const ExactPoint3 o = exact(scene.corner(face, 0));
+  for (std::uint32_t k = 1; k + 1 < face.corner_count; ++k)
+    sum = sum + CGAL::cross_product(exact(scene.corner(face, k)) - o, exact(scene.corner(face, k + 1)) - o);
+  return sum;
 }
 
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face) {

@@ -55,6 +55,10 @@ struct FaceShadow {
 // the light beam (light to piece, front part) meets.
 FaceShadow shadow_of(const SceneGrid& grid, int face, const Vec3& light, ShadowStats& stats);
 
+// Twice the vector area of a scene face: the exact sum of its fan's cross
+// products, along its normal (right-hand rule on the vertex order).
+ExactVector3 fan_normal(const Scene& scene, const Face& face);
+
 // The convex pieces of a scene face: itself when convex, else triangles.
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face);
 
