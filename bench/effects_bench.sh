@@ -13,9 +13,7 @@ bin=build/bin/faisceau
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-seconds() { local s=$(date +%s.%N); "$@" >/dev/null 2>&1; echo "$(date +%s.%N) - $s" | bc -l; }
-stat() { grep -o "\"$1\": [-0-9.e+]*" "$2" | head -n 1 | awk '{print $2}'; }
+source bench/timing.sh
 
 echo "| scene | lights | views | map (s) | direct only (s) | ratio | goal | shadows (s) | shadow polygons |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"

@@ -26,9 +26,7 @@ for scene in "$work"/*.json; do bench/plain_scene.py "$scene" "$scene"; done
 bench/plain_scene.py data/scenes/bunny.json data/scenes/.plain-bunny.json
 trap 'rm -rf "$work" data/scenes/.plain-bunny.json' EXIT
 
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-seconds() { local s=$(date +%s.%N); "$@" >/dev/null 2>&1; echo "$(date +%s.%N) - $s" | bc -l; }
-stat() { grep -o "\"$1\": [-0-9.e+]*" "$2" | head -n 1 | awk '{print $2}'; }
+source bench/timing.sh
 
 echo "| scene | triangles | info (s) | map (s) | map / info | prepare | order+beams+paint | output | faces classified | regions | classified / region |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"

@@ -18,7 +18,7 @@ trap 'rm -rf "$work"' EXIT
 cp data/scenes/cornell-box.json "$work/cornell-box.json"
 $bin generate city --boxes 1000 --view street -o "$work/city1000-street.json" >/dev/null
 
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+source bench/timing.sh
 # The summary line: "raytrace: WxH, P primary, S shadow, R secondary rays, T s (BVH and tracing)".
 field() { sed -E "s/.* ([0-9]+) $1.*/\1/" <<<"$2"; }
 
