@@ -89,6 +89,11 @@ BeamClass Beam::classify(const Vec3* corners, std::uint32_t count) const {
     if (all_out) out.beam = BeamSide::outside;
     else if (!all_in) out.beam = BeamSide::crossing;
   }
+  for (std::uint32_t v = 0; v < count && out.beam == BeamSide::crossing && !out.vertex_inside; ++v) {
+    bool inside = true;
+    for (std::size_t i = 0; i < planes_.size() && inside; ++i) inside = side(i, corners[v]) > 0;
+    out.vertex_inside = inside;
+  }
   bool front = false, back = false;
   for (std::uint32_t v = 0; v < count; ++v) {
     const int s = depth_side(corners[v]);

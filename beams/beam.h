@@ -36,6 +36,9 @@ enum class DepthSide {
 struct BeamClass {
   BeamSide beam;
   DepthSide depth;
+  // crossing: some vertex strictly inside every side plane, so that a face
+  // seen with an area overlaps the beam's face with an area.
+  bool vertex_inside = false;
 };
 
 class Beam {

@@ -10,7 +10,85 @@
 
 namespace faisceau {
 
-using SegmentTraits = CGAL::Arr_segment_traits_2<Exact>;
+// CGAL's segment traits over Epeck, with shortcuts that keep every answer
+// exact but spare exact evaluations. A mesh vertex shared by neighbouring
+// faces is one point object per view (see `identity` in image_map.cpp), and
+// Epeck's filters cannot certify that an object equals itself: without the
+// shortcuts, each comparison of such a point with itself, and each segment
+// meeting another at their common endpoint, is evaluated in GMP, the latter
+// through a constructed line intersection whose exact value every later
+// comparison with it needs again.
+class SegmentTraits : public CGAL::Arr_segment_traits_2<Exact> {
+ public:
+  using Base = CGAL::Arr_segment_traits_2<Exact>;
+  static bool same(const Point_2& p, const Point_2& q) { return p.rep().identical(q.rep()); }
+
+  struct Compare_xy_2 {
+    CGAL::Comparison_result operator()(const Point_2& p, const Point_2& q) const {
+      return same(p, q) ? CGAL::EQUAL : Exact().compare_xy_2_object()(p, q);
+    }
+  };
+  Compare_xy_2 compare_xy_2_object() const { return {}; }
+
+  struct Compare_x_2 {
+    CGAL::Comparison_result operator()(const Point_2& p, const Point_2& q) const {
+      return same(p, q) ? CGAL::EQUAL : Exact().compare_x_2_object()(p, q);
+    }
+  };
+  Compare_x_2 compare_x_2_object() const { return {}; }
+
+  class Equal_2 {
+   public:
+    explicit Equal_2(const Base& base) : base_(base) {}
+    bool operator()(const Point_2& p, const Point_2& q) const { return same(p, q) || base_.equal_2_object()(p, q); }
+    bool operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b) const {
+      return (same(a.left(), b.left()) && same(a.right(), b.right())) || base_.equal_2_object()(a, b);
+    }
+
+   private:
+    const Base& base_;
+  };
+  Equal_2 equal_2_object() const { return Equal_2(*this); }
+
+  // A curve's own endpoint lies on it.
+  class Compare_y_at_x_2 {
+   public:
+    explicit Compare_y_at_x_2(const Base& base) : base_(base) {}
+    CGAL::Comparison_result operator()(const Point_2& p, const X_monotone_curve_2& cv) const {
+      if (same(p, cv.left()) || same(p, cv.right())) return CGAL::EQUAL;
+      return base_.compare_y_at_x_2_object()(p, cv);
+    }
+
+   private:
+    const Base& base_;
+  };
+  Compare_y_at_x_2 compare_y_at_x_2_object() const { return Compare_y_at_x_2(*this); }
+
+  // Two segments with one endpoint object in common and not collinear
+  // meet only there: that very point is the answer.
+  class Intersect_2 {
+   public:
+    explicit Intersect_2(const Base& base) : base_(base) {}
+    template <class OutputIterator>
+    OutputIterator operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b, OutputIterator oi) const {
+      const Point_2* a_end[2] = {&a.left(), &a.right()};
+      const Point_2* b_end[2] = {&b.left(), &b.right()};
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j)
+          if (same(*a_end[i], *b_end[j]) && !CGAL::collinear(a.left(), a.right(), *b_end[1 - j])) {
+            using Point_and_multiplicity = std::pair<Point_2, Multiplicity>;
+            *oi++ = boost::variant<Point_and_multiplicity, X_monotone_curve_2>(
+                Point_and_multiplicity(*a_end[i], 1));
+            return oi;
+          }
+      return base_.intersect_2_object()(a, b, oi);
+    }
+
+   private:
+    const Base& base_;
+  };
+  Intersect_2 intersect_2_object() const { return Intersect_2(*this); }
+};
 using Segment = SegmentTraits::Curve_2;
 // Face data: the label (ImageMap::kBackground, a scene face, or kOutside
 // for the unbounded face around the screen). Halfedge data: see EdgeData.

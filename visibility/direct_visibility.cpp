@@ -420,14 +420,18 @@ class Pipeline {
         continue;
       }
       const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
-      if (!(c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won) || !ensure_screen(i) ||
-          !ensure_screen(j))
-        continue;
+      if (!(c.depth == DepthSide::front || c.depth == DepthSide::straddles || tie_won)) continue;
       // Wholly in front of P1's plane (or winning the tie on it): in front
-      // wherever the two overlap; inside the beam they do.
+      // wherever the two overlap. Inside the beam, or with a vertex inside
+      // it, they do, and no exact projection is needed yet (most such
+      // pieces are hidden later by a nearer beam).
       const bool ahead = c.depth == DepthSide::front || tie_won;
-      if (ahead ? c.beam == BeamSide::inside || overlap(pieces_[j].screen, pieces_[i].screen)
-                : in_front(pieces_[j], pieces_[i]))
+      if (ahead && (c.beam == BeamSide::inside || c.vertex_inside)) {
+        front.push_back(j);
+        continue;
+      }
+      if (!ensure_screen(i) || !ensure_screen(j)) continue;
+      if (ahead ? overlap(pieces_[j].screen, pieces_[i].screen) : in_front(pieces_[j], pieces_[i]))
         front.push_back(j);
     }
     return front;
