@@ -131,20 +131,26 @@ class GridLocator {
     CGAL_assertion(std::find(corners_.begin(), corners_.end(), Vertex_handle()) == corners_.end());
   }
 
+  // A vertex near the points to come (the other end of the segment being
+  // inserted): the search starts around it, then around the grid corner.
+  Vertex_handle hint;
+
   result_type locate(const ExactPoint2& p) const {
     using R = CGAL::Arr_point_location_result<Arrangement>;
     const Vertex_handle known = book_->identical(p);
     if (known != Vertex_handle()) return R::make_result(Vertex_const_handle(known));
-    const Vertex_handle start = corner(p);
     std::vector<Face_handle> queue;
     std::unordered_set<const void*> seen;
     auto push = [&](Face_handle f) {
       if (!f->is_unbounded() && seen.insert(&*f).second) queue.push_back(f);
     };
-    auto around = start->incident_halfedges();
-    const auto first = around;
-    do push(around->face());
-    while (++around != first);
+    for (const Vertex_handle start : {hint, corner(p)}) {
+      if (start == Vertex_handle() || start->is_isolated()) continue;
+      auto around = start->incident_halfedges();
+      const auto first = around;
+      do push(around->face());
+      while (++around != first);
+    }
     for (std::size_t i = 0; i < queue.size(); ++i) {
       const Face_handle f = queue[i];
       const RingHit outer = locate_in_ccb(f->outer_ccb(), p);
@@ -237,7 +243,10 @@ struct ImageMap::Impl {
     anchors.push_back(a);
     anchors.push_back(b);
     book.current = segment_key(a, b);
+    locator.hint = book.identical(b);
+    if (locator.hint == Vertex_handle()) locator.hint = book.identical(a);
     CGAL::insert(arr, Segment(a, b), locator);
+    locator.hint = Vertex_handle();
     book.current = EdgeData();
   }
   std::vector<ExactPoint2> anchors;
@@ -354,7 +363,9 @@ struct ImageMap::Impl {
         const Halfedge_handle e2 = std::next(v->incident_halfedges())->twin();  // starts at v
         const ExactPoint2& a = e1->source()->point();
         const ExactPoint2& c = e2->target()->point();
-        if (filtered_orientation(a, v->point(), c) == CGAL::ZERO && CGAL::collinear(a, v->point(), c)) {
+        // Two edges on one inserted segment are collinear: no test needed.
+        const bool one_segment = on_segment(e1->data(), e2->data());
+        if (one_segment || (filtered_orientation(a, v->point(), c) == CGAL::ZERO && CGAL::collinear(a, v->point(), c))) {
           book.forget(v);
           arr.merge_edge(e1, e2, Segment(a, c));
         }
