@@ -11,11 +11,6 @@
 namespace faisceau {
 namespace {
 
-// One side of a scene edge: the dart at its first corner in face order.
-struct EdgeUse {
-  SceneDart dart;  // at corner k; alpha0(dart) is at corner k+1
-};
-
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
   return (std::uint64_t(a) << 32) | b;
@@ -38,7 +33,14 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
     while (end_face < s.faces.size() && s.faces[end_face].object == object) ++end_face;
 
     std::unordered_map<PointKey, std::uint32_t, PointKeyHash> weld;
-    std::unordered_map<std::uint64_t, std::vector<EdgeUse>> uses;
+    std::size_t corners = 0;
+    for (std::size_t f = first_face; f < end_face; ++f) corners += s.faces[f].corner_count;
+    weld.reserve(corners);
+    // Each side of an edge: its welded endpoints' key and the dart at its
+    // first corner in face order (alpha0 of it is at the next corner),
+    // sorted by key so that an edge's sides end up next to each other.
+    std::vector<std::pair<std::uint64_t, SceneDart>> uses;
+    uses.reserve(corners);
     for (std::size_t f = first_face; f < end_face; ++f) {
       const Face& face = s.faces[f];
       const std::uint32_t n = face.corner_count;
@@ -65,16 +67,18 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
       lcc.set_attribute<2>(at[0], lcc.create_attribute<2>(info));
       m.face_dart[f] = at[0];
       for (std::uint32_t k = 0; k < n; ++k)
-        uses[edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n])]
-            .push_back({at[k]});
+        uses.emplace_back(edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n]),
+                          at[k]);
     }
+    std::stable_sort(uses.begin(), uses.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     // 2-sew the manifold edges: dart meets the dart at the same vertex.
-    for (auto& [key, list] : uses) {
+    for (std::size_t i = 0, j = 0; i < uses.size(); i = j) {
+      while (j < uses.size() && uses[j].first == uses[i].first) ++j;
       ++m.edges;
-      if (list.size() == 1) ++m.boundary_edges;
-      if (list.size() >= 3) ++m.non_manifold_edges;
-      if (list.size() != 2) continue;
-      SceneDart a = list[0].dart, b = list[1].dart;
+      if (j - i == 1) ++m.boundary_edges;
+      if (j - i >= 3) ++m.non_manifold_edges;
+      if (j - i != 2) continue;
+      SceneDart a = uses[i].second, b = uses[i + 1].second;
       if (m.welded[lcc.info(a)] != m.welded[lcc.info(b)]) b = lcc.alpha<0>(b);
       lcc.basic_link_alpha<2>(a, b);
       lcc.basic_link_alpha<2>(lcc.alpha<0>(a), lcc.alpha<0>(b));

@@ -4,8 +4,12 @@
 #include <cmath>
 #include <map>
 #include <tuple>
+#include <unordered_map>
+#include <unordered_set>
 
 #include <glm/geometric.hpp>
+
+#include "gmap/point_key.h"
 
 namespace faisceau {
 namespace {
@@ -63,9 +67,26 @@ glm::dvec3 newell(const Scene& scene, const Face& f) {
   return sum;
 }
 
-// Corner normals (shading.h, kCreaseAngleDeg) for `faces`, the faces of one
-// mesh object; faces whose source polygon was split keep none.
-void add_corner_normals(const Scene& scene, const std::vector<std::size_t>& faces, std::vector<ShadingFace>& out) {
+// Corner normals (shading.h, kCreaseAngleDeg) for the faces `wanted`
+// (scene face -> its entry in `out`), from every face of their mesh
+// objects around their corners; faces whose source polygon was split keep
+// none. Only the corners of wanted faces are gathered and sorted, so a map
+// that shows a few faces of a big scene pays for those few.
+void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t, std::size_t>& wanted,
+                        std::vector<ShadingFace>& out) {
+  std::vector<int> split = scene.split;
+  std::sort(split.begin(), split.end());
+  std::unordered_set<PointKey, PointKeyHash> points;
+  std::vector<char> smooth_object(scene.objects.size(), 0);
+  for (const auto& [i, k] : wanted) {
+    const Face& f = scene.faces[i];
+    if (scene.objects[f.object].mesh.empty() || std::binary_search(split.begin(), split.end(), f.source)) continue;
+    smooth_object[f.object] = 1;
+    out[k].corners.resize(f.corner_count);
+    out[k].corner_normals.resize(f.corner_count);
+    for (std::uint32_t c = 0; c < f.corner_count; ++c) points.insert(PointKey(scene.corner(f, c)));
+  }
+  if (points.empty()) return;
   struct CornerRef {
     glm::dvec3 point;
     std::size_t face;
@@ -73,30 +94,29 @@ void add_corner_normals(const Scene& scene, const std::vector<std::size_t>& face
     glm::dvec3 area_normal;  // the face's Newell vector: its normal times twice its area
   };
   std::vector<CornerRef> refs;
-  for (const std::size_t i : faces) {
+  for (std::size_t i = 0; i < scene.faces.size(); ++i) {
     const Face& f = scene.faces[i];
-    const glm::dvec3 area_normal = newell(scene, f);
-    for (std::uint32_t k = 0; k < f.corner_count; ++k) refs.push_back({scene.corner(f, k), i, k, area_normal});
+    if (!smooth_object[f.object]) continue;
+    for (std::uint32_t c = 0; c < f.corner_count; ++c)
+      if (points.count(PointKey(scene.corner(f, c)))) refs.push_back({scene.corner(f, c), i, c, newell(scene, f)});
   }
-  // Corners at the same point (the welded vertex) end up next to each other.
-  std::sort(refs.begin(), refs.end(), [](const CornerRef& a, const CornerRef& b) {
-    return std::tie(a.point.x, a.point.y, a.point.z) < std::tie(b.point.x, b.point.y, b.point.z);
+  // Corners at the same point (the welded vertex) of one object end up next
+  // to each other, in an order that does not depend on which faces are wanted.
+  std::sort(refs.begin(), refs.end(), [&](const CornerRef& a, const CornerRef& b) {
+    const int oa = scene.faces[a.face].object, ob = scene.faces[b.face].object;
+    return std::tie(oa, a.point.x, a.point.y, a.point.z, a.face, a.corner) <
+           std::tie(ob, b.point.x, b.point.y, b.point.z, b.face, b.corner);
   });
-  std::vector<int> split = scene.split;
-  std::sort(split.begin(), split.end());
-  for (const std::size_t i : faces) {
-    const Face& f = scene.faces[i];
-    if (std::binary_search(split.begin(), split.end(), f.source)) continue;
-    out[i].corners.resize(f.corner_count);
-    out[i].corner_normals.resize(f.corner_count);
-  }
   const double cos_crease = std::cos(kCreaseAngleDeg * M_PI / 180);
   for (std::size_t start = 0; start < refs.size();) {
     std::size_t end = start + 1;
-    while (end < refs.size() && refs[end].point == refs[start].point) ++end;
+    while (end < refs.size() && refs[end].point == refs[start].point &&
+           scene.faces[refs[end].face].object == scene.faces[refs[start].face].object)
+      ++end;
     for (std::size_t r = start; r < end; ++r) {
-      ShadingFace& face = out[refs[r].face];
-      if (face.corners.empty()) continue;
+      const auto it = wanted.find(refs[r].face);
+      if (it == wanted.end() || out[it->second].corners.empty()) continue;
+      ShadingFace& face = out[it->second];
       glm::dvec3 sum(0);
       for (std::size_t g = start; g < end; ++g)
         if (glm::dot(scene.faces[refs[g].face].normal, face.normal) > cos_crease) sum += refs[g].area_normal;
@@ -106,6 +126,19 @@ void add_corner_normals(const Scene& scene, const std::vector<std::size_t>& face
     }
     start = end;
   }
+}
+
+// shading_face for `faces`, in that order, with corner normals.
+std::vector<ShadingFace> shading_faces_of(const Scene& scene, const std::vector<std::size_t>& faces) {
+  std::vector<ShadingFace> out;
+  out.reserve(faces.size());
+  std::unordered_map<std::size_t, std::size_t> wanted;
+  for (const std::size_t i : faces) {
+    wanted.emplace(i, out.size());
+    out.push_back(shading_face(scene, scene.faces[i]));
+  }
+  add_corner_normals(scene, wanted, out);
+  return out;
 }
 
 }  // namespace
@@ -134,30 +167,23 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
   for (const auto& r : map.regions) faces_named(r.path, named);
   std::sort(named.begin(), named.end());
   named.erase(std::unique(named.begin(), named.end()), named.end());
-  std::vector<ShadingFace> all = shading_faces(scene);
   // A non-planar source polygon's pieces share its index: the first piece
   // stands for it.
   std::map<int, std::size_t> first;
   for (std::size_t i = 0; i < scene.faces.size(); ++i) first.emplace(scene.faces[i].source, i);
+  std::vector<std::size_t> faces;
   for (const int source : named) {
     const auto it = first.find(source);
-    if (it != first.end()) out.faces.push_back(std::move(all[it->second]));
+    if (it != first.end()) faces.push_back(it->second);
   }
+  out.faces = shading_faces_of(scene, faces);
   return out;
 }
 
 std::vector<ShadingFace> shading_faces(const Scene& scene) {
-  std::vector<ShadingFace> out;
-  out.reserve(scene.faces.size());
-  std::vector<std::vector<std::size_t>> mesh_faces(scene.objects.size());
-  for (std::size_t i = 0; i < scene.faces.size(); ++i) {
-    const Face& f = scene.faces[i];
-    out.push_back(shading_face(scene, f));
-    if (!scene.objects[f.object].mesh.empty()) mesh_faces[f.object].push_back(i);
-  }
-  for (const auto& faces : mesh_faces)
-    if (!faces.empty()) add_corner_normals(scene, faces, out);
-  return out;
+  std::vector<std::size_t> all(scene.faces.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return shading_faces_of(scene, all);
 }
 
 SightLine sight_line(const ShadingCamera& c, int width, int height, const glm::dvec2& s) {
