@@ -448,6 +448,11 @@ ImageMap::ImageMap(int width, int height, double cell) : impl_(std::make_unique<
   // The screen border and the construction grid, by one sweep. Grid lines
   // sit at integer multiples of the cell size (exact doubles).
   const int nx = std::max(1, int(std::ceil(width / cell))), ny = std::max(1, int(std::ceil(height / cell)));
+  cell_ = cell;
+  cells_x_ = nx;
+  cells_y_ = ny;
+  width_ = width;
+  height_ = height;
   std::vector<Segment> lines;
   const ExactFT w(width), h(height);
   lines.emplace_back(ExactPoint2(0, 0), ExactPoint2(w, 0));
@@ -544,6 +549,33 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compa
   }
   counters_.edges_removed += m.remove_redundant(edges, [](int a, int b) { return a == b; });
   return changed;
+}
+
+bool ImageMap::cell_shows(int i, int j, int label) const {
+  Impl& m = *impl_;
+  // From the face at the cell's centre (exact doubles, off every grid line),
+  // over the edges the grid does not fix.
+  const double x0 = i * cell_, x1 = std::min((i + 1) * cell_, double(width_));
+  const double y0 = j * cell_, y1 = std::min((j + 1) * cell_, double(height_));
+  const auto located = m.locator.locate(ExactPoint2((x0 + x1) / 2, (y0 + y1) / 2));
+  Face_handle start;
+  if (const auto* f = boost::get<Face_const_handle>(&located)) start = m.arr.non_const_handle(*f);
+  else if (const auto* h = boost::get<Halfedge_const_handle>(&located)) start = m.arr.non_const_handle(*h)->face();
+  else start = m.arr.non_const_handle(*boost::get<Vertex_const_handle>(&located))->incident_halfedges()->face();
+  std::vector<Face_handle> faces{start};
+  std::unordered_set<const void*> seen{&*start};
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    if (faces[k]->data() == label) return true;
+    auto visit = [&](Ccb_halfedge_circulator c) {
+      const auto first = c;
+      do
+        if (!c->data().fixed && seen.insert(&*c->twin()->face()).second) faces.push_back(c->twin()->face());
+      while (++c != first);
+    };
+    visit(faces[k]->outer_ccb());
+    for (auto hole = faces[k]->inner_ccbs_begin(); hole != faces[k]->inner_ccbs_end(); ++hole) visit(*hole);
+  }
+  return false;
 }
 
 void ImageMap::merge_equal(const std::function<long(int)>& key) {

@@ -71,6 +71,15 @@ class ImageMap {
   };
   std::vector<LabelBox> label_boxes() const;
 
+  // The construction grid: cells of cell_size() pixels, cells_x() by
+  // cells_y() (the last ones cut by the screen border). Until
+  // merge_equal(), every face of the map lies in one cell.
+  double cell_size() const { return cell_; }
+  int cells_x() const { return cells_x_; }
+  int cells_y() const { return cells_y_; }
+  // Does some face inside cell (i, j) carry `label`? (Before merge_equal.)
+  bool cell_shows(int i, int j, int label) const;
+
   // Removes the edges between faces whose labels have the same key (e.g.
   // the same visibility path), so that the final faces are maximal, and the
   // construction grid. Call once, after the last paint.
@@ -111,6 +120,8 @@ class ImageMap {
 
  private:
   std::unique_ptr<Impl> impl_;
+  double cell_ = 32;
+  int cells_x_ = 1, cells_y_ = 1, width_ = 1, height_ = 1;
   Counters counters_;
   std::set<std::pair<int, int>> crossings_;
 };

@@ -30,7 +30,9 @@ struct Piece {
   std::vector<Vec3> corners;         // 3D, convex
   std::vector<ExactPoint2> screen;   // its visible projection, convex, on screen
   double x0, y0, x1, y1;             // screen bounding box (rounded outwards)
-  double nearest = 0;                // depth of the nearest corner (ordering only)
+  double nearest = 0;                // depth of the nearest corner (ordering, coverage)
+  double farthest = 0;               // depth of the farthest corner (coverage)
+  double depth_margin = 0;           // bounds the rounding error of both depths
   bool occludes = false;             // wholly beyond the near plane: a valid occluder
   bool pending = false;              // `screen` not computed yet (the box is from doubles)
 };
@@ -262,8 +264,15 @@ class Pipeline {
     piece.face = face;
     piece.occludes = all_beyond;
     piece.nearest = INFINITY;
-    for (const auto& c : corners)
-      piece.nearest = std::min(piece.nearest, glm::dot(c - camera_.camera().eye, camera_.f()));
+    piece.farthest = -INFINITY;
+    for (const auto& c : corners) {
+      const Vec3 q = c - camera_.camera().eye;
+      const double depth = glm::dot(q, camera_.f());
+      piece.nearest = std::min(piece.nearest, depth);
+      piece.farthest = std::max(piece.farthest, depth);
+      // 1e-9 of the distance: a million times the error of the difference and the dot product.
+      piece.depth_margin = std::max(piece.depth_margin, 1e-9 * glm::length(q));
+    }
     // Most pieces are hidden by a beam before anything needs their exact
     // projection: an uncut piece of the eye's view waits for it, with a
     // box from the double projection widened by 1e-9 of the coordinates
@@ -369,6 +378,9 @@ class Pipeline {
         for (int bx = bx0; bx <= bx1; ++bx) bins_[std::size_t(by) * bins_x_ + bx].push_back(i);
     }
     mailbox_.assign(pieces_.size(), -1);
+    const std::size_t cells = std::size_t(map_.cells_x()) * map_.cells_y();
+    cell_farthest_.assign(cells, -INFINITY);
+    cell_state_.assign(cells, CellState::open);
   }
 
   void bin_range(const Piece& p, int& bx0, int& by0, int& bx1, int& by1) const {
@@ -457,6 +469,13 @@ class Pipeline {
           stack.pop_back();
           continue;
         }
+        if (hidden_by_coverage(top)) {
+          alive_[top] = false;
+          ++stats_.culled_by_coverage;
+          state[top] = 0;
+          stack.pop_back();
+          continue;
+        }
         state[top] = 2;
         std::vector<int> front = classify_against(top);
         // Nearest first: push the farthest first.
@@ -475,6 +494,42 @@ class Pipeline {
     }
   }
 
+  // Coverage culling (the eye's view): a piece is hidden when every
+  // construction-grid cell its box meets shows no background any more and
+  // everything painted there is nearer than the piece's nearest corner. In
+  // a covered cell every point shows a painted piece whose box meets the
+  // cell, at a depth at most that piece's farthest corner (depth along the
+  // view axis is affine on a face and grows along every sight line).
+  // Secondary views order by the virtual camera's axis, which is only a
+  // heuristic there: they rely on beams alone.
+  bool hidden_by_coverage(int i) {
+    if (view_.parent >= 0) return false;
+    const Piece& p = pieces_[i];
+    const double near = p.nearest - p.depth_margin;
+    if (!for_cells(p, [&](std::size_t c) { return cell_farthest_[c] < near; })) return false;
+    return for_cells(p, [&](std::size_t c) {
+      if (cell_state_[c] == CellState::unchecked)
+        cell_state_[c] = map_.cell_shows(int(c % map_.cells_x()), int(c / map_.cells_x()), view_.target())
+                             ? CellState::open
+                             : CellState::covered;
+      return cell_state_[c] == CellState::covered;
+    });
+  }
+
+  // Calls visit(cell) for the grid cells piece p's box meets while it
+  // returns true; false if some call did.
+  template <class Visit>
+  bool for_cells(const Piece& p, const Visit& visit) const {
+    const double cell = map_.cell_size();
+    auto clamp = [](double v, int n) { return std::max(0, std::min(n - 1, int(std::floor(v)))); };
+    const int i0 = clamp(p.x0 / cell, map_.cells_x()), i1 = clamp(p.x1 / cell, map_.cells_x());
+    const int j0 = clamp(p.y0 / cell, map_.cells_y()), j1 = clamp(p.y1 / cell, map_.cells_y());
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (!visit(std::size_t(j) * map_.cells_x() + i)) return false;
+    return true;
+  }
+
   // Step 4: paint a piece, comparing depths exactly along sight lines.
   void paint(int i) {
     if (!ensure_screen(i)) return;
@@ -483,6 +538,11 @@ class Pipeline {
     ++stats_.painted;
     const int my_source = source(i);
     const int my_label = label_of(p.face);
+    for_cells(p, [&](std::size_t c) {
+      cell_farthest_[c] = std::max(cell_farthest_[c], p.farthest + p.depth_margin);
+      if (cell_state_[c] == CellState::open) cell_state_[c] = CellState::unchecked;
+      return true;
+    });
     map_.paint(p.screen, [&](int existing) {
       ImageMap::Comparison c;
       c.label = my_label;
@@ -564,6 +624,12 @@ class Pipeline {
   double bin_w_ = 1, bin_h_ = 1;
   std::vector<int> mailbox_;
   int stamp_ = 0;
+  // Per construction-grid cell: the farthest depth painted there (plus its
+  // margin), and whether the map shows background there (unchecked: some
+  // paint since the last look).
+  enum class CellState : char { open, unchecked, covered };
+  std::vector<double> cell_farthest_;
+  std::vector<CellState> cell_state_;
 };
 
 const Material& material_of(const Scene& scene, int face) {
@@ -817,6 +883,7 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"beams_built", double(beams_built)},
           {"faces_classified", double(faces_classified)},
           {"culled_by_beams", double(culled_by_beams)},
+          {"culled_by_coverage", double(culled_by_coverage)},
           {"swaps", double(swaps)},
           {"cycles", double(cycles)},
           {"painted", double(painted)},

@@ -43,6 +43,7 @@ struct VisibilityStats {
   std::size_t beams_built = 0;
   std::size_t faces_classified = 0;
   std::size_t culled_by_beams = 0;    // hidden: inside a beam, behind its face
+  std::size_t culled_by_coverage = 0; // hidden: behind what the map already shows in every cell it meets
   std::size_t swaps = 0;
   std::size_t cycles = 0;             // swap chains closed on themselves
   std::size_t painted = 0;
