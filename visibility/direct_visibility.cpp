@@ -188,7 +188,6 @@ class Pipeline {
         ++stats_.backfaces;
         continue;
       }
-      planes_[f] = plane_of(corners);
       bool visible = false;
       for (auto& corners3 : pieces) visible |= add_piece(f, std::move(corners3));
       if (!visible) ++stats_.culled_by_frustum;
@@ -235,6 +234,18 @@ class Pipeline {
     const ExactFT side = camera_.orthographic() ? -(sum * camera_.apex().direction)
                                                 : sum * (camera_.eye_exact() - exact(scene_.corner(face, 0)));
     return side > 0;
+  }
+
+  // Face f's plane, built when first compared (most pieces are hidden by
+  // a beam before any comparison needs it).
+  const FacePlane& plane(int f) {
+    if (!planes_[f]) {
+      const Face& face = scene_.faces[f];
+      std::vector<Vec3> corners;
+      for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(scene_.corner(face, k));
+      planes_[f] = plane_of(corners);
+    }
+    return *planes_[f];
   }
 
   FacePlane plane_of(const std::vector<Vec3>& c) const {
@@ -577,9 +588,9 @@ class Pipeline {
   // line through screen point s: t_mine < t_other with t = a(s) / b(s),
   // D = sign(b_m b_o) (a_o b_m - a_m b_o), affine in s because one of a, b
   // is constant (a for perspective, b for orthographic). `coplanar`: D = 0.
-  ScreenAffine nearer_where(int mine_face, int other_face, bool& coplanar) const {
-    const CameraFrame::Hit& mine = planes_[mine_face].hit;
-    const CameraFrame::Hit& other = planes_[other_face].hit;
+  ScreenAffine nearer_where(int mine_face, int other_face, bool& coplanar) {
+    const CameraFrame::Hit& mine = plane(mine_face).hit;
+    const CameraFrame::Hit& other = plane(other_face).hit;
     const ScreenAffine &am = mine.a, &bm = mine.b, &ao = other.a, &bo = other.b;
     ScreenAffine d;
     CGAL::Sign sign_b;
@@ -598,7 +609,7 @@ class Pipeline {
   // Is piece q nearer than piece p somewhere both project to? Exact: the
   // common part of their (convex) projections, and the sign of the depth
   // difference at its corners.
-  bool in_front(const Piece& q, const Piece& p) const {
+  bool in_front(const Piece& q, const Piece& p) {
     const std::vector<ExactPoint2> common = clip_to_convex(q.screen, p.screen);
     if (common.size() < 3) return false;
     bool coplanar = false;
@@ -615,7 +626,7 @@ class Pipeline {
   ImageMap& map_;
   LabelTable& labels_;
   VisibilityStats& stats_;
-  std::vector<FacePlane> planes_;
+  std::vector<std::optional<FacePlane>> planes_;
   std::vector<Piece> pieces_;
   std::vector<int> order_;
   std::vector<bool> alive_;

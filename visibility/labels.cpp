@@ -15,9 +15,14 @@ std::vector<bool> trimmed(std::vector<bool> unlit) {
 
 LabelTable::LabelTable(std::size_t faces) {
   for (std::size_t f = 0; f < faces; ++f) get({int(f), -1, PathEvent::eye, {}});
+  faces_ = faces;
 }
 
 int LabelTable::get(const Label& label) {
+  // The eye's own labels, asked for once per painted piece: no lookup.
+  if (label.parent < 0 && label.event == PathEvent::eye && label.face >= 0 && std::size_t(label.face) < faces_ &&
+      std::find(label.unlit.begin(), label.unlit.end(), true) == label.unlit.end())
+    return label.face;
   Label l = label;
   l.unlit = trimmed(l.unlit);
   const Key key{l.face, l.parent, int(l.event), l.unlit};

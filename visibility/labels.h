@@ -41,6 +41,7 @@ class LabelTable {
   using Key = std::tuple<int, int, int, std::vector<bool>>;
   std::vector<Label> labels_;
   std::map<Key, int> index_;
+  std::size_t faces_ = 0;  // labels 0 .. faces_-1: face f seen by the eye
 };
 
 }  // namespace faisceau
