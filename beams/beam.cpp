@@ -94,17 +94,21 @@ BeamClass Beam::classify(const Vec3* corners, std::uint32_t count) const {
     for (std::size_t i = 0; i < planes_.size() && inside; ++i) inside = side(i, corners[v]) > 0;
     out.vertex_inside = inside;
   }
+  out.depth = depth_of(corners, count);
+  return out;
+}
+
+DepthSide Beam::depth_of(const Vec3* corners, std::uint32_t count) const {
   bool front = false, back = false;
-  for (std::uint32_t v = 0; v < count; ++v) {
+  for (std::uint32_t v = 0; v < count && !(front && back); ++v) {
     const int s = depth_side(corners[v]);
     front |= s > 0;
     back |= s < 0;
   }
-  out.depth = front && back ? DepthSide::straddles
-              : front       ? DepthSide::front
-              : back        ? DepthSide::back
-                            : DepthSide::on;
-  return out;
+  return front && back ? DepthSide::straddles
+         : front       ? DepthSide::front
+         : back        ? DepthSide::back
+                       : DepthSide::on;
 }
 
 }  // namespace faisceau

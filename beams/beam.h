@@ -54,6 +54,8 @@ class Beam {
   // a convex face, the side its normal points to.
   int apex_side() const { return front_sign_; }
   BeamClass classify(const Vec3* corners, std::uint32_t count) const;
+  // The depth part alone: where a face lies against this face's plane.
+  DepthSide depth_of(const Vec3* corners, std::uint32_t count) const;
 
  private:
   int side(std::size_t plane, const Vec3& q) const;  // +1 inside, 0 on, -1 outside

@@ -36,6 +36,18 @@ inline CGAL::Sign sign_at(const ScreenAffine& f, const ExactPoint2& p) {
   return CGAL::sign(v);
 }
 
+// a == b, exact, sparing the exact evaluation Epeck's own test needs when
+// one coordinate is equal (it compares x, then y, each certain only if the
+// intervals differ): the same object is equal, and disjoint intervals in
+// either coordinate show a difference.
+inline bool equal_points(const ExactPoint2& a, const ExactPoint2& b) {
+  if (a.rep().identical(b.rep())) return true;
+  const auto ax = CGAL::to_interval(a.x()), bx = CGAL::to_interval(b.x());
+  const auto ay = CGAL::to_interval(a.y()), by = CGAL::to_interval(b.y());
+  if (ax.second < bx.first || bx.second < ax.first || ay.second < by.first || by.second < ay.first) return false;
+  return a == b;
+}
+
 // Keeps the part of a convex polygon where value(p) >= 0, for a `value`
 // affine along edges (Sutherland-Hodgman, exact). `lerp(a, b, t)` is the
 // point a + t (b - a).

@@ -40,7 +40,7 @@ class SegmentTraits : public CGAL::Arr_segment_traits_2<Exact> {
   class Equal_2 {
    public:
     explicit Equal_2(const Base& base) : base_(base) {}
-    bool operator()(const Point_2& p, const Point_2& q) const { return same(p, q) || base_.equal_2_object()(p, q); }
+    bool operator()(const Point_2& p, const Point_2& q) const { return equal_points(p, q); }
     bool operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b) const {
       return (same(a.left(), b.left()) && same(a.right(), b.right())) || base_.equal_2_object()(a, b);
     }

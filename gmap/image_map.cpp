@@ -89,8 +89,8 @@ RingHit locate_in_ccb(Ccb_halfedge_circulator c, const ExactPoint2& p) {
     const bool b_above = CGAL::compare_y(b, p) == CGAL::LARGER;
     const CGAL::Orientation o = CGAL::orientation(a, b, p);
     if (o == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, p, b)) {
-      if (p == a) hit.on_vertex = c->source();
-      else if (p == b) hit.on_vertex = c->target();
+      if (equal_points(p, a)) hit.on_vertex = c->source();
+      else if (equal_points(p, b)) hit.on_vertex = c->target();
       else hit.on_edge = c;
       return hit;
     }
@@ -280,7 +280,7 @@ struct ImageMap::Impl {
       const ExactPoint2& t = out->target()->point();
       if (backwards(v->point(), t, b)) continue;
       if (CGAL::collinear(a, b, t) && CGAL::collinear_are_ordered_along_line(v->point(), t, b) &&
-          t != v->point())
+          !equal_points(t, v->point()))
         return out;
     }
     return Halfedge_handle();
@@ -301,7 +301,7 @@ struct ImageMap::Impl {
         out.push_back(h);
         previous = v;
         v = h->target();
-        if (v->point().rep().identical(b.rep()) || v->point() == b) break;
+        if (equal_points(v->point(), b)) break;
       }
     }
     return out;
@@ -404,12 +404,12 @@ bool clip_line(const std::vector<ExactPoint2>& polygon, const ScreenAffine& d, E
     const ExactFT da = d(a), db = d(b);
     const CGAL::Sign sa = sign_at(d, a), sb = sign_at(d, b);
     if (sa == CGAL::ZERO) {
-      if (hits.empty() || hits.back() != a) hits.push_back(a);
+      if (hits.empty() || !equal_points(hits.back(), a)) hits.push_back(a);
     } else if (sb != CGAL::ZERO && sa != sb) {
       hits.push_back(lerp2(a, b, da / (da - db)));
     }
   }
-  if (hits.size() < 2 || hits[0] == hits[1]) return false;
+  if (hits.size() < 2 || equal_points(hits[0], hits[1])) return false;
   p = hits[0];
   q = hits[1];
   return true;
@@ -478,7 +478,10 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compa
   Impl& m = *impl_;
   ++counters_.paints;
   std::vector<ExactPoint2> polygon = input;
-  if (CGAL::orientation_2(polygon.begin(), polygon.end(), Exact()) == CGAL::CLOCKWISE)
+  // Convex with no three consecutive vertices collinear: any three tell the
+  // orientation (CGAL's polygon orientation starts from the leftmost vertex,
+  // an exact evaluation whenever an edge is vertical).
+  if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
     std::reverse(polygon.begin(), polygon.end());
   const std::size_t n = polygon.size();
   for (std::size_t k = 0; k < n; ++k) m.insert(polygon[k], polygon[(k + 1) % n]);

@@ -50,7 +50,7 @@ std::vector<ExactPoint2> clean(std::vector<ExactPoint2> p) {
     for (std::size_t k = 0; k < p.size() && p.size() >= 3; ++k) {
       const ExactPoint2& a = p[(k + p.size() - 1) % p.size()];
       const ExactPoint2& c = p[(k + 1) % p.size()];
-      if (p[k] == c || CGAL::collinear(a, p[k], c)) {
+      if (equal_points(p[k], c) || CGAL::collinear(a, p[k], c)) {
         p.erase(p.begin() + long(k));
         changed = true;
       }
@@ -554,6 +554,8 @@ class Pipeline {
       if (cell_state_[c] == CellState::open) cell_state_[c] = CellState::unchecked;
       return true;
     });
+    const Beam beam(camera_, p.corners);
+    std::vector<Vec3> corners;
     map_.paint(p.screen, [&](int existing) {
       ImageMap::Comparison c;
       c.label = my_label;
@@ -563,14 +565,25 @@ class Pipeline {
         c.kind = ImageMap::Comparison::farther;  // another view's: not ours to paint
         return c;
       }
-      bool coplanar = false;
-      c.nearer_where = nearer_where(p.face, other.face, coplanar);
-      if (coplanar) {
+      // The painter's test, exact on the scene's doubles: a face wholly on
+      // the apex side of this piece's plane is nearer wherever both are
+      // seen, one wholly beyond it farther; only a face across the plane
+      // needs the line of equal depth.
+      const Face& of = scene_.faces[other.face];
+      corners.clear();
+      for (std::uint32_t k = 0; k < of.corner_count; ++k) corners.push_back(scene_.corner(of, k));
+      const DepthSide side = beam.depth_of(corners.data(), of.corner_count);
+      if (side == DepthSide::on) {
         // Same plane: the contract's tie rule, lowest source index.
-        c.kind = my_source < scene_.faces[other.face].source ? ImageMap::Comparison::nearer
-                                                             : ImageMap::Comparison::farther;
+        c.kind = my_source < of.source ? ImageMap::Comparison::nearer : ImageMap::Comparison::farther;
         return c;
       }
+      if (side != DepthSide::straddles) {
+        c.kind = side == DepthSide::back ? ImageMap::Comparison::nearer : ImageMap::Comparison::farther;
+        return c;
+      }
+      bool coplanar = false;
+      c.nearer_where = nearer_where(p.face, other.face, coplanar);
       bool positive = false, negative = false;
       for (const auto& v : p.screen) {
         const CGAL::Sign s = sign_at(c.nearer_where, v);
@@ -602,13 +615,24 @@ class Pipeline {
       sign_b = CGAL::sign(am.c) * CGAL::sign(ao.c);
     }
     if (sign_b == CGAL::NEGATIVE) d = {-d.a, -d.b, -d.c};
-    coplanar = CGAL::is_zero(d.a) && CGAL::is_zero(d.b) && CGAL::is_zero(d.c);
+    // A coefficient the intervals show nonzero settles it without the exact
+    // zeros (a line of equal depth parallel to a screen axis has one).
+    auto surely_nonzero = [](const ExactFT& v) {
+      const auto i = CGAL::to_interval(v);
+      return i.first > 0 || i.second < 0;
+    };
+    coplanar = !surely_nonzero(d.a) && !surely_nonzero(d.b) && !surely_nonzero(d.c) && CGAL::is_zero(d.a) &&
+               CGAL::is_zero(d.b) && CGAL::is_zero(d.c);
     return d;
   }
 
-  // Is piece q nearer than piece p somewhere both project to? Exact: the
-  // common part of their (convex) projections, and the sign of the depth
-  // difference at its corners.
+  // Is piece q nearer than piece p somewhere both project to? The common
+  // part of their (convex) projections, and the sign of the depth
+  // difference at its corners. This only orders the painting -- paint()
+  // compares depths exactly, so a wrong answer costs a swap or a split,
+  // never a wrong map -- so the signs are the intervals' alone: a corner
+  // where they cannot tell (q meets p's depth there, as where two boxes
+  // touch) counts as not in front, with no exact evaluation.
   bool in_front(const Piece& q, const Piece& p) {
     const std::vector<ExactPoint2> common = clip_to_convex(q.screen, p.screen);
     if (common.size() < 3) return false;
@@ -616,7 +640,7 @@ class Pipeline {
     const ScreenAffine d = nearer_where(q.face, p.face, coplanar);
     if (coplanar) return scene_.faces[q.face].source < scene_.faces[p.face].source;
     for (const auto& v : common)
-      if (sign_at(d, v) == CGAL::POSITIVE) return true;
+      if (CGAL::to_interval(d(v)).first > 0) return true;
     return false;
   }
 
