@@ -22,29 +22,43 @@ int orientation_along(const Vec3& a, const Vec3& b, const ExactVector3& dir, con
   return int(CGAL::sign(CGAL::determinant(ab, dir, aq)));
 }
 
+// orientation(a, b, q, apex); along a direction the apex is a - λ·dir.
+int apex_orientation(const Apex& apex, const Vec3& a, const Vec3& b, const Vec3& q) {
+  if (apex.orthographic) return orientation_along(a, b, apex.direction, q);
+  if (apex.has_double) return orientation(a, b, q, apex.point_double);
+  return int(CGAL::orientation(exact(a), exact(b), exact(q), apex.point));
+}
+
+// The face plane: through corner 0 and the two corners spanning the
+// largest triangle with it (doubles only choose; the predicates stay exact).
+void spanning_corners(const std::vector<Vec3>& corners, std::size_t& b, std::size_t& c) {
+  double best = -1;
+  for (std::size_t i = 1; i + 1 < corners.size(); ++i)
+    for (std::size_t j = i + 1; j < corners.size(); ++j) {
+      const double area = glm::length(glm::cross(corners[i] - corners[0], corners[j] - corners[0]));
+      if (area > best) {
+        best = area;
+        b = i;
+        c = j;
+      }
+    }
+}
+
 }  // namespace
 
 int Beam::apex_orientation(const Vec3& a, const Vec3& b, const Vec3& q) const {
-  if (apex_.orthographic) return orientation_along(a, b, apex_.direction, q);
-  // orientation(a, b, q, apex); along a direction the apex is a - λ·dir.
-  if (apex_.has_double) return orientation(a, b, q, apex_.point_double);
-  return int(CGAL::orientation(exact(a), exact(b), exact(q), apex_.point));
+  return faisceau::apex_orientation(apex_, a, b, q);
+}
+
+int Beam::apex_side_of(const Apex& apex, const std::vector<Vec3>& corners) {
+  std::size_t b = 1, c = 2;
+  spanning_corners(corners, b, c);
+  return faisceau::apex_orientation(apex, corners[0], corners[b], corners[c]);
 }
 
 Beam::Beam(const Apex& apex, const std::vector<Vec3>& corners) : apex_(apex), corners_(corners) {
   const std::size_t n = corners_.size();
-  // The face plane through the three corners spanning the largest triangle
-  // with corner 0 (doubles only choose; the predicates stay exact).
-  double best = -1;
-  for (std::size_t i = 1; i + 1 < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double area = glm::length(glm::cross(corners_[i] - corners_[0], corners_[j] - corners_[0]));
-      if (area > best) {
-        best = area;
-        b_ = i;
-        c_ = j;
-      }
-    }
+  spanning_corners(corners_, b_, c_);
   a_ = 0;
   // The apex side of the face plane: orientation(a, b, c, apex).
   front_sign_ = apex_orientation(corners_[a_], corners_[b_], corners_[c_]);

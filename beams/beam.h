@@ -53,6 +53,9 @@ class Beam {
   // side the right-hand rule on corners a < b < c points to, -1 opposite: for
   // a convex face, the side its normal points to.
   int apex_side() const { return front_sign_; }
+  // What apex_side() of a beam through `corners` would be (0: degenerate),
+  // without building its side planes.
+  static int apex_side_of(const Apex& apex, const std::vector<Vec3>& corners);
   BeamClass classify(const Vec3* corners, std::uint32_t count) const;
   // The depth part alone: where a face lies against this face's plane.
   DepthSide depth_of(const Vec3* corners, std::uint32_t count) const;

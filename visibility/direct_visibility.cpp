@@ -176,15 +176,15 @@ class Pipeline {
         ++stats_.culled_by_frustum;  // the primary (or secondary) beam rejects it outright
         continue;
       }
-      const Beam beam(camera_, corners);  // also tells which side the eye is on
-      if (beam.degenerate()) {  // seen edge-on: covers no area
+      const int apex_side = Beam::apex_side_of(camera_.apex(), corners);
+      if (apex_side == 0) {  // seen edge-on: covers no area
         ++stats_.backfaces;
         continue;
       }
       std::vector<std::vector<Vec3>> pieces = convex_pieces(scene_, face);
       const bool is_convex = pieces.size() == 1;
       if (scene_.objects[face.object].backfaces == Backfaces::culled &&
-          !(is_convex ? beam.apex_side() > 0 : front_facing(face))) {
+          !(is_convex ? apex_side > 0 : front_facing(face))) {
         ++stats_.backfaces;
         continue;
       }
@@ -264,13 +264,24 @@ class Pipeline {
     // Near cut in 3D (z >= near; secondary views: beyond the plane the
     // sight lines pass through), then projection and the screen cut.
     std::vector<ExactPoint3> p3;
-    for (const auto& c : corners) p3.push_back(exact(c));
     const ExactFT near(scene_.camera.near);
     auto kept = [&](const ExactPoint3& p) {
       return view_.parent < 0 ? camera_.depth(p) - near : view_.through_n * (p - view_.through_at);
     };
-    bool all_beyond = true;
-    for (const auto& p : p3) all_beyond &= kept(p) >= 0;
+    // In the eye's view, depths in doubles beyond the near plane by 1e-9 of
+    // the distance (a million times their rounding error) need no exact test.
+    bool all_beyond = view_.parent < 0;
+    for (const auto& c : corners) {
+      if (!all_beyond) break;
+      const Vec3 q = c - camera_.camera().eye;
+      const double margin = 1e-9 * (glm::length(q) + std::fabs(scene_.camera.near));
+      all_beyond = glm::dot(q, camera_.f()) - scene_.camera.near > margin;
+    }
+    if (!all_beyond) {
+      for (const auto& c : corners) p3.push_back(exact(c));
+      all_beyond = true;
+      for (const auto& p : p3) all_beyond &= kept(p) >= 0;
+    }
     Piece piece;
     piece.face = face;
     piece.occludes = all_beyond;
@@ -295,6 +306,8 @@ class Pipeline {
       pieces_.push_back(std::move(piece));
       return true;
     }
+    if (p3.empty())
+      for (const auto& c : corners) p3.push_back(exact(c));
     if (!all_beyond)
       p3 = clip_polygon(p3, kept,
                 [](const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; });
