@@ -1,7 +1,7 @@
-// faisceau bench-error SCENE... [--spp 1,4,16,64,256] [--csv OUT.csv] [--plot PREFIX]:
-// speed against error. The exact flat image (the map, then its exact
-// raster) is the reference; the ray tracer at each spp is timed and
-// measured against it. A Markdown table on stdout, the same rows as CSV, a
+// faisceau bench-error SCENE... [--spp 1,4,16,64,256] [--kernel exact,fast] [--csv OUT.csv]
+// [--plot PREFIX]: speed against error. The exact flat image (the map, then
+// its exact raster) is the reference; the fast-kernel map with the same
+// raster, and the ray tracer at each spp, are timed and measured against it. A Markdown table on stdout, the same rows as CSV, a
 // log-log plot of time against RMSE, one series per scene (SVG and PNG).
 #include <algorithm>
 #include <charconv>
@@ -26,12 +26,16 @@ namespace faisceau::app {
 namespace {
 
 const char* const kHelp =
-    "usage: faisceau bench-error SCENE.json... [--spp 1,4,16,64,256] [--csv OUT.csv]\n"
-    "                           [--plot PREFIX] [--size WxH] [--runs N] [--threads T]\n"
-    "                           [--seed S] [--quiet]\n"
+    "usage: faisceau bench-error SCENE.json... [--spp 1,4,16,64,256] [--kernel exact,fast]\n"
+    "                           [--csv OUT.csv] [--plot PREFIX] [--size WxH] [--runs N]\n"
+    "                           [--threads T] [--seed S] [--quiet]\n"
     "Speed against error, per scene. The reference is the exact flat image: the\n"
     "exact map (3-G-map, direct visibility) and its exact raster, timed together.\n"
-    "Then the ray tracer (--shading flat, BVH build included) at each spp. For each:\n"
+    "Then, if --kernel lists fast (the default list is exact,fast), the same with\n"
+    "the map of the fast kernel, which is OUTSIDE THE CONTRACT (constructions\n"
+    "rounded to doubles, see `faisceau map --help`); the exact kernel is always\n"
+    "run, as the reference. Then the ray tracer (--shading flat, BVH build\n"
+    "included) at each spp. For each:\n"
     "the wall time and the process CPU time (medians of --runs, default 1), and\n"
     "against the exact image the RMSE over all channels, the max abs error, the\n"
     "pixels off by more than 1/255 in some channel, and the visible faces (area > 0\n"
@@ -44,7 +48,7 @@ constexpr double kOff = 1.0 / 255;  // one step of an 8-bit channel
 
 struct Row {
   std::string scene, method;
-  int spp = 0;  // 0: the exact method
+  int spp = 0;  // 0: a map method
   double seconds = 0, cpu_seconds = 0, rmse = 0, max_abs = 0;
   long pixels_off = 0, faces_missed = 0, visible_faces = 0;
 };
@@ -63,6 +67,46 @@ std::vector<int> spp_list(const Options& options) {
     start = end + 1;
   }
   return out;
+}
+
+// --kernel: a comma-separated list of exact and fast; true when it lists fast.
+bool fast_listed(const Options& options) {
+  const std::string text = options.value("--kernel").value_or("exact,fast");
+  bool fast = false;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::optional<Kernel> kernel = kernel_named(text.substr(start, end - start));
+    if (!kernel) throw InputError("--kernel", "expected a comma-separated list of exact and fast, got '" + text + "'");
+    fast |= *kernel == Kernel::fast;
+    start = end + 1;
+  }
+  return fast;
+}
+
+// The map of `scene` by `kernel` and its flat raster.
+struct FlatImage {
+  std::unique_ptr<SceneMap> scene;
+  MapData map;
+  Image image;
+};
+FlatImage flat_image(const Scene& loaded, int width, int height, Kernel kernel) {
+  FlatImage out;
+  out.scene = std::make_unique<SceneMap>(loaded);
+  DirectVisibility visibility = compute_direct_visibility(*out.scene, width, height, kernel);
+  out.map = direct_map_data(*out.scene, visibility, width, height);
+  out.image = rasterize(out.map, ShadingMode::flat, RasterView{}, print_warning);
+  return out;
+}
+
+// Per source face, its area in the map where the eye sees it directly.
+std::vector<double> visible_area(const MapData& map, int source_count) {
+  std::vector<double> area(std::size_t(source_count), 0.0);
+  for (const auto& region : map.regions) {
+    if (region.path.empty()) continue;
+    for (const auto& ring : region.rings) area[std::size_t(region.path.front().face)] += ring_area(ring);
+  }
+  return area;
 }
 
 // Process CPU time (every thread, user and system), in seconds.
@@ -110,34 +154,36 @@ std::string number(double x) {
   return s;
 }
 
-// The rows of one scene: the exact method, then the ray tracer at each spp.
-std::vector<Row> bench_scene(const Options& options, const std::string& path, const std::vector<int>& spps, int runs,
-                             RaytraceSettings settings, bool quiet) {
+// The rows of one scene: the exact method, the fast kernel's (if `fast`),
+// then the ray tracer at each spp.
+std::vector<Row> bench_scene(const Options& options, const std::string& path, const std::vector<int>& spps, bool fast,
+                             int runs, RaytraceSettings settings, bool quiet) {
   int width = 0, height = 0;
   const Scene loaded = load_scene_option(options, path, width, height);
   settings.width = width, settings.height = height;
   Row exact_row{std::filesystem::path(path).stem().string(), "exact map + raster"};
 
   // The exact flat image, timed from a copy of the loaded scene to the raster.
-  std::unique_ptr<SceneMap> scene;
-  MapData map;
-  Image exact;
-  time_runs(runs, exact_row, [&] {
-    scene = std::make_unique<SceneMap>(loaded);
-    DirectVisibility visibility = compute_direct_visibility(*scene, width, height);
-    map = direct_map_data(*scene, visibility, width, height);
-    exact = rasterize(map, ShadingMode::flat, RasterView{}, print_warning);
-  });
-  std::vector<double> area(std::size_t(loaded.source_count), 0.0);
-  for (const auto& region : map.regions) {
-    if (region.path.empty()) continue;
-    for (const auto& ring : region.rings) area[std::size_t(region.path.front().face)] += ring_area(ring);
-  }
+  FlatImage reference;
+  time_runs(runs, exact_row, [&] { reference = flat_image(loaded, width, height, Kernel::exact); });
+  const Image& exact = reference.image;
+  const std::vector<double> area = visible_area(reference.map, loaded.source_count);
   exact_row.visible_faces = long(std::count_if(area.begin(), area.end(), [](double a) { return a > 0; }));
   std::printf("%s: %dx%d, %zu scene faces, %ld visible (area > 0 in the exact map)\n", exact_row.scene.c_str(), width,
               height, loaded.faces.size(), exact_row.visible_faces);
 
   std::vector<Row> rows = {exact_row};
+  if (fast) {
+    Row row = exact_row;
+    row.method = "fast map + raster";
+    FlatImage approximate;
+    time_runs(runs, row, [&] { approximate = flat_image(loaded, width, height, Kernel::fast); });
+    compare(approximate.image, exact, row);
+    const std::vector<double> fast_area = visible_area(approximate.map, loaded.source_count);
+    for (std::size_t f = 0; f < area.size(); ++f)
+      if (area[f] > 0 && !(fast_area[f] > 0)) ++row.faces_missed;
+    rows.push_back(row);
+  }
   for (const int spp : spps) {
     settings.spp = spp;
     RaytraceResult result;
@@ -165,14 +211,16 @@ glm::dvec3 palette(std::size_t i) {
 }
 
 int run_bench_error(const Args& args) {
-  const Options options(args, {"--size", "--max-depth", "--spp", "--csv", "--plot", "--runs", "--threads", "--seed"},
-                        {"--help", "--quiet"});
+  const Options options(
+      args, {"--size", "--max-depth", "--spp", "--kernel", "--csv", "--plot", "--runs", "--threads", "--seed"},
+      {"--help", "--quiet"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
   }
   if (options.positional().empty()) throw InputError("SCENE", "missing argument");
   const std::vector<int> spps = spp_list(options);
+  const bool fast = fast_listed(options);
   const int runs = options.int_value("--runs", 1);
   if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
   RaytraceSettings settings;
@@ -185,7 +233,7 @@ int run_bench_error(const Args& args) {
 
   std::vector<std::vector<Row>> scenes;
   for (const std::string& path : options.positional())
-    scenes.push_back(bench_scene(options, path, spps, runs, settings, quiet));
+    scenes.push_back(bench_scene(options, path, spps, fast, runs, settings, quiet));
 
   std::printf("\n| scene | method | spp | seconds | CPU seconds | RMSE | max abs error | pixels off > 1/255 | visible "
               "faces missed |\n");
@@ -206,16 +254,22 @@ int run_bench_error(const Args& args) {
     write_file_atomically(*path, [&](std::ostream& out) { out << csv.str(); });
   if (const auto prefix = options.value("--plot")) {
     LogLogPlot plot;
-    plot.title = "speed against error: ray tracing (flat, Embree) against the exact image";
+    plot.title = fast ? "speed against error: the fast kernel and ray tracing (flat, Embree) against the exact image"
+                      : "speed against error: ray tracing (flat, Embree) against the exact image";
     plot.x_label = "wall time (s); points labelled with samples per pixel";
     plot.y_label = "RMSE against the exact flat image";
-    plot.marker_legend = "exact (error 0)";
+    plot.marker_legend = fast ? "exact (error 0); \"fast\" when its error is 0" : "exact (error 0)";
     for (std::size_t i = 0; i < scenes.size(); ++i) {
       PlotSeries traced{scenes[i].front().scene, palette(i), {}};
       for (const Row& r : scenes[i])
         if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp)});
       plot.series.push_back(traced);
       plot.markers.push_back({scenes[i].front().seconds, "", palette(i)});
+      // The fast kernel: one labelled point, or a labelled line when it made no error.
+      if (fast && scenes[i][1].rmse > 0)
+        plot.series.push_back({scenes[i].front().scene + " (fast kernel)", palette(i), {{scenes[i][1].seconds, scenes[i][1].rmse, "fast"}}});
+      else if (fast)
+        plot.markers.push_back({scenes[i][1].seconds, "fast", palette(i)});
     }
     write_file_atomically(*prefix + ".svg", [&](std::ostream& out) { write_plot_svg(plot, out); });
     write_file_atomically(*prefix + ".png", [&](std::ostream& out) { write_plot_png(plot, out); });

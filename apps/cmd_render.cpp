@@ -9,7 +9,7 @@ namespace faisceau::app {
 namespace {
 
 int run_render(const Args& args) {
-  std::set<std::string> valued = kSceneOptions, flags = kPictureFlags;
+  std::set<std::string> valued = kMapOptions, flags = kPictureFlags;
   valued.insert(kPictureOptions.begin(), kPictureOptions.end());
   flags.insert("--help");
   const Options options(args, valued, flags);
@@ -17,8 +17,9 @@ int run_render(const Args& args) {
     std::printf(
         "usage: faisceau render SCENE.json -o OUT.svg|.pdf|.png|.pfm [--shading flat|lit]\n"
         "                       [--edges] [--srgb] [--quiet] [--size WxH] [--max-depth N]\n"
-        "Computes the exact image map of the scene and draws it.\n%s",
-        kPictureHelp);
+        "                       [--kernel exact|fast]\n"
+        "Computes the exact image map of the scene and draws it.\n%s%s",
+        kPictureHelp, kKernelHelp);
     return 0;
   }
   const PictureOutput output = picture_output(options);

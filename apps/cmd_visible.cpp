@@ -20,12 +20,13 @@ std::string csv_field(const std::string& s) {
 }
 
 int run_visible(const Args& args) {
-  const Options options(args, kSceneOptions, {"--help"});
+  const Options options(args, kMapOptions, {"--help"});
   if (options.flag("--help")) {
     std::printf(
-        "usage: faisceau visible SCENE.json [-o OUT.csv] [--size WxH]\n"
+        "usage: faisceau visible SCENE.json [-o OUT.csv] [--size WxH] [--kernel exact|fast]\n"
         "Writes face,object,area: per source face index in order, the screen area in\n"
-        "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n");
+        "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n%s",
+        kKernelHelp);
     return 0;
   }
   const SceneMapJob job = run_scene_map(options);

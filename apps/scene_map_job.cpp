@@ -6,6 +6,13 @@
 namespace faisceau::app {
 
 const std::set<std::string> kSceneOptions = {"--size", "--max-depth", "--output"};
+const std::set<std::string> kMapOptions = {"--size", "--max-depth", "--output", "--kernel"};
+const char* const kKernelHelp =
+    "--kernel exact (default) computes every construction exactly, as CONTRACT.md\n"
+    "promises. --kernel fast is OUTSIDE THE CONTRACT: it rounds each constructed\n"
+    "screen point and depth comparison to doubles (exact predicates, inexact\n"
+    "constructions), so positions carry rounding error and thin or nearly\n"
+    "degenerate features may get the wrong label; the map stays a valid planar map.\n";
 
 Scene load_scene_option(const Options& options, const std::string& path, int& width, int& height) {
   Scene scene = load_scene(path, print_warning);
@@ -18,11 +25,19 @@ Scene load_scene_option(const Options& options, const std::string& path, int& wi
   return scene;
 }
 
+Kernel kernel_option(const Options& options) {
+  const std::string name = options.value("--kernel").value_or("exact");
+  const std::optional<Kernel> kernel = kernel_named(name);
+  if (!kernel) throw InputError("--kernel", "expected exact or fast, got '" + name + "'");
+  return *kernel;
+}
+
 SceneMapJob run_scene_map(const Options& options) {
   options.expect_positional(1, "SCENE");
+  const Kernel kernel = kernel_option(options);
   SceneMapJob job;
   job.scene = std::make_unique<SceneMap>(load_scene_option(options, options.positional()[0], job.width, job.height));
-  DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height);
+  DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height, kernel);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   job.map.shading = shading_of(job.scene->scene(), job.map);
   return job;

@@ -10,11 +10,16 @@
 
 #include "gmap/scene.h"
 #include "gmap/scene_map.h"
+#include "visibility/kernel.h"
 
 namespace faisceau::app {
 
 // Valued options every scene command accepts.
 extern const std::set<std::string> kSceneOptions;
+// Those of the commands that compute a map: kSceneOptions and --kernel.
+extern const std::set<std::string> kMapOptions;
+// The --kernel line of their --help.
+extern const char* const kKernelHelp;
 
 struct SceneMapJob {
   std::unique_ptr<SceneMap> scene;  // the scene's 3-G-map, owning the scene
@@ -26,8 +31,11 @@ struct SceneMapJob {
 // `height` get the camera's size or --size.
 Scene load_scene_option(const Options& options, const std::string& path, int& width, int& height);
 
+// --kernel exact|fast (default exact); anything else is a usage error.
+Kernel kernel_option(const Options& options);
+
 // Loads SCENE (the one positional argument) with load_scene_option, then
-// computes the exact image map.
+// computes the image map (exact unless --kernel fast).
 SceneMapJob run_scene_map(const Options& options);
 
 }  // namespace faisceau::app

@@ -11,6 +11,7 @@
 #include "gmap/image_gmap.h"
 #include "gmap/point_key.h"
 #include "gmap/snap_rounding.h"
+#include "visibility/kernel.h"
 #include "visibility/visible_edges.h"
 #include <map>
 #include <memory>
@@ -62,8 +63,9 @@ std::vector<ExactPoint2> clean(std::vector<ExactPoint2> p) {
 // mirror's or refracting face's seen through the label `parent` (the
 // thesis's reflection and refraction beams from a virtual eye).
 struct View {
-  explicit View(CameraFrame c) : camera(std::move(c)) {}
+  View(CameraFrame c, Constructions k) : camera(std::move(c)), constructions(k) {}
   CameraFrame camera;
+  Constructions constructions;  // every screen point and depth comparison the view builds goes through it
   int parent = -1;  // the label this view is seen through (-1: the eye); it paints over it
   PathEvent event = PathEvent::eye;
   int depth = 0;    // secondary sight lines followed to get here
@@ -81,7 +83,7 @@ struct View {
       std::make_shared<std::unordered_map<PointKey, ExactPoint2, PointKeyHash>>();
   const ExactPoint2& projected(const Vec3& p) const {
     auto it = projections->find(PointKey(p));
-    if (it == projections->end()) it = projections->emplace(PointKey(p), camera.project(exact(p))).first;
+    if (it == projections->end()) it = projections->emplace(PointKey(p), constructions.point(camera.project(exact(p)))).first;
     return it->second;
   }
   int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
@@ -244,7 +246,8 @@ class Pipeline {
         if (area > best) best = area, b = i, d = j;
       }
     const ExactVector3 n = CGAL::cross_product(exact(c[b]) - exact(c[0]), exact(c[d]) - exact(c[0]));
-    return FacePlane{camera_.hit(n, exact(c[0]))};
+    const CameraFrame::Hit hit = camera_.hit(n, exact(c[0]));
+    return FacePlane{{view_.constructions.affine(hit.a), view_.constructions.affine(hit.b)}};
   }
 
   bool add_piece(int face, std::vector<Vec3> corners) {
@@ -283,7 +286,7 @@ class Pipeline {
     if (all_beyond) {
       for (const auto& c : corners) screen.push_back(view_.projected(c));
     } else {
-      for (const auto& p : p3) screen.push_back(camera_.project(p));
+      for (const auto& p : p3) screen.push_back(view_.constructions.point(camera_.project(p)));
     }
     piece.screen = screen_cut(std::move(screen));
     if (piece.screen.empty()) return false;
@@ -302,7 +305,7 @@ class Pipeline {
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
     if (!view_.window.empty() && screen.size() >= 3) screen = clip_to_convex(std::move(screen), view_.window);
-    return clean(std::move(screen));
+    return view_.constructions.polygon(clean(std::move(screen)));
   }
 
   static void exact_box(Piece& piece) {
@@ -527,6 +530,7 @@ class Pipeline {
       sign_b = CGAL::sign(am.c) * CGAL::sign(ao.c);
     }
     if (sign_b == CGAL::NEGATIVE) d = {-d.a, -d.b, -d.c};
+    d = view_.constructions.affine(d);
     coplanar = CGAL::is_zero(d.a) && CGAL::is_zero(d.b) && CGAL::is_zero(d.c);
     return d;
   }
@@ -572,7 +576,7 @@ class Effects {
  public:
   Effects(const Scene& scene, int width, int height, DirectVisibility& out)
       : scene_(scene), out_(out), lights_(scene.lights.size()) {
-    View eye{CameraFrame(scene.camera, width, height)};
+    View eye{CameraFrame(scene.camera, width, height), Constructions(out.kernel, width, height)};
     views_.emplace(-1, eye);
     queue_.push_back(std::move(eye));
   }
@@ -608,7 +612,7 @@ class Effects {
     // the eye's side. Refraction (Heckbert's virtual eye): the eye moves to
     // k = n_to / n_from times its distance, what is seen lies beyond.
     const ExactFT k = apex_side > 0 ? ExactFT(m.ior) : ExactFT(1) / ExactFT(m.ior);
-    View v{parent.camera.through(n, at, reflect ? ExactFT(-1) : 1 / k)};
+    View v{parent.camera.through(n, at, reflect ? ExactFT(-1) : 1 / k), parent.constructions};
     v.parent = label;
     v.event = reflect ? PathEvent::reflect : PathEvent::refract;
     v.depth = parent.depth + 1;
@@ -753,17 +757,18 @@ class Effects {
         screen.push_back(view.projected(h.corner->original));
       } else if (h.corner && h.corner->scene_point) {
         auto it = shared.find(PointKey(h.corner->original));
-        if (it == shared.end()) it = shared.emplace(PointKey(h.corner->original), view.camera.project(h.n, h.d)).first;
+        if (it == shared.end())
+          it = shared.emplace(PointKey(h.corner->original), view.constructions.point(view.camera.project(h.n, h.d))).first;
         screen.push_back(it->second);
       } else {
-        screen.push_back(view.camera.project(h.n, h.d));
+        screen.push_back(view.constructions.point(view.camera.project(h.n, h.d)));
       }
     const ExactFT w(view.camera.width()), h(view.camera.height());
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
     screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
     screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
-    return clean(std::move(screen));
+    return view.constructions.polygon(clean(std::move(screen)));
   }
 
   const Scene& scene_;
@@ -828,8 +833,9 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"seconds_output", seconds_output}};
 }
 
-DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height) {
+DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height, Kernel kernel) {
   DirectVisibility out(ImageMap(width, height), LabelTable(scene.scene().faces.size()));
+  out.kernel = kernel;
   Effects(scene.scene(), width, height, out).run();
   return out;
 }
@@ -956,6 +962,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   out.stats.push_back({"light_covered_pieces", double(visibility.shadow.covered)});
   out.stats.push_back({"shadow_polygons_culled", double(visibility.shadow.culled)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
+  out.flags.push_back({"exact_kernel", visibility.kernel == Kernel::exact});
   return out;
 }
 

@@ -30,6 +30,7 @@
 #include "gmap/map_data.h"
 #include "gmap/scene.h"
 #include "gmap/scene_map.h"
+#include "visibility/kernel.h"
 #include "visibility/labels.h"
 #include "visibility/shadows.h"
 
@@ -60,9 +61,12 @@ struct DirectVisibility {
   ShadowStats shadow;
   std::set<int> followed;       // labels whose secondary view was computed
   std::set<int> untransmitted;  // labels that reflect and transmit: the transmitted branch is not followed
+  Kernel kernel = Kernel::exact;  // the constructions' (visibility/kernel.h)
 };
 
-DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height);
+// `kernel`: fast is outside the contract (visibility/kernel.h).
+DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height,
+                                           Kernel kernel = Kernel::exact);
 
 // The map file's content: the exact map's regions merged by path, snap
 // rounded to doubles (a grid of 2^-32 px, so that the written map is valid
