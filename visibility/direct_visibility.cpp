@@ -11,7 +11,7 @@
 #include "gmap/image_gmap.h"
 #include "gmap/point_key.h"
 #include "gmap/snap_rounding.h"
-#include "visibility/kernel.h"
+#include "visibility/constructions.h"
 #include "visibility/visible_edges.h"
 #include <map>
 #include <memory>

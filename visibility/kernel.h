@@ -1,53 +1,21 @@
-// The pipeline's constructions kernel (issue 6, item 4). `exact` is the
-// contract's: every screen point and depth comparison is the exact value.
-// `fast` is outside the contract (Epick's idea): exact predicates on
-// inexact constructions. Each constructed screen point and each depth
-// comparison's coefficients are rounded to doubles where the pipeline makes
-// them, so positions carry floating-point error and thin features may take
-// the wrong label; the image map itself stays exact (its predicates and
-// segment intersections), so the map is always a valid planar subdivision.
+// The pipeline's kernel (issue 6, item 4). `exact` is the contract's: every
+// screen point and depth comparison is the exact value. `fast` is outside
+// the contract (Epick's idea): exact predicates on inexact constructions,
+// rounded to doubles (visibility/constructions.h). No CGAL here.
 #pragma once
 
 #include <optional>
 #include <string>
-#include <vector>
-
-#include "gmap/exact.h"
 
 namespace faisceau {
 
 enum class Kernel { exact, fast };
 
 // "exact" or "fast"; nothing for any other name.
-std::optional<Kernel> kernel_named(const std::string& name);
-
-// The one place the pipeline's constructions go through: the identity for
-// the exact kernel (the exact map is unchanged), rounding for the fast one.
-class Constructions {
- public:
-  Constructions(Kernel kernel, int width, int height) : fast_(kernel == Kernel::fast), width_(width), height_(height) {}
-  bool fast() const { return fast_; }
-
-  // A constructed screen point: itself, or (fast) its doubles. A point
-  // already made of doubles, or one whose doubles overflow, is returned as
-  // is, so that copies of one point stay one object (the image map finds
-  // them by identity).
-  ExactPoint2 point(const ExactPoint2& p) const;
-
-  // A convex polygon cut to the screen [0, W] x [0, H], ready to paint:
-  // itself, or (fast) its points rounded and clamped to the screen (a
-  // rounded point may leave it) and, since rounding may break strict
-  // convexity, the convex hull of those (no repeated or collinear
-  // vertices), empty when it has no area left.
-  std::vector<ExactPoint2> polygon(std::vector<ExactPoint2> polygon) const;
-
-  // A depth comparison or plane on the screen: itself, or (fast) with its
-  // coefficients rounded to doubles.
-  ScreenAffine affine(const ScreenAffine& f) const;
-
- private:
-  bool fast_;
-  int width_, height_;
-};
+inline std::optional<Kernel> kernel_named(const std::string& name) {
+  if (name == "exact") return Kernel::exact;
+  if (name == "fast") return Kernel::fast;
+  return std::nullopt;
+}
 
 }  // namespace faisceau

@@ -106,9 +106,9 @@ TEST(CliBenchError, TableCsvAndPlot) {
   EXPECT_NE(r.out.find("| cornell-box | exact map + raster | — |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| cornell-box | ray tracing | 16 |"), std::string::npos) << r.out;
   const auto lines = test::lines_of(test::read_file(dir + "/e.csv"));
-  ASSERT_EQ(lines.size(), 4u);
+  ASSERT_EQ(lines.size(), 5u);  // the exact map, the fast kernel's (tests/cli/test_cli_kernel.cpp), spp 1 and 16
   EXPECT_EQ(lines[0], "scene,method,spp,seconds,cpu_seconds,rmse,max_abs,pixels_off,faces_missed,visible_faces");
-  const auto exact = csv_fields(lines[1]), one = csv_fields(lines[2]), sixteen = csv_fields(lines[3]);
+  const auto exact = csv_fields(lines[1]), one = csv_fields(lines[3]), sixteen = csv_fields(lines[4]);
   ASSERT_EQ(exact.size(), 10u);
   ASSERT_EQ(sixteen.size(), 10u);
   EXPECT_EQ(exact[1], "exact map + raster");
@@ -129,8 +129,8 @@ TEST(CliBenchError, TableCsvAndPlot) {
                                 "' --size 16x16 --spp 1 --quiet --csv " + dir + "/two.csv");
   ASSERT_EQ(two.exit_code, 0) << two.err;
   const auto rows = test::lines_of(test::read_file(dir + "/two.csv"));
-  ASSERT_EQ(rows.size(), 5u);
-  EXPECT_EQ(rows[3].rfind("polyhedra,exact map + raster,", 0), 0u);
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[4].rfind("polyhedra,exact map + raster,", 0), 0u);
 
   for (const char* bad : {"--spp 1,,4", "--spp 0", "--spp 4,x", "--runs 0"}) {
     const auto b = run_faisceau("bench-error " + cornell() + " --size 8x8 " + bad + " --csv " + dir + "/b.csv");

@@ -20,8 +20,8 @@
 namespace {
 
 const char kUsage[] =
-    "usage: fuzz_hard FIRST COUNT [--keep-going]\n"
-    "       fuzz_hard --minimize SEED\n"
+    "usage: fuzz_hard FIRST COUNT [--keep-going] [--fast-kernel]\n"
+    "       fuzz_hard --minimize SEED [--fast-kernel]\n"
     "       fuzz_hard --scene SEED\n"
     "       fuzz_hard --check SCENE.json\n"
     "Checks the stability suite's seeds FIRST .. FIRST+COUNT-1: each seed's near-degenerate\n"
@@ -33,7 +33,11 @@ const char kUsage[] =
     "  --minimize    remove the seed's polygons one at a time while the scene still fails\n"
     "                with the same first line (numbers aside); print what is left\n"
     "  --scene       print the seed's scene JSON (its configuration on stderr)\n"
-    "  --check       run the same checks on a scene file (e.g. a minimized one, edited); exit 1 if one fails\n";
+    "  --check       run the same checks on a scene file (e.g. a minimized one, edited); exit 1 if one fails\n"
+    "  --fast-kernel compute the maps with the fast kernel (outside the contract: the suite\n"
+    "                should catch it, see tests/hard/test_fast_kernel.cpp)\n";
+
+faisceau::Kernel kernel = faisceau::Kernel::exact;
 
 bool parse(const char* text, std::uint64_t& out) {
   char* end = nullptr;
@@ -59,7 +63,7 @@ int minimize(std::uint64_t seed) {
   using namespace faisceau::hard;
   const DegenerateScene d = degenerate_scene(seed);
   HardScene scene = d.scene;
-  SeedResult r = check_seed(seed);
+  SeedResult r = check_seed(seed, kernel);
   if (r.ok()) {
     std::fprintf(stderr, "fuzz_hard: seed %" PRIu64 " passes: nothing to minimize\n", seed);
     return 0;
@@ -74,7 +78,7 @@ int minimize(std::uint64_t seed) {
         HardScene smaller = scene;
         smaller.objects[o].polygons.erase(smaller.objects[o].polygons.begin() + p);
         if (smaller.objects[o].polygons.empty()) smaller.objects.erase(smaller.objects.begin() + o);
-        const SeedResult s = check_scene_json(scene_json(smaller), r.name);
+        const SeedResult s = check_scene_json(scene_json(smaller), r.name, kernel);
         if (s.ok() || failure_kind(s.failure) != kind) continue;
         scene = smaller;
         r = s;
@@ -108,6 +112,8 @@ int main(int argc, char** argv) {
       print_scene = true;
     else if (a == "--check")
       check_file = true;
+    else if (a == "--fast-kernel")
+      kernel = faisceau::Kernel::fast;
     else
       numbers.push_back(a);
   }
@@ -124,7 +130,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "fuzz_hard: error: %s: cannot read\n", numbers[0].c_str());
       return 2;
     }
-    const faisceau::hard::SeedResult r = faisceau::hard::check_scene_json(text.str(), numbers[0]);
+    const faisceau::hard::SeedResult r = faisceau::hard::check_scene_json(text.str(), numbers[0], kernel);
     std::printf("%s: %s\n%s", numbers[0].c_str(), r.ok() ? "ok" : "failed", r.failure.c_str());
     return r.ok() ? 0 : 1;
   }
@@ -161,7 +167,7 @@ int main(int argc, char** argv) {
                  done ? 1000 * elapsed() / double(done) : 0.0, slowest, slowest_seconds);
   };
   for (std::uint64_t seed = first; seed < first + count; ++seed) {
-    const faisceau::hard::SeedResult r = faisceau::hard::check_seed(seed);
+    const faisceau::hard::SeedResult r = faisceau::hard::check_seed(seed, kernel);
     ++done;
     degenerate += r.degeneracies;
     if (r.seconds > slowest_seconds) slowest_seconds = r.seconds, slowest = seed;

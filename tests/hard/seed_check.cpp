@@ -135,7 +135,7 @@ std::vector<std::string> grid_mismatches(const MapData& map, const ReferenceRayC
   return out;
 }
 
-void check(SeedResult& r, const Scene& scene) {
+void check(SeedResult& r, const Scene& scene, Kernel kernel) {
   std::ostringstream fail;
   fail.precision(17);
   const int width = scene.camera.width, height = scene.camera.height;
@@ -147,7 +147,7 @@ void check(SeedResult& r, const Scene& scene) {
 
   MapData map;
   try {
-    map = direct_map(scene, width, height, &r.map_seconds);
+    map = direct_map(scene, width, height, &r.map_seconds, kernel);
   } catch (const std::exception& e) {
     r.failure = fail.str() + "the map failed: " + e.what() + "\n";
     return;
@@ -162,9 +162,12 @@ void check(SeedResult& r, const Scene& scene) {
   // The map's regions partition the screen exactly (check_map proves it);
   // their summed areas may differ from W*H by the rounding of the sums.
   const double screen = double(width) * height, tolerance = area_tolerance(screen, perimeter);
-  if (std::abs(rep.covered_area - screen) > tolerance || std::abs(rep.own_covered_area - screen) > tolerance)
+  const bool partition =
+      std::abs(rep.covered_area - screen) <= tolerance && std::abs(rep.own_covered_area - screen) <= tolerance;
+  if (!partition)
     fail << "partition: covered " << rep.covered_area << " (own sum " << rep.own_covered_area << ") of " << screen
          << " px^2\n";
+  r.valid_partition = rep.valid && partition;
   // check_labels measures the distance to the map's boundary only; a
   // mismatch next to a true boundary is allowed too.
   LabelReport inside;  // only its mismatches, for mismatch_text
@@ -197,7 +200,7 @@ void check(SeedResult& r, const Scene& scene) {
 
 }  // namespace
 
-SeedResult check_scene_json(const std::string& json, const std::string& name) {
+SeedResult check_scene_json(const std::string& json, const std::string& name, Kernel kernel) {
   const auto start = std::chrono::steady_clock::now();
   SeedResult r;
   r.name = name;
@@ -207,7 +210,7 @@ SeedResult check_scene_json(const std::string& json, const std::string& name) {
     const Scene scene = scene_from_json(json);
     r.polygons = scene.source_count;
     r.dropped = scene.dropped.size();
-    check(r, scene);
+    check(r, scene, kernel);
   } catch (const std::exception& e) {
     r.failure += std::string("exception: ") + e.what() + "\n";
   }
@@ -215,9 +218,9 @@ SeedResult check_scene_json(const std::string& json, const std::string& name) {
   return r;
 }
 
-SeedResult check_seed(std::uint64_t seed) {
+SeedResult check_seed(std::uint64_t seed, Kernel kernel) {
   const DegenerateScene d = degenerate_scene(seed);
-  SeedResult r = check_scene_json(scene_json(d.scene), "seed " + std::to_string(seed) + " (" + d.name + ")");
+  SeedResult r = check_scene_json(scene_json(d.scene), "seed " + std::to_string(seed) + " (" + d.name + ")", kernel);
   r.seed = seed;
   return r;
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hard/degenerate_scenes.h"
+#include "visibility/kernel.h"
 
 namespace faisceau::hard {
 
@@ -20,6 +21,9 @@ struct SeedResult {
   std::size_t boundary_mismatches = 0;  // label mismatches within 1e-9 px of a region's boundary (allowed)
   double map_seconds = 0, seconds = 0;
   std::string failure;  // empty when every check passed, else one line per failed check
+  // The map was built, check_map finds it valid and it partitions the
+  // screen (whatever its labels).
+  bool valid_partition = false;
 
   bool ok() const { return failure.empty(); }
 };
@@ -43,7 +47,10 @@ struct SeedResult {
 // Never throws: a failure is described in SeedResult::failure. A crash
 // (SIGSEGV, SIGABRT, SIGFPE, SIGBUS) while a scene is checked first writes
 // its seed, name and JSON to stderr, then lets the previous handler run.
-SeedResult check_scene_json(const std::string& json, const std::string& name = "");
-SeedResult check_seed(std::uint64_t seed);  // the seed's scene, named after its configuration
+// `kernel`: the map's (the fast one is outside the contract: the suite
+// must catch it, tests/hard/test_fast_kernel.cpp).
+SeedResult check_scene_json(const std::string& json, const std::string& name = "", Kernel kernel = Kernel::exact);
+// The seed's scene, named after its configuration.
+SeedResult check_seed(std::uint64_t seed, Kernel kernel = Kernel::exact);
 
 }  // namespace faisceau::hard

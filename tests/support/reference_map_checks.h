@@ -12,11 +12,13 @@
 #include "gmap/map_data.h"
 #include "gmap/scene.h"
 #include "support/reference_ray_cast.h"
+#include "visibility/kernel.h"
 
 namespace faisceau::reference {
 
 // The pipeline under test: the scene's direct-visibility map as written.
-MapData direct_map(const Scene& scene, int width, int height, double* seconds = nullptr);
+MapData direct_map(const Scene& scene, int width, int height, double* seconds = nullptr,
+                   Kernel kernel = Kernel::exact);
 
 // Loads a scene from JSON text (mesh paths relative to data/scenes); any
 // warning is collected in `warnings` when given.

@@ -1,4 +1,4 @@
-#include "visibility/kernel.h"
+#include "visibility/constructions.h"
 
 #include <algorithm>
 #include <cmath>
@@ -23,12 +23,6 @@ bool is_double(const ExactFT& x) {
 }
 
 }  // namespace
-
-std::optional<Kernel> kernel_named(const std::string& name) {
-  if (name == "exact") return Kernel::exact;
-  if (name == "fast") return Kernel::fast;
-  return std::nullopt;
-}
 
 ExactPoint2 Constructions::point(const ExactPoint2& p) const {
   if (!fast_ || (is_double(p.x()) && is_double(p.y()))) return p;
