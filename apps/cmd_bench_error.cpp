@@ -257,18 +257,20 @@ int run_bench_error(const Args& args) {
     LogLogPlot plot;
     plot.title = fast ? "speed against error: the fast kernel and ray tracing (flat, Embree) against the exact image"
                       : "speed against error: ray tracing (flat, Embree) against the exact image";
-    plot.x_label = "wall time (s); points labelled with samples per pixel";
+    plot.x_label = fast ? "wall time (s); points labelled with samples per pixel, or \"fast\" for the fast kernel"
+                        : "wall time (s); points labelled with samples per pixel";
     plot.y_label = "RMSE against the exact flat image";
-    plot.marker_legend = fast ? "exact (error 0); \"fast\" when its error is 0" : "exact (error 0)";
+    plot.marker_legend = "exact (error 0)";
     for (std::size_t i = 0; i < scenes.size(); ++i) {
       PlotSeries traced{scenes[i].front().scene, palette(i), {}};
       for (const Row& r : scenes[i])
         if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp)});
       plot.series.push_back(traced);
       plot.markers.push_back({scenes[i].front().seconds, "", palette(i)});
-      // The fast kernel: one labelled point, or a labelled line when it made no error.
+      // The fast kernel: a point labelled "fast" in the scene's colour (no
+      // legend entry of its own), or a labelled line when it made no error.
       if (fast && scenes[i][1].rmse > 0)
-        plot.series.push_back({scenes[i].front().scene + " (fast kernel)", palette(i), {{scenes[i][1].seconds, scenes[i][1].rmse, "fast"}}});
+        plot.series.push_back({"", palette(i), {{scenes[i][1].seconds, scenes[i][1].rmse, "fast"}}});
       else if (fast)
         plot.markers.push_back({scenes[i][1].seconds, "fast", palette(i)});
     }

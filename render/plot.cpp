@@ -139,6 +139,7 @@ void draw(cairo_t* cr, const LogLogPlot& plot) {
   cairo_set_font_size(cr, 11);
   double y = top + 6;
   for (const auto& s : plot.series) {
+    if (s.name.empty()) continue;
     set_color(cr, s.color);
     cairo_arc(cr, right + 14, y, 3, 0, 2 * M_PI);
     cairo_fill(cr);

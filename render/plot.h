@@ -17,7 +17,7 @@ struct PlotPoint {
 };
 
 struct PlotSeries {
-  std::string name;  // in the legend
+  std::string name;  // in the legend (none when empty)
   glm::dvec3 color{0, 0, 0};
   std::vector<PlotPoint> points;  // joined in order
 };
