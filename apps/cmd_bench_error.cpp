@@ -1,8 +1,10 @@
-// faisceau bench-error SCENE... [--spp 1,4,16,64,256] [--kernel exact,fast] [--csv OUT.csv]
-// [--plot PREFIX]: speed against error. The exact flat image (the map, then
-// its exact raster) is the reference; the fast-kernel map with the same
-// raster, and the ray tracer at each spp, are timed and measured against it. A Markdown table on stdout, the same rows as CSV, a
-// log-log plot of time against RMSE, one series per scene (SVG and PNG).
+// faisceau bench-error SCENE... [--spp 1,4,16,64,256] [--kernel exact,fast]
+// [--csv OUT.csv] [--plot PREFIX]: speed against error. The exact flat
+// image (the map, then its exact raster) is the reference; the fast
+// kernel's map with the same raster, and the ray tracer at each spp, are
+// timed and measured against it. A Markdown table on stdout, the same rows
+// as CSV, a log-log plot of time against RMSE, one series per scene (SVG
+// and PNG).
 #include <algorithm>
 #include <charconv>
 #include <chrono>

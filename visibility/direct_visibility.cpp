@@ -83,7 +83,8 @@ struct View {
       std::make_shared<std::unordered_map<PointKey, ExactPoint2, PointKeyHash>>();
   const ExactPoint2& projected(const Vec3& p) const {
     auto it = projections->find(PointKey(p));
-    if (it == projections->end()) it = projections->emplace(PointKey(p), constructions.point(camera.project(exact(p)))).first;
+    if (it == projections->end())
+      it = projections->emplace(PointKey(p), constructions.point(camera.project(exact(p)))).first;
     return it->second;
   }
   int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
@@ -758,7 +759,8 @@ class Effects {
       } else if (h.corner && h.corner->scene_point) {
         auto it = shared.find(PointKey(h.corner->original));
         if (it == shared.end())
-          it = shared.emplace(PointKey(h.corner->original), view.constructions.point(view.camera.project(h.n, h.d))).first;
+          it = shared.emplace(PointKey(h.corner->original), view.constructions.point(view.camera.project(h.n, h.d)))
+                   .first;
         screen.push_back(it->second);
       } else {
         screen.push_back(view.constructions.point(view.camera.project(h.n, h.d)));
