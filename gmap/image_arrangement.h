@@ -65,26 +65,50 @@ class SegmentTraits : public CGAL::Arr_segment_traits_2<Exact> {
   Compare_y_at_x_2 compare_y_at_x_2_object() const { return Compare_y_at_x_2(*this); }
 
   // Two segments with one endpoint object in common and not collinear
-  // meet only there: that very point is the answer.
+  // meet only there: that very point is the answer. A point where a
+  // segment crosses an axis-parallel one at a double coordinate (the
+  // screen border, the construction grid) gets that coordinate as a double,
+  // so that comparing it with the others on that line needs no exact
+  // evaluation.
   class Intersect_2 {
    public:
     explicit Intersect_2(const Base& base) : base_(base) {}
     template <class OutputIterator>
     OutputIterator operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b, OutputIterator oi) const {
+      using Point_and_multiplicity = std::pair<Point_2, Multiplicity>;
+      using Result = boost::variant<Point_and_multiplicity, X_monotone_curve_2>;
       const Point_2* a_end[2] = {&a.left(), &a.right()};
       const Point_2* b_end[2] = {&b.left(), &b.right()};
       for (int i = 0; i < 2; ++i)
         for (int j = 0; j < 2; ++j)
           if (same(*a_end[i], *b_end[j]) && !CGAL::collinear(a.left(), a.right(), *b_end[1 - j])) {
-            using Point_and_multiplicity = std::pair<Point_2, Multiplicity>;
-            *oi++ = boost::variant<Point_and_multiplicity, X_monotone_curve_2>(
-                Point_and_multiplicity(*a_end[i], 1));
+            *oi++ = Result(Point_and_multiplicity(*a_end[i], 1));
             return oi;
           }
-      return base_.intersect_2_object()(a, b, oi);
+      std::vector<Result> found;
+      base_.intersect_2_object()(a, b, std::back_inserter(found));
+      double x = 0, y = 0;
+      const bool vertical = double_line(a, 0, x) || double_line(b, 0, x);
+      const bool horizontal = double_line(a, 1, y) || double_line(b, 1, y);
+      for (Result& r : found) {
+        if (auto* p = boost::get<Point_and_multiplicity>(&r)) {
+          if (vertical) p->first = Point_2(x, p->first.y());
+          if (horizontal) p->first = Point_2(p->first.x(), y);
+        }
+        *oi++ = r;
+      }
+      return oi;
     }
 
    private:
+    // Does the curve lie on the line {coordinate `axis` = v} for a double v?
+    static bool double_line(const X_monotone_curve_2& c, int axis, double& v) {
+      const auto l = CGAL::to_interval(axis == 0 ? c.left().x() : c.left().y());
+      const auto r = CGAL::to_interval(axis == 0 ? c.right().x() : c.right().y());
+      if (l.first != l.second || r.first != r.second || l.first != r.first) return false;
+      v = l.first;
+      return true;
+    }
     const Base& base_;
   };
   Intersect_2 intersect_2_object() const { return Intersect_2(*this); }
