@@ -67,4 +67,22 @@ std::vector<P> clip_polygon(const std::vector<P>& polygon, const Value& value, c
 
 inline ExactPoint2 lerp2(const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return a + (b - a) * t; }
 
+// The part of a convex polygon inside the box [x0, x1] x [y0, y1] (doubles).
+// A cut point gets the box side's coordinate itself, exact and a double, so
+// that points on one side of the box compare without exact evaluation.
+inline std::vector<ExactPoint2> clip_to_box(std::vector<ExactPoint2> polygon, double x0, double y0, double x1,
+                                            double y1) {
+  auto onto_x = [](double x) {
+    return [x](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return ExactPoint2(x, lerp2(a, b, t).y()); };
+  };
+  auto onto_y = [](double y) {
+    return [y](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return ExactPoint2(lerp2(a, b, t).x(), y); };
+  };
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return p.x() - x0; }, onto_x(x0));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return x1 - p.x(); }, onto_x(x1));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return p.y() - y0; }, onto_y(y0));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return y1 - p.y(); }, onto_y(y1));
+  return polygon;
+}
+
 }  // namespace faisceau

@@ -432,12 +432,7 @@ std::vector<ExactPoint2> clip_to_faces(const std::vector<ExactPoint2>& polygon,
       y1 = std::max(y1, iy.second);
     } while (++c != first);
   }
-  std::vector<ExactPoint2> out = polygon;
-  out = clip_polygon(out, [&](const ExactPoint2& p) { return p.x() - x0; }, lerp2);
-  out = clip_polygon(out, [&](const ExactPoint2& p) { return x1 - p.x(); }, lerp2);
-  out = clip_polygon(out, [&](const ExactPoint2& p) { return p.y() - y0; }, lerp2);
-  out = clip_polygon(out, [&](const ExactPoint2& p) { return y1 - p.y(); }, lerp2);
-  return out;
+  return clip_to_box(polygon, x0, y0, x1, y1);
 }
 
 }  // namespace

@@ -333,11 +333,7 @@ class Pipeline {
   // The screen cut (and the window's, in a secondary view); empty if
   // nothing is left.
   std::vector<ExactPoint2> screen_cut(std::vector<ExactPoint2> screen) const {
-    const ExactFT w(camera_.width()), h(camera_.height());
-    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
-    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
-    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
-    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
+    screen = clip_to_box(std::move(screen), 0, 0, camera_.width(), camera_.height());
     if (!view_.window.empty() && screen.size() >= 3) screen = clip_to_convex(std::move(screen), view_.window);
     return view_.constructions.polygon(clean(std::move(screen)));
   }
@@ -883,11 +879,7 @@ class Effects {
       } else {
         screen.push_back(view.constructions.point(view.camera.project(h.n, h.d)));
       }
-    const ExactFT w(view.camera.width()), h(view.camera.height());
-    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.x(); }, lerp2);
-    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return w - p.x(); }, lerp2);
-    screen = clip_polygon(screen, [](const ExactPoint2& p) { return p.y(); }, lerp2);
-    screen = clip_polygon(screen, [&](const ExactPoint2& p) { return h - p.y(); }, lerp2);
+    screen = clip_to_box(std::move(screen), 0, 0, view.camera.width(), view.camera.height());
     return view.constructions.polygon(clean(std::move(screen)));
   }
 
