@@ -70,7 +70,7 @@ if(FAISCEAU_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(FAISCEAU_BENCH)
+if(FAISCEAU_BENCH OR FAISCEAU_TESTS)  # tests/gmap uses bench/'s G-map clip prototype
   add_subdirectory(bench)
 endif()
 

@@ -474,7 +474,17 @@ ImageMap::~ImageMap() = default;
 ImageMap::ImageMap(ImageMap&&) noexcept = default;
 ImageMap& ImageMap::operator=(ImageMap&&) noexcept = default;
 
+namespace {
+ImageMap::PaintRecorder& paint_recorder() {
+  static ImageMap::PaintRecorder recorder;
+  return recorder;
+}
+}  // namespace
+
+void ImageMap::record_paints(PaintRecorder recorder) { paint_recorder() = std::move(recorder); }
+
 bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compare) {
+  if (paint_recorder()) paint_recorder()(input, compare(kBackground).label);
   Impl& m = *impl_;
   ++counters_.paints;
   std::vector<ExactPoint2> polygon = input;

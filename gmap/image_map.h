@@ -57,6 +57,12 @@ class ImageMap {
   // the map changed label.
   bool paint(const std::vector<ExactPoint2>& polygon, const Compare& compare);
 
+  // Called at the start of every paint(), on every ImageMap, while set
+  // (bench/gmap_clip_* replays the calls): the polygon as passed (its
+  // points shared, not copied) and the label it takes over background.
+  using PaintRecorder = std::function<void(const std::vector<ExactPoint2>& polygon, int label)>;
+  static void record_paints(PaintRecorder recorder);
+
   // Relabels whole faces (no geometry): label -> relabel(label).
   void relabel(const std::function<int(int)>& relabel);
 

@@ -16,6 +16,7 @@ add_library(test_hard_seeds STATIC ${hard_seed_sources})
 target_link_libraries(test_hard_seeds PUBLIC test_reference)
 set(test_libraries_visibility test_reference)
 set(test_libraries_hard test_hard_seeds)
+set(test_libraries_gmap faisceau_gmap_clip)  # bench/gmap_clip_map.h, the G-map clip prototype
 
 # One test program per library folder, plus the command-line tests and the
 # numerical stability suite (hard).
