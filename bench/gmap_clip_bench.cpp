@@ -91,10 +91,10 @@ int main(int argc, char** argv) {
         const GMapClip::Counters& c = map.counters();
         std::printf("G-map %s after %zu paints: %zu 2-cells, %zu darts; %zu vertices located, %zu faces walked, "
                     "%zu edges scanned, %zu edges cut, %zu pieces inserted, %zu followed, %zu bridges, "
-                    "%zu faces relabelled, %zu edges removed, %zu vertices removed\n",
+                    "%zu faces relabelled, %zu edges removed, %zu vertices removed; %zu exact orientations\n",
                     cell > 0 ? "32-px grid" : "no grid", count, map.faces(), map.darts(), c.located, c.faces_walked,
                     c.edges_scanned, c.edges_cut, c.edges_inserted, c.edges_followed, c.bridges,
-                    c.faces_relabelled, c.edges_removed, c.vertices_removed);
+                    c.faces_relabelled, c.edges_removed, c.vertices_removed, c.exact_orientations);
       }
       if (last && cell == 0) {
         ImageMap reference(w, h);

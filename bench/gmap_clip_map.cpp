@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include <CGAL/Cell_attribute.h>
+#include <CGAL/Interval_nt.h>
 #include <CGAL/Linear_cell_complex_for_generalized_map.h>
 
 namespace faisceau {
@@ -21,6 +22,10 @@ struct DartInfo {
   bool fixed = false;
   bool wall = false;
   std::ptrdiff_t s0 = 0, s1 = 0;
+  // The supporting line of that segment, from its own endpoints: crossings
+  // are intersections of two such lines, as in the arrangement's segment
+  // traits, never of lines through points constructed before.
+  Exact::Line_2 line;
 };
 
 struct Items {
@@ -37,6 +42,13 @@ using Dart = Lcc::Dart_handle;  // CGAL 5.5 name
 using VertexAttr = Lcc::Attribute_handle<0>::type;
 using FaceAttr = Lcc::Attribute_handle<2>::type;
 using Key = std::pair<std::ptrdiff_t, std::ptrdiff_t>;
+
+// What an edge inserted by a walk lies on.
+struct Carrier {
+  Key key;
+  Exact::Line_2 line;
+  bool fixed = false;
+};
 
 // As gmap/image_map.cpp: the identity of a point object, shared by copies.
 std::ptrdiff_t identity(const ExactPoint2& p) { return p.rep().id(); }
@@ -69,6 +81,18 @@ struct GMapClip::Impl {
   std::vector<ExactPoint2> alive;
   Counters counters;
   std::vector<Dart> around_buffer;
+
+  // CGAL::orientation, counting the calls the interval filter cannot
+  // decide (then evaluated exactly: always so for a true zero).
+  CGAL::Orientation orientation(const ExactPoint2& p, const ExactPoint2& q, const ExactPoint2& r) {
+    {
+      CGAL::Protect_FPU_rounding<true> upward;  // sound interval bounds
+      const CGAL::Uncertain<CGAL::Orientation> o = CGAL::orientation(CGAL::approx(p), CGAL::approx(q), CGAL::approx(r));
+      if (CGAL::is_certain(o)) return CGAL::get_certain(o);
+    }
+    ++counters.exact_orientations;
+    return CGAL::orientation(p, q, r);
+  }
 
   Dart a0(Dart d) { return lcc.alpha<0>(d); }
   Dart a1(Dart d) { return lcc.alpha<1>(d); }
@@ -121,7 +145,7 @@ struct GMapClip::Impl {
     const std::vector<Dart> darts = around(at_new_vertex);
     for (const Dart n : darts) {
       const DartInfo& from = info(a0(n));
-      info(n) = {!from.positive, from.fixed, false, from.s0, from.s1};
+      info(n) = {!from.positive, from.fixed, false, from.s0, from.s1, from.line};
     }
   }
 
@@ -132,19 +156,19 @@ struct GMapClip::Impl {
     return r;
   }
 
-  void set_edge(Dart d, bool positive_d, bool fixed, const Key& key) {
+  void set_edge(Dart d, bool positive_d, const Carrier& on) {
     const Dart e[4] = {d, a0(d), a2(d), a0(a2(d))};
     const bool p[4] = {positive_d, !positive_d, !positive_d, positive_d};
-    for (int k = 0; k < 4; ++k) info(e[k]) = {p[k], fixed, false, key.first, key.second};
+    for (int k = 0; k < 4; ++k) info(e[k]) = {p[k], on.fixed, false, on.key.first, on.key.second, on.line};
   }
 
   // A new edge from the corner of du (positive, at u, its sector toward z)
   // to the corner of dz (positive, at z, its sector toward u), inside their
   // common face. Returns its positive dart at u.
-  Dart connect(Dart du, Dart dz, bool fixed, const Key& key) {
+  Dart connect(Dart du, Dart dz, const Carrier& on) {
     const Dart r = lcc.insert_cell_1_in_cell_2(du, a1(dz));  // r: at z, alpha1-linked to a1(dz)
     const Dart at_u = a2(a0(r));
-    set_edge(at_u, true, fixed, key);
+    set_edge(at_u, true, on);
     ++counters.edges_inserted;
     return at_u;
   }
@@ -155,12 +179,12 @@ struct GMapClip::Impl {
   // CGAL 5.5 would split the face's attribute as if the face were split
   // (GMap insert_cell_1_in_cell_2 degroups whenever alpha2 is not free):
   // attributes are set here instead.
-  Dart dangle(Dart du, const ExactPoint2& p, bool fixed, const Key& key) {
+  Dart dangle(Dart du, const ExactPoint2& p, const Carrier& on) {
     const Dart tip = lcc.insert_dangling_cell_1_in_cell_2(du, p, false);
     lcc.basic_link_alpha<1>(tip, a2(tip));
     lcc.set_attribute<0>(tip, lcc.create_vertex_attribute(p));
     const Dart at_u = a2(a0(tip));
-    set_edge(at_u, true, fixed, key);
+    set_edge(at_u, true, on);
     remember(tip);
     ++counters.edges_inserted;
     return at_u;
@@ -172,26 +196,34 @@ struct GMapClip::Impl {
     return it == index.end() ? Dart() : it->second.second;
   }
 
+  // Does d's edge lie on the segment or line named `key`? Then a point of
+  // it is known collinear with the segment: no exact test (whose filter
+  // cannot certify a true zero) is spent on it.
+  bool on(Dart d, const Key& key) { return key.first != 0 && info(d).s0 == key.first && info(d).s1 == key.second; }
+  static Key key_of(const DartInfo& i) { return {i.s0, i.s1}; }
+
   // Is b strictly inside the sector of positive dart d (from its edge
-  // counter-clockwise to the next edge of its face at that vertex)?
-  bool in_sector(Dart d, const ExactPoint2& b) {
+  // counter-clockwise to the next edge of its face at that vertex)? b lies
+  // on the line `key` (that of the segment walked).
+  bool in_sector(Dart d, const ExactPoint2& b, const Key& key) {
     const ExactPoint2& u = point(d);
     const Dart other = a1(d);
-    const CGAL::Orientation ov = CGAL::orientation(u, point(a0(d)), b);
     if (other == a2(d)) return true;  // a dangling end: all around but the edge
+    const ExactPoint2& v = point(a0(d));
     const ExactPoint2& w = point(a0(other));
-    const CGAL::Orientation ow = CGAL::orientation(u, w, b);
-    if (CGAL::orientation(u, point(a0(d)), w) == CGAL::LEFT_TURN)
-      return ov == CGAL::LEFT_TURN && ow == CGAL::RIGHT_TURN;
+    const CGAL::Orientation ov = on(d, key) ? CGAL::COLLINEAR : orientation(u, v, b);
+    const CGAL::Orientation ow = on(other, key) ? CGAL::COLLINEAR : orientation(u, w, b);
+    const CGAL::Orientation turn = on(other, key_of(info(d))) ? CGAL::COLLINEAR : orientation(u, v, w);
+    if (turn == CGAL::LEFT_TURN) return ov == CGAL::LEFT_TURN && ow == CGAL::RIGHT_TURN;
     return ov == CGAL::LEFT_TURN || ow == CGAL::RIGHT_TURN;
   }
 
   // The positive dart at d's vertex whose sector holds direction b (no
-  // edge leaves the vertex towards b).
-  Dart sector(Dart d, const ExactPoint2& b) {
+  // edge leaves the vertex towards b; b on the line `key`).
+  Dart sector(Dart d, const ExactPoint2& b, const Key& key) {
     const std::vector<Dart> darts = around(d);
     for (const Dart e : darts)
-      if (positive(e) && in_sector(e, b)) return e;
+      if (positive(e) && in_sector(e, b, key)) return e;
     CGAL_assertion(false);
     return Dart();
   }
@@ -205,20 +237,22 @@ struct GMapClip::Impl {
       if (!positive(e)) continue;
       const VertexAttr t = vertex(a0(e));
       if (t == came_from) continue;
-      if (t == B || (info(e).s0 == key.first && info(e).s1 == key.second && key.first != 0)) return e;
+      if (t == B || on(e, key)) return e;
     }
     const ExactPoint2& u = point(d);
     for (const Dart e : darts) {
       if (!positive(e) || vertex(a0(e)) == came_from) continue;
       const ExactPoint2& v = point(a0(e));
-      if (CGAL::orientation(u, v, b) == CGAL::COLLINEAR && CGAL::angle(v, u, b) == CGAL::ACUTE) return e;
+      if (orientation(u, v, b) == CGAL::COLLINEAR && CGAL::angle(v, u, b) == CGAL::ACUTE) return e;
     }
     return Dart();
   }
 
   // The first point of the face of positive dart d met by the segment
-  // (u, b] (u excluded; u's vertex U, or none when u is not a vertex; b's B).
-  Hit first_hit(Dart d, const ExactPoint2& u, VertexAttr U, const ExactPoint2& b, VertexAttr B) {
+  // (u, b] (u excluded; u's vertex U, or none when u is not a vertex; b's
+  // B; the segment's key).
+  Hit first_hit(Dart d, const ExactPoint2& u, VertexAttr U, const ExactPoint2& b, VertexAttr B, const Carrier& segment) {
+    const Key& key = segment.key;
     ++counters.faces_walked;
     Hit best;
     auto closer = [&](const ExactPoint2& x) {
@@ -232,18 +266,21 @@ struct GMapClip::Impl {
         ++counters.edges_scanned;
         const ExactPoint2& p = point(e);
         const ExactPoint2& q = point(f);
-        const CGAL::Orientation op = CGAL::orientation(u, b, p);
+        // On the segment's line: the edge, or the face's edge before it.
+        const bool edge_on_line = on(e, key);
+        const CGAL::Orientation op =
+            edge_on_line || on(a1(e), key) || P == B ? CGAL::COLLINEAR : orientation(u, b, p);
         if (op == CGAL::COLLINEAR) {
           if ((P == B || CGAL::collinear_are_strictly_ordered_along_line(u, p, b)) && closer(p))
             best = {true, true, e, p};
         } else {
-          const CGAL::Orientation oq = CGAL::orientation(u, b, q);
+          const CGAL::Orientation oq = on(a1(f), key) || Q == B ? CGAL::COLLINEAR : orientation(u, b, q);
           if (oq != CGAL::COLLINEAR && oq != op) {
-            const CGAL::Orientation ou = CGAL::orientation(p, q, u), ob = CGAL::orientation(p, q, b);
+            const CGAL::Orientation ou = orientation(p, q, u), ob = orientation(p, q, b);
             // u on the face's side (left) of the edge: an edge with this
             // face on both sides (a fictive one) is crossed from one of them.
             if (ou == CGAL::LEFT_TURN && ob == CGAL::RIGHT_TURN) {
-              const auto x = CGAL::intersection(Exact::Line_2(u, b), Exact::Line_2(p, q));
+              const auto x = CGAL::intersection(segment.line, info(e).line);
               const ExactPoint2* hit = boost::get<ExactPoint2>(&*x);
               CGAL_assertion(hit != nullptr);
               if (closer(*hit)) best = {true, false, e, *hit};
@@ -258,8 +295,8 @@ struct GMapClip::Impl {
 
   // Makes the hit a vertex; returns its positive dart in the face the
   // segment arrives from, its sector holding direction `from`.
-  Dart attach_hit(const Hit& h, const ExactPoint2& from) {
-    if (h.at_vertex) return sector(h.edge, from);
+  Dart attach_hit(const Hit& h, const ExactPoint2& from, const Key& key) {
+    if (h.at_vertex) return sector(h.edge, from, key);
     // Cut the edge: the piece from x on, on this face's side, is straight on.
     split(h.edge, h.point);
     return a1(a0(h.edge));
@@ -269,7 +306,8 @@ struct GMapClip::Impl {
   // not yet in the map; b is the vertex B (attached) or inside a face (B
   // none: a dangling edge ends there). Appends the positive darts of its
   // pieces (the polygon on their left); returns a dart at b.
-  Dart walk(Dart du, const ExactPoint2& b, VertexAttr B, bool fixed, const Key& key, std::vector<Dart>& walls) {
+  Dart walk(Dart du, const ExactPoint2& b, VertexAttr B, const Carrier& segment, std::vector<Dart>& walls) {
+    const Key& key = segment.key;
     VertexAttr came_from;
     Dart cur = du;
     while (vertex(cur) != B) {
@@ -282,16 +320,16 @@ struct GMapClip::Impl {
         cur = a0(straight);
         continue;
       }
-      const Dart d = sector(cur, b);
-      const Hit h = first_hit(d, u, vertex(cur), b, B);
+      const Dart d = sector(cur, b, key);
+      const Hit h = first_hit(d, u, vertex(cur), b, B, segment);
       if (!h.found) {
         CGAL_assertion(B == VertexAttr());
-        const Dart w = dangle(d, b, fixed, key);
+        const Dart w = dangle(d, b, segment);
         walls.push_back(w);
         return a0(w);
       }
-      const Dart dz = attach_hit(h, u);
-      const Dart w = connect(d, dz, fixed, key);
+      const Dart dz = attach_hit(h, u, key);
+      const Dart w = connect(d, dz, segment);
       walls.push_back(w);
       came_from = vertex(cur);
       cur = a0(w);
@@ -320,7 +358,7 @@ struct GMapClip::Impl {
         ++counters.edges_scanned;
         const ExactPoint2& a = point(e);
         const ExactPoint2& b = point(a0(e));
-        const CGAL::Orientation o = CGAL::orientation(a, b, p);
+        const CGAL::Orientation o = orientation(a, b, p);
         if (o == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, p, b)) {
           if (p == a) return {Location::vertex, e};
           if (p == b) return {Location::vertex, a0(e)};
@@ -418,7 +456,7 @@ struct GMapClip::Impl {
       // Degree 2: the two edges merge if they are straight on.
       const Dart e1 = v, e2 = a1(v);
       const bool one_segment = info(e1).s0 != 0 && info(e1).s0 == info(e2).s0 && info(e1).s1 == info(e2).s1;
-      if (!one_segment && !CGAL::collinear(point(a0(e1)), point(v), point(a0(e2)))) continue;
+      if (!one_segment && orientation(point(a0(e1)), point(v), point(a0(e2))) != CGAL::COLLINEAR) continue;
       index.erase(identity(point(v)));
       lcc.remove_cell<0>(v);
       ++counters.vertices_removed;
@@ -451,29 +489,39 @@ GMapClip::GMapClip(int width, int height, double cell) : impl_(std::make_unique<
     if (lcc.point(d) == ExactPoint2(0, 0) && lcc.point(lcc.alpha<0>(d)) == ExactPoint2(w, 0)) start = d;
   std::vector<Dart> queue{start};
   std::unordered_set<const void*> seen{&*start};
-  m.info(start) = {true, true, false, 0, 0};
+  m.info(start).positive = true;
   for (std::size_t k = 0; k < queue.size(); ++k)
     for (const Dart n : {m.a0(queue[k]), m.a1(queue[k]), m.a2(queue[k])})
       if (seen.insert(&*n).second) {
-        m.info(n) = {!m.positive(queue[k]), true, false, 0, 0};
+        m.info(n).positive = !m.positive(queue[k]);
         queue.push_back(n);
       }
+  // Each border side and grid line is named like a segment (negative
+  // numbers, never an identity), so that points on it are known collinear.
+  for (const Dart d : queue) {
+    const ExactPoint2& p = lcc.point(d);
+    const ExactPoint2& q = lcc.point(lcc.alpha<0>(d));
+    const std::ptrdiff_t side = p.y() == q.y() ? (p.y() == 0 ? -1 : -3) : (p.x() == 0 ? -4 : -2);
+    m.info(d).s0 = m.info(d).s1 = side;
+    m.info(d).fixed = true;
+    m.info(d).line = Exact::Line_2(p, q);
+  }
   m.cell = cell;
   m.nx = cell > 0 ? std::max(1, int(std::ceil(width / cell))) : 1;
   m.ny = cell > 0 ? std::max(1, int(std::ceil(height / cell))) : 1;
   // The grid lines, walked in like polygon edges, fixed.
   std::vector<Dart> walls;
-  auto line = [&](const ExactPoint2& a, const ExactPoint2& b) {
+  auto line = [&](const ExactPoint2& a, const ExactPoint2& b, std::ptrdiff_t name) {
     bool inside = false;
     const Dart da = m.attach(a, inside);
     const Dart db = m.attach(b, inside);
-    m.walk(da, b, m.vertex(db), true, Key(0, 0), walls);
+    m.walk(da, b, m.vertex(db), {Key(name, name), Exact::Line_2(a, b), true}, walls);
   };
   m.anchors.assign(1, start);  // cell (0, 0) until the grid exists: the whole screen
   const int nx = m.nx, ny = m.ny;
   m.nx = m.ny = 1;
-  for (int i = 1; i < nx; ++i) line(ExactPoint2(i * cell, 0), ExactPoint2(i * cell, h));
-  for (int j = 1; j < ny; ++j) line(ExactPoint2(0, j * cell), ExactPoint2(w, j * cell));
+  for (int i = 1; i < nx; ++i) line(ExactPoint2(i * cell, 0), ExactPoint2(i * cell, h), -10 - i);
+  for (int j = 1; j < ny; ++j) line(ExactPoint2(0, j * cell), ExactPoint2(w, j * cell), -10 - nx - j);
   m.nx = nx;
   m.ny = ny;
   m.index.clear();
@@ -498,7 +546,7 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
   Impl& m = *impl_;
   ++m.counters.paints;
   std::vector<ExactPoint2> polygon = input;
-  if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
+  if (m.orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
     std::reverse(polygon.begin(), polygon.end());
   const std::size_t n = polygon.size();
 
@@ -518,10 +566,12 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
     // joins it to the boundary.
     for (std::size_t k = 0; k < n && first == n; ++k) {
       const ExactPoint2& a = polygon[k];
-      const Hit h = m.first_hit(in_face[k], a, VertexAttr(), polygon[(k + 1) % n], VertexAttr());
+      const ExactPoint2& b = polygon[(k + 1) % n];
+      const Carrier edge{segment_key(a, b), Exact::Line_2(a, b), false};
+      const Hit h = m.first_hit(in_face[k], a, VertexAttr(), b, VertexAttr(), edge);
       if (!h.found) continue;
-      const Dart dz = m.attach_hit(h, a);
-      at[k] = m.a0(m.dangle(dz, a, false, segment_key(a, polygon[(k + 1) % n])));
+      const Dart dz = m.attach_hit(h, a, edge.key);
+      at[k] = m.a0(m.dangle(dz, a, edge));
       first = k;
     }
     if (first == n) {
@@ -536,10 +586,11 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
         e = m.next(e);
       } while (e != in_face[first]);
       const ExactPoint2 far_left(ExactFT(std::floor(x_min) - 1), s.y());
-      const Hit h = m.first_hit(in_face[first], s, VertexAttr(), far_left, VertexAttr());
+      const Carrier bridge{Key(0, 0), Exact::Line_2(s, far_left), false};
+      const Hit h = m.first_hit(in_face[first], s, VertexAttr(), far_left, VertexAttr(), bridge);
       CGAL_assertion(h.found);
-      const Dart dz = m.attach_hit(h, s);
-      at[first] = m.a0(m.dangle(dz, s, false, Key(0, 0)));
+      const Dart dz = m.attach_hit(h, s, bridge.key);
+      at[first] = m.a0(m.dangle(dz, s, bridge));
       ++m.counters.bridges;
     }
   }
@@ -549,7 +600,8 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t k = (first + j) % n, l = (k + 1) % n;
     const VertexAttr B = at[l] != Dart() ? m.vertex(at[l]) : VertexAttr();
-    const Dart end = m.walk(at[k], polygon[l], B, false, segment_key(polygon[k], polygon[l]), walls);
+    const Carrier edge{segment_key(polygon[k], polygon[l]), Exact::Line_2(polygon[k], polygon[l]), false};
+    const Dart end = m.walk(at[k], polygon[l], B, edge, walls);
     if (at[l] == Dart()) at[l] = end;
   }
 

@@ -60,6 +60,7 @@ class GMapClip {
     std::size_t faces_relabelled = 0;
     std::size_t edges_removed = 0;    // remove_cell<1>
     std::size_t vertices_removed = 0; // remove_cell<0>
+    std::size_t exact_orientations = 0;  // orientation tests the interval filter left undecided
   };
   const Counters& counters() const;
 
