@@ -7,7 +7,8 @@
 //  - GMapClip: the prototype clip on a CGAL 2-G-map over Epeck
 //    (bench/gmap_clip_map.h), with the same grid or none.
 // Each run builds every map afresh in this process; times are medians over
-// the runs, of the paints alone (the empty map's construction apart). The
+// the runs, of the paints alone (the empty map's construction apart), by
+// the wall clock and by this thread's CPU time. The
 // maps must agree (area and regions per label, merged), or the program
 // says so and exits with 1.
 //
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -30,13 +32,21 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
+// This thread's CPU time: other sessions sharing the machine's two cores
+// disturb it less than the wall clock.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
 }
 
 struct Timing {
-  std::vector<double> build, paint;
+  std::vector<double> build, paint, paint_cpu;
 };
 
 }  // namespace
@@ -58,7 +68,9 @@ int main(int argc, char** argv) {
       ImageMap map(w, h);
       arrangement.build.push_back(seconds_since(t));
       t = Clock::now();
+      const double cpu = cpu_seconds();
       for (const RecordedPaint& p : paints) replay(map, p);
+      arrangement.paint_cpu.push_back(cpu_seconds() - cpu);
       arrangement.paint.push_back(seconds_since(t));
       if (last) {
         const ImageMap::Counters& c = map.counters();
@@ -85,7 +97,9 @@ int main(int argc, char** argv) {
       GMapClip map(w, h, cell);
       timing.build.push_back(seconds_since(t));
       t = Clock::now();
+      const double cpu = cpu_seconds();
       for (std::size_t k = 0; k < count; ++k) replay(map, paints[k]);
+      timing.paint_cpu.push_back(cpu_seconds() - cpu);
       timing.paint.push_back(seconds_since(t));
       if (last) {
         const GMapClip::Counters& c = map.counters();
@@ -107,12 +121,12 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("\n| map (bunny, %zu paints, %d runs, medians) | empty map (ms) | paints (s) | per paint (µs) |\n",
+  std::printf("\n| map (bunny, %zu paints, %d runs, medians) | empty map (ms) | paints (s) | per paint (µs) | per paint, CPU (µs) |\n",
               paints.size(), runs);
-  std::printf("|---|---:|---:|---:|\n");
+  std::printf("|---|---:|---:|---:|---:|\n");
   auto row = [&](const char* name, const Timing& t, std::size_t count) {
-    std::printf("| %s | %.1f | %.3f | %.0f |\n", name, 1e3 * median(t.build), median(t.paint),
-                1e6 * median(t.paint) / double(count));
+    std::printf("| %s | %.1f | %.3f | %.0f | %.0f |\n", name, 1e3 * median(t.build), median(t.paint),
+                1e6 * median(t.paint) / double(count), 1e6 * median(t.paint_cpu) / double(count));
   };
   row("ImageMap (Arrangement_2, 32-px grid)", arrangement, paints.size());
   row("GMapClip (2-G-map, 32-px grid)", gmap32, paints.size());
