@@ -1,6 +1,6 @@
 // Times the two ways issue 3 item 3 names for the image map's cut and
 // corefine, on the same work: the bunny's paints (data/scenes/bunny.json
-// made plain, 1024x768), recorded from the direct-visibility pipeline and
+// made plain, 1024x768; or another scene's), recorded from the pipeline and
 // replayed over background, front to back, into
 //  - ImageMap: CGAL's Arrangement_2 over Epeck with the 32-px construction
 //    grid and its own point location (the product), and
@@ -12,9 +12,10 @@
 // maps must agree (area and regions per label, merged), or the program
 // says so and exits with 1.
 //
-//   build/bin/gmap_clip_bench [RUNS] [NO_GRID_PAINTS]
-// (Release, -DFAISCEAU_BENCH=ON; defaults 5 runs, and the G-map without a
-// grid on the whole sequence; NO_GRID_PAINTS limits it to a prefix.)
+//   build/bin/gmap_clip_bench [RUNS] [SCENE] [grid-only]
+// (Release, -DFAISCEAU_BENCH=ON; defaults 5 runs, data/scenes/bunny.json;
+// grid-only skips the G-map without a grid, whose point location scans
+// the whole map: minutes on the larger generated scenes.)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -53,11 +54,11 @@ struct Timing {
 
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
-  const RecordedScene bunny = record_paints(std::string(FAISCEAU_DATA) + "/scenes/bunny.json");
-  const std::vector<RecordedPaint>& paints = bunny.paints;
-  const std::size_t no_grid_paints =
-      argc > 2 ? std::min<std::size_t>(paints.size(), std::strtoul(argv[2], nullptr, 10)) : paints.size();
-  const int w = bunny.width, h = bunny.height;
+  const std::string scene = argc > 2 ? argv[2] : std::string(FAISCEAU_DATA) + "/scenes/bunny.json";
+  const bool no_grid = !(argc > 3 && std::string(argv[3]) == "grid-only");
+  const RecordedScene recorded = record_paints(scene);
+  const std::vector<RecordedPaint>& paints = recorded.paints;
+  const int w = recorded.width, h = recorded.height;
 
   Timing arrangement, gmap32, gmap_plain;
   bool agree = true;
@@ -91,8 +92,9 @@ int main(int argc, char** argv) {
                   g.faces());
     }
     for (const double cell : {32.0, 0.0}) {
+      if (cell == 0 && !no_grid) continue;
       Timing& timing = cell > 0 ? gmap32 : gmap_plain;
-      const std::size_t count = cell > 0 ? paints.size() : no_grid_paints;
+      const std::size_t count = paints.size();
       Clock::time_point t = Clock::now();
       GMapClip map(w, h, cell);
       timing.build.push_back(seconds_since(t));
@@ -121,8 +123,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("\n| map (bunny, %zu paints, %d runs, medians) | empty map (ms) | paints (s) | per paint (µs) | per paint, CPU (µs) |\n",
-              paints.size(), runs);
+  const std::string name = scene.substr(scene.find_last_of('/') + 1);
+  std::printf("\n| map (%s, %dx%d, %zu paints, %d runs, medians) | empty map (ms) | paints (s) | per paint (µs) | per paint, CPU (µs) |\n",
+              name.c_str(), w, h, paints.size(), runs);
   std::printf("|---|---:|---:|---:|---:|\n");
   auto row = [&](const char* name, const Timing& t, std::size_t count) {
     std::printf("| %s | %.1f | %.3f | %.0f | %.0f |\n", name, 1e3 * median(t.build), median(t.paint),
@@ -130,9 +133,7 @@ int main(int argc, char** argv) {
   };
   row("ImageMap (Arrangement_2, 32-px grid)", arrangement, paints.size());
   row("GMapClip (2-G-map, 32-px grid)", gmap32, paints.size());
-  const std::string plain = "GMapClip (2-G-map, no grid" +
-                            (no_grid_paints < paints.size() ? ", first " + std::to_string(no_grid_paints) + " paints" : std::string()) + ")";
-  row(plain.c_str(), gmap_plain, no_grid_paints);
+  if (no_grid) row("GMapClip (2-G-map, no grid)", gmap_plain, paints.size());
   if (!agree) {
     std::printf("the maps disagree\n");
     return 1;

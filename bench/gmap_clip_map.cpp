@@ -1,6 +1,7 @@
 #include "bench/gmap_clip_map.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <tuple>
 #include <unordered_map>
@@ -28,12 +29,19 @@ struct DartInfo {
   Exact::Line_2 line;
 };
 
+// Per face: its label, and the last traversal that visited it (instead of
+// a hash set of visited faces per traversal).
+struct FaceInfo {
+  int label = 0;
+  std::uint64_t visited = 0;
+};
+
 struct Items {
   template <class Refs>
   struct Dart_wrapper {
     typedef DartInfo Dart_info;
     typedef CGAL::Cell_attribute_with_point<Refs> Vertex_attribute;
-    typedef CGAL::Cell_attribute<Refs, int> Face_attribute;  // the label
+    typedef CGAL::Cell_attribute<Refs, FaceInfo> Face_attribute;
     typedef std::tuple<Vertex_attribute, void, Face_attribute> Attributes;
   };
 };
@@ -102,7 +110,16 @@ struct GMapClip::Impl {
   const ExactPoint2& point(Dart d) { return lcc.point(d); }
   VertexAttr vertex(Dart d) { return lcc.attribute<0>(d); }
   FaceAttr face(Dart d) { return lcc.attribute<2>(d); }
-  int& label(Dart d) { return lcc.info<2>(d); }
+  int& label(Dart d) { return lcc.info<2>(d).label; }
+  // A new traversal; then first_visit(d) is true once per face.
+  std::uint64_t traversal = 0;
+  void new_traversal() { ++traversal; }
+  bool first_visit(Dart d) {
+    std::uint64_t& v = lcc.info<2>(d).visited;
+    if (v == traversal) return false;
+    v = traversal;
+    return true;
+  }
   // The next positive dart along the face on the left of positive dart d.
   Dart next(Dart d) { return a1(a0(d)); }
 
@@ -142,7 +159,7 @@ struct GMapClip::Impl {
   // New darts take the bits of their alpha0 partner (flipped orientation):
   // after a split, for the darts at the new vertex.
   void inherit_from_alpha0(Dart at_new_vertex) {
-    const std::vector<Dart> darts = around(at_new_vertex);
+    const std::vector<Dart>& darts = around(at_new_vertex);
     for (const Dart n : darts) {
       const DartInfo& from = info(a0(n));
       info(n) = {!from.positive, from.fixed, false, from.s0, from.s1, from.line};
@@ -221,7 +238,7 @@ struct GMapClip::Impl {
   // The positive dart at d's vertex whose sector holds direction b (no
   // edge leaves the vertex towards b; b on the line `key`).
   Dart sector(Dart d, const ExactPoint2& b, const Key& key) {
-    const std::vector<Dart> darts = around(d);
+    const std::vector<Dart>& darts = around(d);  // around() reuses one buffer: nothing below calls it
     for (const Dart e : darts)
       if (positive(e) && in_sector(e, b, key)) return e;
     CGAL_assertion(false);
@@ -232,7 +249,7 @@ struct GMapClip::Impl {
   // b, whose target vertex is B when attached, or none. `came_from`: the
   // vertex the walk has just left.
   Dart along(Dart d, const ExactPoint2& b, VertexAttr B, const Key& key, VertexAttr came_from) {
-    const std::vector<Dart> darts = around(d);
+    const std::vector<Dart>& darts = around(d);  // around() reuses one buffer: nothing below calls it
     for (const Dart e : darts) {
       if (!positive(e)) continue;
       const VertexAttr t = vertex(a0(e));
@@ -343,36 +360,49 @@ struct GMapClip::Impl {
     enum { vertex, edge, face } kind;
     Dart dart;
   };
+  // Is p in the face of positive dart f (on its boundary: where)?
+  bool in_face(Dart f, const ExactPoint2& p, Location& where) {
+    ++counters.faces_walked;
+    bool inside = false;
+    Dart e = f;
+    do {
+      ++counters.edges_scanned;
+      const ExactPoint2& a = point(e);
+      const ExactPoint2& b = point(a0(e));
+      const CGAL::Orientation o = orientation(a, b, p);
+      if (o == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, p, b)) {
+        where = p == a ? Location{Location::vertex, e} : p == b ? Location{Location::vertex, a0(e)} : Location{Location::edge, e};
+        return true;
+      }
+      const bool a_above = CGAL::compare_y(a, p) == CGAL::LARGER;
+      const bool b_above = CGAL::compare_y(b, p) == CGAL::LARGER;
+      if (a_above != b_above && ((o == CGAL::LEFT_TURN) == b_above)) inside = !inside;
+      e = next(e);
+    } while (e != f);
+    where = {Location::face, f};
+    return inside;
+  }
+
+  // The face the previous vertex of this paint was found in, tried first
+  // (a small polygon is often inside one face); none between paints.
+  Dart last_face;
+
   Location locate(const ExactPoint2& p) {
     ++counters.located;
+    Location where{Location::face, Dart()};
+    if (last_face != Dart() && in_face(last_face, p, where)) return where;
     std::vector<Dart> faces;
-    std::unordered_set<const void*> seen;
+    new_traversal();
     const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
     for (int j = cell_index(iy.first, ny); j <= cell_index(iy.second, ny); ++j)
-      for (int i = cell_index(ix.first, nx); i <= cell_index(ix.second, nx); ++i) faces_in_cell(i, j, faces, seen);
-    for (const Dart f : faces) {
-      ++counters.faces_walked;
-      bool inside = false;
-      Dart e = f;
-      do {
-        ++counters.edges_scanned;
-        const ExactPoint2& a = point(e);
-        const ExactPoint2& b = point(a0(e));
-        const CGAL::Orientation o = orientation(a, b, p);
-        if (o == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, p, b)) {
-          if (p == a) return {Location::vertex, e};
-          if (p == b) return {Location::vertex, a0(e)};
-          return {Location::edge, e};
-        }
-        const bool a_above = CGAL::compare_y(a, p) == CGAL::LARGER;
-        const bool b_above = CGAL::compare_y(b, p) == CGAL::LARGER;
-        if (a_above != b_above && ((o == CGAL::LEFT_TURN) == b_above)) inside = !inside;
-        e = next(e);
-      } while (e != f);
-      if (inside) return {Location::face, f};
-    }
+      for (int i = cell_index(ix.first, nx); i <= cell_index(ix.second, nx); ++i) faces_in_cell(i, j, faces);
+    for (const Dart f : faces)
+      if (in_face(f, p, where)) {
+        if (where.kind == Location::face) last_face = f;
+        return where;
+      }
     CGAL_assertion(false);
-    return {Location::face, faces.front()};
+    return where;
   }
 
   int cell_index(double v, int n) const {
@@ -382,16 +412,16 @@ struct GMapClip::Impl {
 
   // One positive dart per face of cell (i, j): those reachable from its
   // anchor without crossing a fixed edge (any edge, without a grid).
-  void faces_in_cell(int i, int j, std::vector<Dart>& faces, std::unordered_set<const void*>& seen) {
+  void faces_in_cell(int i, int j, std::vector<Dart>& faces) {
     const std::size_t first = faces.size();
     const Dart start = anchors[std::size_t(j) * nx + i];
-    if (seen.insert(&*face(start)).second) faces.push_back(start);
+    if (first_visit(start)) faces.push_back(start);
     for (std::size_t k = first; k < faces.size(); ++k) {
       Dart e = faces[k];
       do {
         if (!info(e).fixed || anchors.size() == 1) {
           const Dart t = a0(a2(e));
-          if (seen.insert(&*face(t)).second) faces.push_back(t);
+          if (first_visit(t)) faces.push_back(t);
         }
         e = next(e);
       } while (e != faces[k]);
@@ -445,7 +475,7 @@ struct GMapClip::Impl {
     for (std::size_t k = 0; k < touched.size(); ++k) {
       const Dart v = touched[k];
       if (!lcc.is_dart_used(v)) continue;
-      const std::vector<Dart> darts_here = around(v);
+      const std::vector<Dart>& darts_here = around(v);  // around() reuses one buffer: nothing below calls it
       const bool border = std::any_of(darts_here.begin(), darts_here.end(), [&](Dart x) { return a2(x) == x; });
       if (!border && darts_here.size() == 2 && !info(v).fixed) {  // dangling: its edge goes
         remove_edge(v, touched);
@@ -481,7 +511,7 @@ GMapClip::GMapClip(int width, int height, double cell) : impl_(std::make_unique<
   Lcc& lcc = m.lcc;
   const ExactFT w(width), h(height);
   const Dart d0 = lcc.make_quadrangle(ExactPoint2(0, 0), ExactPoint2(w, 0), ExactPoint2(w, h), ExactPoint2(0, h));
-  lcc.set_attribute<2>(d0, lcc.create_attribute<2>(kBackground));
+  lcc.set_attribute<2>(d0, lcc.create_attribute<2>(FaceInfo{kBackground, 0}));
   // Orientation: the dart at (0, 0) towards (W, 0) is positive (the screen
   // on its left); the bits alternate from it.
   Dart start = d0;
@@ -554,6 +584,7 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
   // vertices; those inside faces wait.
   std::vector<Dart> at(n), in_face(n);
   m.alive.insert(m.alive.end(), polygon.begin(), polygon.end());
+  m.last_face = Dart();
   for (std::size_t k = 0; k < n; ++k) {
     bool inside = false;
     const Dart d = m.attach(polygon[k], inside);
@@ -595,6 +626,7 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
     }
   }
 
+  m.last_face = Dart();  // faces split from here on
   // 2. The edges, from a vertex on the map round the polygon.
   std::vector<Dart> walls;
   for (std::size_t j = 0; j < n; ++j) {
@@ -610,15 +642,15 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
   for (const Dart w : walls)
     for (const Dart d : {w, m.a0(w), m.a2(w), m.a0(m.a2(w))}) m.info(d).wall = true;
   std::vector<Dart> inside;
-  std::unordered_set<const void*> seen;
+  m.new_traversal();
   for (const Dart w : walls)
-    if (seen.insert(&*m.face(w)).second) inside.push_back(w);
+    if (m.first_visit(w)) inside.push_back(w);
   for (std::size_t k = 0; k < inside.size(); ++k) {
     Dart e = inside[k];
     do {
       if (!m.info(e).wall) {
         const Dart t = m.a0(m.a2(e));
-        if (t != m.a0(e) && seen.insert(&*m.face(t)).second) inside.push_back(t);
+        if (t != m.a0(e) && m.first_visit(t)) inside.push_back(t);
       }
       e = m.next(e);
     } while (e != inside[k]);
@@ -635,7 +667,7 @@ bool GMapClip::paint(const std::vector<ExactPoint2>& input, int label) {
   std::vector<Dart> outside;
   for (const Dart w : walls) {
     const Dart t = m.a0(m.a2(w));
-    if (t != m.a0(w) && seen.insert(&*m.face(t)).second) outside.push_back(t);
+    if (t != m.a0(w) && m.first_visit(t)) outside.push_back(t);
   }
   for (const Dart w : walls)
     for (const Dart d : {w, m.a0(w), m.a2(w), m.a0(m.a2(w))}) m.info(d).wall = false;
@@ -683,7 +715,7 @@ std::map<int, ExactFT> GMapClip::areas() const {
 std::map<int, std::size_t> GMapClip::regions() const {
   Impl& m = *impl_;
   std::map<int, std::size_t> out;
-  for (auto f = m.lcc.attributes<2>().begin(); f != m.lcc.attributes<2>().end(); ++f) ++out[f->info()];
+  for (auto f = m.lcc.attributes<2>().begin(); f != m.lcc.attributes<2>().end(); ++f) ++out[f->info().label];
   return out;
 }
 
