@@ -288,7 +288,9 @@ struct GMapClip::Impl {
         const CGAL::Orientation op =
             edge_on_line || on(a1(e), key) || P == B ? CGAL::COLLINEAR : orientation(u, b, p);
         if (op == CGAL::COLLINEAR) {
-          if ((P == B || CGAL::collinear_are_strictly_ordered_along_line(u, p, b)) && closer(p))
+          // (A vertex the boundary passes twice is met once.)
+          const bool again = best.found && best.at_vertex && vertex(best.edge) == P;
+          if (!again && (P == B || CGAL::collinear_are_strictly_ordered_along_line(u, p, b)) && closer(p))
             best = {true, true, e, p};
         } else {
           const CGAL::Orientation oq = on(a1(f), key) || Q == B ? CGAL::COLLINEAR : orientation(u, b, q);
