@@ -54,6 +54,25 @@ TEST(GMapClip, AgreesWithTheArrangementOnSmallOverlaps) {
   EXPECT_EQ(joined(compare_on(paints, 200, 100, 32)), "");
 }
 
+// Independently of the arrangement: two neighbours sharing an edge keep
+// their exact areas, and three regions partition the screen.
+TEST(GMapClip, NeighboursKeepTheirExactAreas) {
+  const auto paints = small_scene();
+  GMapClip gmap(200, 100, 32);
+  replay(gmap, paints[0]);
+  replay(gmap, paints[1]);
+  ASSERT_TRUE(gmap.is_valid());
+  gmap.merge_grid();
+  const auto areas = gmap.areas();
+  EXPECT_EQ(areas.at(0), ExactFT(580));  // ((50-10)(40-10) - (30-10)(12-10)) / 2
+  EXPECT_EQ(areas.at(1), ExactFT(470));  // ((60-50)(40-12) + (45-12)(50-30)) / 2
+  EXPECT_EQ(areas.at(GMapClip::kBackground), ExactFT(200 * 100 - 580 - 470));
+  const auto regions = gmap.regions();
+  EXPECT_EQ(regions.at(0), 1u);
+  EXPECT_EQ(regions.at(1), 1u);
+  EXPECT_EQ(regions.at(GMapClip::kBackground), 1u);
+}
+
 TEST(GMapClip, AgreesWithoutTheGrid) {
   const auto paints = small_scene();
   EXPECT_EQ(joined(compare_on(paints, 200, 100, 0)), "");
