@@ -73,7 +73,12 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
       info.material = s.objects[object].material;
       info.normal = face.normal;
       info.offset = face.offset;
-      lcc.set_attribute<2>(at[0], lcc.create_attribute<2>(info));
+      // The face's darts are at hand: no orbit walk.
+      const auto attribute = lcc.create_attribute<2>(info);
+      for (std::uint32_t k = 0; k < n; ++k) {
+        lcc.set_dart_attribute<2>(at[k], attribute);
+        lcc.set_dart_attribute<2>(back[k], attribute);
+      }
       m.face_dart[f] = at[0];
       for (std::uint32_t k = 0; k < n; ++k)
         uses.emplace_back(edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n]),
@@ -97,15 +102,48 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
 
   // One attribute per 0-cell (a welded vertex may split into several 0-cells
   // at a non-manifold vertex: each gets its own attribute, same point), and
-  // per 3-cell.
+  // per 3-cell. The orbits are walked here, a dart's attribute marking it
+  // seen: <alpha1, alpha2> around a vertex (no dart is 3-sewn), <alpha0,
+  // alpha1, alpha2> for a volume; CGAL's set_attribute would do the same
+  // with marks and a queue per cell.
+  std::vector<SceneDart> stack;
+  auto spread = [&](SceneDart start, auto has, auto set, auto next) {
+    set(start);
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const SceneDart x = stack.back();
+      stack.pop_back();
+      next(x, [&](SceneDart y) {
+        if (!has(y)) {
+          set(y);
+          stack.push_back(y);
+        }
+      });
+    }
+  };
   for (auto d = lcc.darts().begin(); d != lcc.darts().end(); ++d) {
     if (lcc.attribute<0>(d) == lcc.null_handle) {
       const Vec3& p = m.welded_points[m.welded[lcc.info(d)]];
-      lcc.set_attribute<0>(d, lcc.create_vertex_attribute(SceneLcc::Point(p.x, p.y, p.z)));
+      const auto vertex = lcc.create_vertex_attribute(SceneLcc::Point(p.x, p.y, p.z));
+      spread(
+          d, [&](SceneDart y) { return lcc.attribute<0>(y) != lcc.null_handle; },
+          [&](SceneDart y) { lcc.set_dart_attribute<0>(y, vertex); },
+          [&](SceneDart x, const auto& visit) {
+            if (!lcc.is_free<1>(x)) visit(lcc.alpha<1>(x));
+            if (!lcc.is_free<2>(x)) visit(lcc.alpha<2>(x));
+          });
     }
     if (lcc.attribute<3>(d) == lcc.null_handle) {
       const int face = lcc.info_of_attribute<2>(lcc.attribute<2>(d)).face;
-      lcc.set_attribute<3>(d, lcc.create_attribute<3>(SceneVolumeInfo{s.faces[face].object}));
+      const auto volume = lcc.create_attribute<3>(SceneVolumeInfo{s.faces[face].object});
+      spread(
+          d, [&](SceneDart y) { return lcc.attribute<3>(y) != lcc.null_handle; },
+          [&](SceneDart y) { lcc.set_dart_attribute<3>(y, volume); },
+          [&](SceneDart x, const auto& visit) {
+            if (!lcc.is_free<0>(x)) visit(lcc.alpha<0>(x));
+            if (!lcc.is_free<1>(x)) visit(lcc.alpha<1>(x));
+            if (!lcc.is_free<2>(x)) visit(lcc.alpha<2>(x));
+          });
     }
   }
 }
