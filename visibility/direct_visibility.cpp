@@ -92,17 +92,44 @@ struct View {
   int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
 };
 
-// Do two convex polygons share interior points? Separating axes, with
-// exact orientation predicates only (no construction).
-bool overlap(const std::vector<ExactPoint2>& a, const std::vector<ExactPoint2>& b) {
-  auto separates = [](const std::vector<ExactPoint2>& p, const std::vector<ExactPoint2>& q) {
-    const CGAL::Orientation inside = CGAL::orientation(p[0], p[1], p[2]);
+// The front-to-back loop's own tests -- does a piece overlap another, is
+// it in front of it somewhere -- only order the painting: paint() decides
+// every depth exactly, so a wrong answer costs a swap or a split, never a
+// wrong map. They run in doubles (the exact projections rounded), with
+// contact within 1e-9 of the polygons' size counting as none, as where
+// neighbouring mesh faces share an edge.
+using Polygon2 = std::vector<glm::dvec2>;
+
+Polygon2 rounded(const std::vector<ExactPoint2>& p) {
+  Polygon2 out;
+  for (const auto& v : p) out.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
+  return out;
+}
+
+double cross(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// The contact tolerance for cross products of points of a and b.
+double contact(const Polygon2& a, const Polygon2& b) {
+  glm::dvec2 lo(INFINITY), hi(-INFINITY);
+  for (const Polygon2* p : {&a, &b})
+    for (const auto& v : *p) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  const glm::dvec2 size = hi - lo;
+  return 1e-9 * glm::dot(size, size);
+}
+
+// Do two convex polygons share interior points? Separating axes.
+bool overlap(const Polygon2& a, const Polygon2& b) {
+  const double tolerance = contact(a, b);
+  auto separates = [&](const Polygon2& p, const Polygon2& q) {
+    const double inside = cross(p[0], p[1], p[2]) > 0 ? 1 : -1;
     for (std::size_t k = 0; k < p.size(); ++k) {
-      const ExactPoint2& u = p[k];
-      const ExactPoint2& v = p[(k + 1) % p.size()];
+      const glm::dvec2& u = p[k];
+      const glm::dvec2& v = p[(k + 1) % p.size()];
       bool all_out = true;
-      for (const ExactPoint2& w : q)
-        if (CGAL::orientation(u, v, w) == inside) {
+      for (const glm::dvec2& w : q)
+        if (inside * cross(u, v, w) > tolerance) {
           all_out = false;
           break;
         }
@@ -113,7 +140,27 @@ bool overlap(const std::vector<ExactPoint2>& a, const std::vector<ExactPoint2>& 
   return !separates(a, b) && !separates(b, a);
 }
 
-// Keeps the part of a convex polygon inside the convex polygon `window`.
+// The part of convex polygon `poly` inside the convex polygon `window`.
+Polygon2 clip_to_convex(Polygon2 poly, const Polygon2& window) {
+  const double sign = cross(window[0], window[1], window[2]) > 0 ? 1 : -1;
+  for (std::size_t k = 0; k < window.size() && poly.size() >= 3; ++k) {
+    const glm::dvec2& a = window[k];
+    const glm::dvec2& b = window[(k + 1) % window.size()];
+    Polygon2 out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const glm::dvec2& p = poly[i];
+      const glm::dvec2& q = poly[(i + 1) % poly.size()];
+      const double vp = sign * cross(a, b, p), vq = sign * cross(a, b, q);
+      if (vp >= 0) out.push_back(p);
+      if ((vp > 0 && vq < 0) || (vp < 0 && vq > 0)) out.push_back(p + (q - p) * (vp / (vp - vq)));
+    }
+    poly = std::move(out);
+  }
+  return poly;
+}
+
+// Keeps the part of a convex polygon inside the convex polygon `window`
+// (exact: a secondary view's window cut).
 std::vector<ExactPoint2> clip_to_convex(std::vector<ExactPoint2> poly, const std::vector<ExactPoint2>& window) {
   const std::size_t n = window.size();
   const bool ccw = CGAL::orientation(window[0], window[1], window[2]) == CGAL::LEFT_TURN;
@@ -467,7 +514,7 @@ class Pipeline {
         continue;
       }
       if (!ensure_screen(i) || !ensure_screen(j)) continue;
-      if (ahead ? overlap(pieces_[j].screen, pieces_[i].screen) : in_front(pieces_[j], pieces_[i]))
+      if (ahead ? overlap(rounded(pieces_[j].screen), rounded(pieces_[i].screen)) : in_front(pieces_[j], pieces_[i]))
         front.push_back(j);
     }
     return front;
@@ -642,19 +689,23 @@ class Pipeline {
 
   // Is piece q nearer than piece p somewhere both project to? The common
   // part of their (convex) projections, and the sign of the depth
-  // difference at its corners. This only orders the painting -- paint()
-  // compares depths exactly, so a wrong answer costs a swap or a split,
-  // never a wrong map -- so the signs are the intervals' alone: a corner
-  // where they cannot tell (q meets p's depth there, as where two boxes
-  // touch) counts as not in front, with no exact evaluation.
+  // difference at its corners; in doubles, as the loop's other tests (see
+  // overlap): a difference within 1e-9 of its terms counts as none.
   bool in_front(const Piece& q, const Piece& p) {
-    const std::vector<ExactPoint2> common = clip_to_convex(q.screen, p.screen);
+    const Polygon2 a = rounded(q.screen), b = rounded(p.screen);
+    const Polygon2 common = clip_to_convex(a, b);
     if (common.size() < 3) return false;
+    double area = 0;
+    for (std::size_t k = 1; k + 1 < common.size(); ++k) area += cross(common[0], common[k], common[k + 1]);
+    if (std::fabs(area) <= contact(a, b)) return false;
     bool coplanar = false;
     const ScreenAffine d = nearer_where(q.face, p.face, coplanar);
     if (coplanar) return scene_.faces[q.face].source < scene_.faces[p.face].source;
-    for (const auto& v : common)
-      if (CGAL::to_interval(d(v)).first > 0) return true;
+    const double da = CGAL::to_double(d.a), db = CGAL::to_double(d.b), dc = CGAL::to_double(d.c);
+    for (const auto& v : common) {
+      const double value = da * v.x + db * v.y + dc;
+      if (value > 1e-9 * (std::fabs(da * v.x) + std::fabs(db * v.y) + std::fabs(dc))) return true;
+    }
     return false;
   }
 
