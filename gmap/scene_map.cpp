@@ -26,10 +26,6 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
   m.face_dart.assign(s.faces.size(), SceneDart());
   m.welded.assign(s.corners.size(), 0);
 
-  // A point index met before in the same object needs no hashing (meshes
-  // share each vertex between several corners).
-  std::vector<int> point_object(s.points.size(), -1);
-  std::vector<std::uint32_t> point_weld(s.points.size(), 0);
   std::size_t first_face = 0;
   for (int object = 0; object < int(s.objects.size()); ++object) {
     // Faces of one object are consecutive in Scene::faces.
@@ -51,15 +47,10 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
       std::vector<SceneDart> at(n), back(n);  // dart at corner k / at corner k+1 on edge k
       for (std::uint32_t k = 0; k < n; ++k) {
         const std::uint32_t c = face.first_corner + k;
-        const std::uint32_t point = s.corners[c];
-        if (point_object[point] != object) {
-          const Vec3& p = s.points[point];
-          const auto [it, fresh] = weld.emplace(PointKey(p), std::uint32_t(m.welded_points.size()));
-          if (fresh) m.welded_points.push_back(p);
-          point_object[point] = object;
-          point_weld[point] = it->second;
-        }
-        m.welded[c] = point_weld[point];
+        const Vec3& p = s.points[s.corners[c]];
+        const auto [it, fresh] = weld.emplace(PointKey(p), std::uint32_t(m.welded_points.size()));
+        if (fresh) m.welded_points.push_back(p);
+        m.welded[c] = it->second;
         at[k] = lcc.create_dart();
         back[k] = lcc.create_dart();
         lcc.info(at[k]) = c;
