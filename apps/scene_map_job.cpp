@@ -1,5 +1,7 @@
 #include "apps/scene_map_job.h"
 
+#include <chrono>
+
 #include "render/shading.h"
 #include "visibility/direct_visibility.h"
 
@@ -36,10 +38,25 @@ SceneMapJob run_scene_map(const Options& options) {
   options.expect_positional(1, "SCENE");
   const Kernel kernel = kernel_option(options);
   SceneMapJob job;
-  job.scene = std::make_unique<SceneMap>(load_scene_option(options, options.positional()[0], job.width, job.height));
+  // The stages before and after the visibility pipeline, timed for stats.
+  auto t = std::chrono::steady_clock::now();
+  auto lap = [&t] {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return seconds;
+  };
+  Scene scene = load_scene_option(options, options.positional()[0], job.width, job.height);
+  const double load = lap();
+  job.scene = std::make_unique<SceneMap>(std::move(scene));
+  const double scene_map = lap();
   DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height, kernel);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
+  lap();
   job.map.shading = shading_of(job.scene->scene(), job.map);
+  job.map.stats.push_back({"seconds_load", load});
+  job.map.stats.push_back({"seconds_scene_map", scene_map});
+  job.map.stats.push_back({"seconds_shading", lap()});
   return job;
 }
 

@@ -169,13 +169,12 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
   named.erase(std::unique(named.begin(), named.end()), named.end());
   // A non-planar source polygon's pieces share its index: the first piece
   // stands for it.
-  std::map<int, std::size_t> first;
-  for (std::size_t i = 0; i < scene.faces.size(); ++i) first.emplace(scene.faces[i].source, i);
+  std::vector<long> first(std::size_t(scene.source_count), -1);
+  for (std::size_t i = scene.faces.size(); i-- > 0;) first[std::size_t(scene.faces[i].source)] = long(i);
   std::vector<std::size_t> faces;
-  for (const int source : named) {
-    const auto it = first.find(source);
-    if (it != first.end()) faces.push_back(it->second);
-  }
+  for (const int source : named)
+    if (source >= 0 && source < scene.source_count && first[std::size_t(source)] >= 0)
+      faces.push_back(std::size_t(first[std::size_t(source)]));
   out.faces = shading_faces_of(scene, faces);
   return out;
 }
