@@ -49,3 +49,17 @@ for scene in data/scenes/.plain-bunny.json "$work/sphere75k.json" "$work/city100
     "$classified" "$regions" \
     "$(echo "$classified / $regions" | bc -l)"
 done
+
+# The street-city target (10k boxes within 3x the time of 1k): the two
+# maps timed in turn, so that the machine's drift touches both alike, and
+# the median of the RUNS paired ratios; end to end, and the visibility
+# stages alone (prepare, loop, output: without loading and the 3-G-map).
+for i in $(seq "$runs"); do
+  t1=$(seconds $bin map "$work/city1000-street.json" -o "$work/m1.json")
+  t10=$(seconds $bin map "$work/city10000-street.json" -o "$work/m10.json")
+  v1=$(echo "$(stat seconds_prepare "$work/m1.json") + $(stat seconds_order "$work/m1.json") + $(stat seconds_paint "$work/m1.json") + $(stat seconds_output "$work/m1.json")" | bc -l)
+  v10=$(echo "$(stat seconds_prepare "$work/m10.json") + $(stat seconds_order "$work/m10.json") + $(stat seconds_paint "$work/m10.json") + $(stat seconds_output "$work/m10.json")" | bc -l)
+  echo "$(echo "$t10 / $t1" | bc -l) $(echo "$v10 / $v1" | bc -l)"
+done >"$work/ratios"
+printf "\nstreet city 10k / 1k, median of %s paired runs: %.1fx end to end, %.1fx the visibility stages\n" "$runs" \
+  "$(cut -d' ' -f1 "$work/ratios" | median)" "$(cut -d' ' -f2 "$work/ratios" | median)"
