@@ -11,11 +11,11 @@ namespace faisceau::app {
 namespace {
 
 int run_map(const Args& args) {
-  const Options options(args, kMapOptions, {"--help"});
+  const Options options(args, kMapOptions, {"--help", "--quiet"});
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau map SCENE.json -o MAP.json [--size WxH] [--max-depth N]\n"
-        "                    [--kernel exact|fast]\n"
+        "                    [--kernel exact|fast] [--quiet]\n"
         "Computes the exact image 2-G-map of what the camera sees and writes it as\n"
         "JSON (regions with their visibility path, colour and rings; visible edges;\n"
         "the pipeline's counters in \"stats\"; what lit shading needs in \"shading\").\n"
@@ -23,7 +23,8 @@ int run_map(const Args& args) {
         "light (\"lit\"), planar mirrors followed up to --max-depth (default: the\n"
         "scene's render.max_depth), glass by Heckbert's virtual-eye approximation of\n"
         "refraction (\"refract\": approximate, see the README). \"stats\" records the\n"
-        "kernel (\"exact_kernel\": true or false).\n%s",
+        "kernel (\"exact_kernel\": true or false). Progress goes to stderr after the\n"
+        "first second unless --quiet.\n%s",
         kKernelHelp);
     return 0;
   }

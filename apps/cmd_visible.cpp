@@ -20,12 +20,14 @@ std::string csv_field(const std::string& s) {
 }
 
 int run_visible(const Args& args) {
-  const Options options(args, kMapOptions, {"--help"});
+  const Options options(args, kMapOptions, {"--help", "--quiet"});
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau visible SCENE.json [-o OUT.csv] [--size WxH] [--kernel exact|fast]\n"
+        "                        [--quiet]\n"
         "Writes face,object,area: per source face index in order, the screen area in\n"
-        "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n%s",
+        "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n"
+        "Progress goes to stderr after the first second unless --quiet.\n%s",
         kKernelHelp);
     return 0;
   }

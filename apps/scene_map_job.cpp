@@ -50,7 +50,8 @@ SceneMapJob run_scene_map(const Options& options) {
   const double load = lap();
   job.scene = std::make_unique<SceneMap>(std::move(scene));
   const double scene_map = lap();
-  DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height, kernel);
+  DirectVisibility visibility =
+      compute_direct_visibility(*job.scene, job.width, job.height, kernel, options.flag("--quiet"));
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   lap();
   job.map.shading = shading_of(job.scene->scene(), job.map);

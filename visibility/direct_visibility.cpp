@@ -10,6 +10,7 @@
 #include "beams/camera_frame.h"
 #include "gmap/image_gmap.h"
 #include "gmap/point_key.h"
+#include "gmap/progress.h"
 #include "gmap/snap_rounding.h"
 #include "visibility/constructions.h"
 #include "visibility/visible_edges.h"
@@ -177,8 +178,9 @@ std::vector<ExactPoint2> clip_to_convex(std::vector<ExactPoint2> poly, const std
 
 class Pipeline {
  public:
-  Pipeline(const Scene& scene, ImageMap& map, LabelTable& labels, View view, VisibilityStats& stats)
-      : scene_(scene), view_(std::move(view)), camera_(view_.camera), map_(map), labels_(labels), stats_(stats) {}
+  Pipeline(const Scene& scene, ImageMap& map, LabelTable& labels, View view, VisibilityStats& stats, bool quiet)
+      : scene_(scene), view_(std::move(view)), camera_(view_.camera), map_(map), labels_(labels), stats_(stats),
+        quiet_(quiet) {}
 
   void run() {
     auto t = Clock::now();
@@ -528,7 +530,9 @@ class Pipeline {
   void paint_all() {
     std::vector<int> stack;
     std::vector<char> state(pieces_.size(), 0);  // 1: on the stack, 2: fronts pushed
+    Progress progress(view_.parent < 0 ? "map" : "map (through a mirror or glass)", "pieces", order_.size(), quiet_);
     for (std::size_t k = 0; k < order_.size(); ++k) {
+      progress.advance();
       if (!alive_[order_[k]]) continue;
       stack.push_back(order_[k]);
       state[order_[k]] = 1;
@@ -715,6 +719,7 @@ class Pipeline {
   ImageMap& map_;
   LabelTable& labels_;
   VisibilityStats& stats_;
+  bool quiet_;
   std::vector<std::optional<FacePlane>> planes_;
   std::vector<Piece> pieces_;
   std::vector<int> order_;
@@ -740,8 +745,8 @@ const Material& material_of(const Scene& scene, int face) {
 // refracting face that shows, up to the depth limit; then the shadows.
 class Effects {
  public:
-  Effects(const Scene& scene, int width, int height, DirectVisibility& out)
-      : scene_(scene), out_(out), lights_(scene.lights.size()) {
+  Effects(const Scene& scene, int width, int height, DirectVisibility& out, bool quiet)
+      : scene_(scene), out_(out), lights_(scene.lights.size()), quiet_(quiet) {
     View eye{CameraFrame(scene.camera, width, height), Constructions(out.kernel, width, height)};
     views_.emplace(-1, eye);
     queue_.push_back(std::move(eye));
@@ -750,7 +755,7 @@ class Effects {
   void run() {
     for (std::size_t k = 0; k < queue_.size(); ++k) {
       View view = queue_[k];
-      Pipeline pipeline(scene_, out_.map, out_.labels, view, out_.stats);
+      Pipeline pipeline(scene_, out_.map, out_.labels, view, out_.stats, quiet_);
       pipeline.run();
       ++out_.stats.views;
       for (const auto& w : pipeline.secondary_windows()) {
@@ -807,7 +812,9 @@ class Effects {
     std::vector<std::pair<int, std::size_t>> cast;
     std::map<std::pair<int, std::size_t>, FaceShadow> cache;  // per face and light, whatever the view
     const SceneGrid grid(scene_);
+    Progress occluders("shadows: occluders", "faces seen", bases.size(), quiet_);
     for (const int b : bases) {
+      occluders.advance();
       const Label& info = labels[b];
       const Face& face = scene_.faces[info.face];
       const Apex apex = views_.at(info.parent).camera.apex();
@@ -846,7 +853,10 @@ class Effects {
       for (const auto& box : out_.map.label_boxes())
         if (box.label >= 0)
           for (const int a : labels.chain(box.label)) shows[labels.base(a)].push_back(box);
+    occluders.finish();
+    Progress painted("shadows: painting", "faces and lights", cast.size(), quiet_);
     for (const auto& [b, i] : cast) {
+      painted.advance();
       const View& view = views_.at(labels[b].parent);
       const std::vector<ImageMap::LabelBox>& where = shows[b];
       ShadowPoints shared;
@@ -937,6 +947,7 @@ class Effects {
   const Scene& scene_;
   DirectVisibility& out_;
   std::size_t lights_;
+  bool quiet_;
   std::map<int, View> views_;  // by the label they are seen through
   std::vector<View> queue_;
 };
@@ -997,10 +1008,11 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"seconds_output", seconds_output}};
 }
 
-DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height, Kernel kernel) {
+DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height, Kernel kernel,
+                                           bool quiet) {
   DirectVisibility out(ImageMap(width, height), LabelTable(scene.scene().faces.size()));
   out.kernel = kernel;
-  Effects(scene.scene(), width, height, out).run();
+  Effects(scene.scene(), width, height, out, quiet).run();
   return out;
 }
 

@@ -65,9 +65,11 @@ struct DirectVisibility {
   Kernel kernel = Kernel::exact;  // the constructions' (visibility/kernel.h)
 };
 
-// `kernel`: fast is outside the contract (visibility/kernel.h).
+// `kernel`: fast is outside the contract (visibility/kernel.h). Unless
+// `quiet`, long runs show progress on stderr (gmap/progress.h): the pieces
+// of each view, then the shadows.
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height,
-                                           Kernel kernel = Kernel::exact);
+                                           Kernel kernel = Kernel::exact, bool quiet = true);
 
 // The map file's content: the exact map's regions merged by path, snap
 // rounded to doubles (a grid of 2^-32 px, so that the written map is valid

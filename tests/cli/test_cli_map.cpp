@@ -39,6 +39,21 @@ TEST(CliMap, MapIsValidAndDeterministic) {
   EXPECT_NE(check.out.find("valid: true"), std::string::npos);
 }
 
+// Long maps show progress on stderr (gmap/progress.h, tested in
+// test_render's progress tests); --quiet is accepted and keeps it silent.
+TEST(CliMap, MapAndVisibleTakeQuiet) {
+  const std::string dir = test::scratch_dir();
+  const auto m = run_faisceau("map " + cornell() + " --quiet -o " + dir + "/m.json");
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(m.err, "");
+  EXPECT_TRUE(fs::exists(dir + "/m.json"));
+  const auto v = run_faisceau("visible " + cornell() + " --quiet -o " + dir + "/v.csv");
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_EQ(v.err, "");
+  for (const char* command : {"map", "visible"})
+    EXPECT_NE(run_faisceau(std::string(command) + " --help").out.find("--quiet"), std::string::npos) << command;
+}
+
 TEST(CliMap, SizeOptionChangesTheScreen) {
   const std::string dir = test::scratch_dir();
   const auto r = run_faisceau("map " + cornell() + " --size 64x32 -o " + dir + "/m.json");
