@@ -85,11 +85,12 @@ class SegmentTraits : public CGAL::Arr_segment_traits_2<Exact> {
             *oi++ = Result(Point_and_multiplicity(*a_end[i], 1));
             return oi;
           }
-      std::vector<Result> found;
-      base_.intersect_2_object()(a, b, std::back_inserter(found));
       double x = 0, y = 0;
       const bool vertical = double_line(a, 0, x) || double_line(b, 0, x);
       const bool horizontal = double_line(a, 1, y) || double_line(b, 1, y);
+      if (!vertical && !horizontal) return base_.intersect_2_object()(a, b, oi);
+      std::vector<Result> found;
+      base_.intersect_2_object()(a, b, std::back_inserter(found));
       for (Result& r : found) {
         if (auto* p = boost::get<Point_and_multiplicity>(&r)) {
           if (vertical) p->first = Point_2(x, p->first.y());

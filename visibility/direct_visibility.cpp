@@ -492,6 +492,7 @@ class Pipeline {
     const Beam beam(camera_, p.corners);
     ++stats_.beams_built;
     std::vector<int> front;
+    Polygon2 mine;  // piece i's rounded projection, once it is needed
     for (int j : neighbours(i)) {
       const Piece& q = pieces_[j];
       ++stats_.faces_classified;
@@ -516,8 +517,9 @@ class Pipeline {
         continue;
       }
       if (!ensure_screen(i) || !ensure_screen(j)) continue;
-      if (ahead ? overlap(rounded(pieces_[j].screen), rounded(pieces_[i].screen)) : in_front(pieces_[j], pieces_[i]))
-        front.push_back(j);
+      if (mine.empty()) mine = rounded(pieces_[i].screen);
+      const Polygon2 theirs = rounded(pieces_[j].screen);
+      if (ahead ? overlap(theirs, mine) : in_front(pieces_[j], theirs, pieces_[i], mine)) front.push_back(j);
     }
     return front;
   }
@@ -695,8 +697,8 @@ class Pipeline {
   // part of their (convex) projections, and the sign of the depth
   // difference at its corners; in doubles, as the loop's other tests (see
   // overlap): a difference within 1e-9 of its terms counts as none.
-  bool in_front(const Piece& q, const Piece& p) {
-    const Polygon2 a = rounded(q.screen), b = rounded(p.screen);
+  // `a`, `b`: q's and p's projections rounded.
+  bool in_front(const Piece& q, const Polygon2& a, const Piece& p, const Polygon2& b) {
     const Polygon2 common = clip_to_convex(a, b);
     if (common.size() < 3) return false;
     double area = 0;
