@@ -17,9 +17,10 @@ glm::dvec3 newell_vector(const std::vector<glm::dvec3>& points) {
   return n;
 }
 
-void remove_repeated_vertices(std::vector<glm::dvec3>& points) {
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  while (points.size() > 1 && points.front() == points.back()) points.pop_back();
+void remove_repeated_vertices(std::vector<std::uint32_t>& corners, const std::vector<glm::dvec3>& points) {
+  const auto same = [&](std::uint32_t a, std::uint32_t b) { return points[a] == points[b]; };
+  corners.erase(std::unique(corners.begin(), corners.end(), same), corners.end());
+  while (corners.size() > 1 && same(corners.front(), corners.back())) corners.pop_back();
 }
 
 PolygonShape classify_polygon(const std::vector<glm::dvec3>& points) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -21,8 +22,9 @@ struct PolygonShape {
 // to the first vertex so that far-from-origin polygons keep their digits.
 glm::dvec3 newell_vector(const std::vector<glm::dvec3>& points);
 
-// Removes consecutive (cyclically) repeated vertices: zero-length edges.
-void remove_repeated_vertices(std::vector<glm::dvec3>& points);
+// Removes consecutive (cyclically) repeated vertices, corners indexing
+// `points` at equal points whatever their index: zero-length edges.
+void remove_repeated_vertices(std::vector<std::uint32_t>& corners, const std::vector<glm::dvec3>& points);
 
 // Planar: every vertex within 1e-7 x bbox diagonal of the plane through the
 // centroid with the Newell normal. Degenerate: fewer than 3 distinct

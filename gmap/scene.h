@@ -71,7 +71,7 @@ struct Scene {
   std::vector<PointLight> lights;
   std::vector<Material> materials;
   std::vector<Object> objects;
-  std::vector<Vec3> points;           // transformed vertices, not welded
+  std::vector<Vec3> points;            // transformed vertices, shared as the input shares them; not welded
   std::vector<std::uint32_t> corners;  // Face::first_corner indexes this
   std::vector<Face> faces;
   int source_count = 0;          // number of source face indices used

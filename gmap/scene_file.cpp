@@ -1,9 +1,11 @@
 // The scene loader: CONTRACT.md section 3, to the letter.
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -106,39 +108,39 @@ Transform read_transform(const JsonNode& node, const WarningSink& warn) {
   return t;
 }
 
-// Adds one input polygon (already transformed) under `source`: a planar
-// face, planar triangles if it is not planar, or nothing if degenerate.
-// Returns false when dropped.
-bool add_polygon(Scene& scene, int object, int source, std::vector<glm::dvec3> points) {
-  remove_repeated_vertices(points);
+// Adds one input polygon under `source`, its corners indexing
+// scene.points (already transformed): a planar face, planar triangles if it
+// is not planar, or nothing if degenerate. Returns false when dropped.
+bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t> corners) {
+  remove_repeated_vertices(corners, scene.points);
+  std::vector<glm::dvec3> points;
+  points.reserve(corners.size());
+  for (const std::uint32_t c : corners) points.push_back(scene.points[c]);
   const PolygonShape shape = classify_polygon(points);
   if (shape.kind == PolygonKind::degenerate) {
     scene.dropped.push_back(source);
     return false;
   }
-  auto add_face = [&](const std::vector<glm::dvec3>& corners, const PolygonShape& s) {
+  auto add_face = [&](const auto& face_corners, const PolygonShape& s) {
     Face f;
     f.source = source;
     f.object = object;
     f.first_corner = std::uint32_t(scene.corners.size());
-    f.corner_count = std::uint32_t(corners.size());
+    f.corner_count = std::uint32_t(face_corners.size());
     f.normal = s.normal;
     f.offset = s.offset;
-    for (const auto& p : corners) {
-      scene.corners.push_back(std::uint32_t(scene.points.size()));
-      scene.points.push_back(p);
-    }
+    scene.corners.insert(scene.corners.end(), face_corners.begin(), face_corners.end());
     scene.faces.push_back(f);
   };
   if (shape.kind == PolygonKind::planar) {
-    add_face(points, shape);
+    add_face(corners, shape);
     return true;
   }
   scene.split.push_back(source);
   for (const auto& t : triangulate_polygon(points, shape.normal)) {
-    const std::vector<glm::dvec3> tri{points[t[0]], points[t[1]], points[t[2]]};
-    const PolygonShape piece = classify_polygon(tri);
-    if (piece.kind != PolygonKind::degenerate) add_face(tri, piece);
+    const PolygonShape piece = classify_polygon({points[t[0]], points[t[1]], points[t[2]]});
+    if (piece.kind != PolygonKind::degenerate)
+      add_face(std::array<std::uint32_t, 3>{corners[t[0]], corners[t[1]], corners[t[2]]}, piece);
   }
   return true;
 }
@@ -189,25 +191,34 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
       const JsonNode polygon = polygons.at(i);
       polygon.expect_array();
       if (polygon.size() < 3) polygon.fail("a polygon needs at least 3 vertices");
-      std::vector<glm::dvec3> points;
-      for (std::size_t k = 0; k < polygon.size(); ++k)
-        points.push_back(placed(polygon.at(k).vec3()));
+      std::vector<std::uint32_t> corners;
+      for (std::size_t k = 0; k < polygon.size(); ++k) {
+        corners.push_back(std::uint32_t(scene.points.size()));
+        scene.points.push_back(placed(polygon.at(k).vec3()));
+      }
       const int source = scene.source_count++;
-      if (!add_polygon(scene, index, source, std::move(points))) note_dropped(polygon.where(), source);
+      if (!add_polygon(scene, index, source, std::move(corners))) note_dropped(polygon.where(), source);
     }
   } else {
     o.mesh = node["mesh"].string();
     const fs::path path = fs::path(base_dir) / o.mesh;
     if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
     const MeshData mesh = read_mesh(path.string(), path.string());
-    std::vector<glm::dvec3> transformed;
-    for (const auto& p : mesh.vertices) transformed.push_back(placed(p));
+    // The mesh's vertices are the object's points, shared by its faces'
+    // corners as the file shares them (welding, by value, is the 3-G-map's).
+    const auto first_point = std::uint32_t(scene.points.size());
+    if (mesh.vertices.size() > std::numeric_limits<std::uint32_t>::max() - first_point)
+      node["mesh"].fail("too many vertices in all (at most 2^32 - 1)");
+    scene.points.reserve(scene.points.size() + mesh.vertices.size());
+    for (const auto& p : mesh.vertices) scene.points.push_back(placed(p));
+    scene.corners.reserve(scene.corners.size() + mesh.corners.size());
+    scene.faces.reserve(scene.faces.size() + mesh.face_count());
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-      std::vector<glm::dvec3> points;
+      std::vector<std::uint32_t> corners;
       for (std::uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k)
-        points.push_back(transformed[mesh.corners[k]]);
+        corners.push_back(first_point + mesh.corners[k]);
       const int source = scene.source_count++;
-      if (!add_polygon(scene, index, source, std::move(points)))
+      if (!add_polygon(scene, index, source, std::move(corners)))
         note_dropped(path.string() + ": face " + std::to_string(f), source);
     }
   }

@@ -41,13 +41,27 @@ using SceneLcc = CGAL::Linear_cell_complex_for_generalized_map<
     3, 3, CGAL::Linear_cell_complex_traits<3, CGAL::Epick>, SceneLccItems>;
 using SceneDart = SceneLcc::Dart_handle;  // CGAL 5.5 name, hidden here
 
+// The scene's topology is found when the map is made (welded vertices,
+// which edge sides are sewn, which faces form one volume); the darts of a
+// volume are made when first needed, so that a view that names a few faces
+// of a big scene pays for their volumes only.
 struct SceneMap::Impl {
   Scene scene;
-  SceneLcc lcc;
-  std::vector<SceneDart> face_dart;        // per scene face: the dart at corner 0
-  std::vector<std::uint32_t> welded;       // per scene corner: welded vertex id
-  std::vector<Vec3> welded_points;         // per welded vertex
+  std::vector<std::uint32_t> welded;        // per scene corner: welded vertex id
+  std::vector<Vec3> welded_points;          // per welded vertex
+  std::vector<std::uint32_t> mate;          // per corner c (edge c -> c+1): the sewn side's corner, or ~0
+  std::vector<std::uint32_t> volume_of;     // per face: its volume (3-cell), numbered by first face
+  std::vector<std::uint32_t> volume_start;  // volume v's faces: volume_faces[volume_start[v] ..
+  std::vector<std::uint32_t> volume_faces;  //   volume_start[v + 1]), in face order
   std::size_t edges = 0, boundary_edges = 0, non_manifold_edges = 0;
+
+  SceneLcc lcc;
+  std::vector<char> built;                  // per volume: its darts are in lcc
+  std::vector<SceneDart> face_dart;         // per scene face: the dart at corner 0, once built
+  std::vector<SceneDart> corner_dart;       // per corner c: the dart at c on edge c -> c+1, once built
+
+  void build(std::uint32_t volume);
+  void build_all();
 };
 
 }  // namespace faisceau

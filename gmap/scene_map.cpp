@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
@@ -25,6 +26,8 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
   SceneLcc& lcc = m.lcc;
   m.face_dart.assign(s.faces.size(), SceneDart());
   m.welded.assign(s.corners.size(), 0);
+  constexpr std::uint32_t kUnwelded = ~std::uint32_t(0);
+  std::vector<std::uint32_t> point_weld(s.points.size(), kUnwelded);  // per scene point: welded id
 
   std::size_t first_face = 0;
   for (int object = 0; object < int(s.objects.size()); ++object) {
@@ -32,10 +35,22 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
     std::size_t end_face = first_face;
     while (end_face < s.faces.size() && s.faces[end_face].object == object) ++end_face;
 
+    // Welding by value, through the points' indices: corners sharing a
+    // point (a mesh's vertex) look it up once.
     std::unordered_map<PointKey, std::uint32_t, PointKeyHash> weld;
     std::size_t corners = 0;
     for (std::size_t f = first_face; f < end_face; ++f) corners += s.faces[f].corner_count;
-    weld.reserve(corners);
+    weld.reserve(std::min(corners, s.points.size()));
+    auto welded_id = [&](std::uint32_t point) {
+      std::uint32_t& id = point_weld[point];
+      if (id == kUnwelded) {
+        const Vec3& p = s.points[point];
+        const auto [it, fresh] = weld.emplace(PointKey(p), std::uint32_t(m.welded_points.size()));
+        if (fresh) m.welded_points.push_back(p);
+        id = it->second;
+      }
+      return id;
+    };
     // Each side of an edge: its welded endpoints' key and the dart at its
     // first corner in face order (alpha0 of it is at the next corner),
     // sorted by key so that an edge's sides end up next to each other.
@@ -44,36 +59,34 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
     for (std::size_t f = first_face; f < end_face; ++f) {
       const Face& face = s.faces[f];
       const std::uint32_t n = face.corner_count;
-      std::vector<SceneDart> at(n), back(n);  // dart at corner k / at corner k+1 on edge k
-      for (std::uint32_t k = 0; k < n; ++k) {
-        const std::uint32_t c = face.first_corner + k;
-        const Vec3& p = s.points[s.corners[c]];
-        const auto [it, fresh] = weld.emplace(PointKey(p), std::uint32_t(m.welded_points.size()));
-        if (fresh) m.welded_points.push_back(p);
-        m.welded[c] = it->second;
-        at[k] = lcc.create_dart();
-        back[k] = lcc.create_dart();
-        lcc.info(at[k]) = c;
-        lcc.info(back[k]) = face.first_corner + (k + 1) % n;
-        lcc.basic_link_alpha<0>(at[k], back[k]);
-      }
-      for (std::uint32_t k = 0; k < n; ++k) lcc.basic_link_alpha<1>(back[k], at[(k + 1) % n]);
       SceneFaceInfo info;
       info.face = int(f);
       info.source = face.source;
       info.material = s.objects[object].material;
       info.normal = face.normal;
       info.offset = face.offset;
-      // The face's darts are at hand: no orbit walk.
+      // The face's darts are made here: their attribute is set with no orbit walk.
       const auto attribute = lcc.create_attribute<2>(info);
+      // Dart at corner k (`at`) and its alpha0 at corner k+1 (`back`) on edge k.
+      SceneDart first_at, back;
       for (std::uint32_t k = 0; k < n; ++k) {
-        lcc.set_dart_attribute<2>(at[k], attribute);
-        lcc.set_dart_attribute<2>(back[k], attribute);
+        const std::uint32_t c = face.first_corner + k;
+        m.welded[c] = welded_id(s.corners[c]);
+        const SceneDart at = lcc.create_dart();
+        lcc.info(at) = c;
+        lcc.set_dart_attribute<2>(at, attribute);
+        if (k == 0) first_at = at;
+        else lcc.basic_link_alpha<1>(back, at);
+        back = lcc.create_dart();
+        lcc.info(back) = face.first_corner + (k + 1) % n;
+        lcc.set_dart_attribute<2>(back, attribute);
+        lcc.basic_link_alpha<0>(at, back);
       }
-      m.face_dart[f] = at[0];
-      for (std::uint32_t k = 0; k < n; ++k)
-        uses.emplace_back(edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n]),
-                          at[k]);
+      lcc.basic_link_alpha<1>(back, first_at);
+      m.face_dart[f] = first_at;
+      SceneDart at = first_at;
+      for (std::uint32_t k = 0; k < n; ++k, at = lcc.alpha<0, 1>(at))
+        uses.emplace_back(edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n]), at);
     }
     std::stable_sort(uses.begin(), uses.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     // 2-sew the manifold edges: dart meets the dart at the same vertex.

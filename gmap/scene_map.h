@@ -12,6 +12,10 @@
 //   left unsewn;
 // - nothing is 3-sewn: one 3-cell per connected component of an object's
 //   faces, its attribute naming the object.
+// The topology is computed on construction; the darts of a 3-cell are made
+// when a query first needs them (neighbour() builds the face's 3-cell;
+// stats(), volumes() and is_valid() build them all). Queries are const but
+// may build: a SceneMap is not to be queried from two threads at once.
 #pragma once
 
 #include <cstddef>
@@ -60,10 +64,8 @@ class SceneMap {
   // boundary or non-manifold edge.
   int neighbour(int face, std::uint32_t k) const;
 
-  struct Impl;
-  const Impl& impl() const { return *impl_; }
-
  private:
+  struct Impl;  // gmap/scene_lcc.h
   std::unique_ptr<Impl> impl_;
 };
 

@@ -94,11 +94,16 @@ void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t
     glm::dvec3 area_normal;  // the face's Newell vector: its normal times twice its area
   };
   std::vector<CornerRef> refs;
+  // Per scene point (corners share them): -1 not looked up yet, else whether it is wanted.
+  std::vector<signed char> point_wanted(scene.points.size(), -1);
   for (std::size_t i = 0; i < scene.faces.size(); ++i) {
     const Face& f = scene.faces[i];
     if (!smooth_object[f.object]) continue;
-    for (std::uint32_t c = 0; c < f.corner_count; ++c)
-      if (points.count(PointKey(scene.corner(f, c)))) refs.push_back({scene.corner(f, c), i, c, newell(scene, f)});
+    for (std::uint32_t c = 0; c < f.corner_count; ++c) {
+      signed char& w = point_wanted[scene.corners[f.first_corner + c]];
+      if (w < 0) w = points.count(PointKey(scene.corner(f, c))) ? 1 : 0;
+      if (w) refs.push_back({scene.corner(f, c), i, c, newell(scene, f)});
+    }
   }
   // Corners at the same point (the welded vertex) of one object end up next
   // to each other, in an order that does not depend on which faces are wanted.

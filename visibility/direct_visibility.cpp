@@ -220,9 +220,10 @@ class Pipeline {
   void prepare() {
     stats_.faces = scene_.faces.size();
     planes_.resize(scene_.faces.size());
+    std::vector<Vec3> corners;  // one buffer: most faces are culled here, and cheaply
     for (int f = 0; f < int(scene_.faces.size()); ++f) {
       const Face& face = scene_.faces[f];
-      std::vector<Vec3> corners;
+      corners.clear();
       for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(scene_.corner(face, k));
       if (view_.parent < 0 ? surely_outside(corners) : !beyond_window(corners)) {
         ++stats_.culled_by_frustum;  // the primary (or secondary) beam rejects it outright
@@ -233,15 +234,16 @@ class Pipeline {
         ++stats_.backfaces;
         continue;
       }
-      std::vector<std::vector<Vec3>> pieces = convex_pieces(scene_, face);
-      const bool is_convex = pieces.size() == 1;
+      const bool is_convex = convex(corners, face.normal);
       if (scene_.objects[face.object].backfaces == Backfaces::culled &&
           !(is_convex ? apex_side > 0 : front_facing(face))) {
         ++stats_.backfaces;
         continue;
       }
       bool visible = false;
-      for (auto& corners3 : pieces) visible |= add_piece(f, std::move(corners3));
+      if (is_convex) visible = add_piece(f, corners);
+      else
+        for (auto& piece : convex_pieces(scene_, face)) visible |= add_piece(f, std::move(piece));
       if (!visible) ++stats_.culled_by_frustum;
     }
   }

@@ -13,9 +13,10 @@ std::vector<bool> trimmed(std::vector<bool> unlit) {
 
 }  // namespace
 
-LabelTable::LabelTable(std::size_t faces) {
-  for (std::size_t f = 0; f < faces; ++f) get({int(f), -1, PathEvent::eye, {}});
-  faces_ = faces;
+// get() answers these labels without the index: they need no entry there.
+LabelTable::LabelTable(std::size_t faces) : faces_(faces) {
+  labels_.reserve(faces);
+  for (std::size_t f = 0; f < faces; ++f) labels_.push_back({int(f), -1, PathEvent::eye, {}});
 }
 
 int LabelTable::get(const Label& label) {

@@ -21,15 +21,6 @@ int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 ExactPoint3 lerp3(const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; }
 
-bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
-  const std::size_t n = corners.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3 e1 = corners[(k + 1) % n] - corners[k], e2 = corners[(k + 2) % n] - corners[(k + 1) % n];
-    if (glm::dot(glm::cross(e1, e2), normal) < 0) return false;
-  }
-  return true;
-}
-
 // Does the convex polygon `occluder` meet every segment from the light to a
 // corner of the piece (exactly: Epick predicates on the scene's doubles)?
 bool hides(const std::vector<Vec3>& occluder, const Vec3& light, const std::vector<Vec3>& piece) {
@@ -47,6 +38,15 @@ bool hides(const std::vector<Vec3>& occluder, const Vec3& light, const std::vect
 }
 
 }  // namespace
+
+bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
+  const std::size_t n = corners.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 e1 = corners[(k + 1) % n] - corners[k], e2 = corners[(k + 2) % n] - corners[(k + 1) % n];
+    if (glm::dot(glm::cross(e1, e2), normal) < 0) return false;
+  }
+  return true;
+}
 
 void ShadowPolygon::shadow(std::size_t k, const ExactPoint3& light, ExactVector3& n, ExactFT& d) const {
   const ShadowCorner& c = corners[k];

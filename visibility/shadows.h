@@ -59,6 +59,9 @@ FaceShadow shadow_of(const SceneGrid& grid, int face, const Vec3& light, ShadowS
 // products, along its normal (right-hand rule on the vertex order).
 ExactVector3 fan_normal(const Scene& scene, const Face& face);
 
+// Does the planar polygon turn one way only about `normal` (no reflex corner)?
+bool convex(const std::vector<Vec3>& corners, const Vec3& normal);
+
 // The convex pieces of a scene face: itself when convex, else triangles.
 std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& face);
 

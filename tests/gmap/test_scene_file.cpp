@@ -169,9 +169,11 @@ TEST(SceneFile, DegenerateRules) {
   // ...one above is kept.
   EXPECT_EQ(classify_polygon({{0, 0, 0}, {1, 0, 0}, {0.5, 1e-11, 0}}).kind, PolygonKind::planar);
   // Repeated vertices are zero-length edges, removed, not a reason to drop.
-  std::vector<Vec3> p{{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}};
-  remove_repeated_vertices(p);
-  EXPECT_EQ(p.size(), 3u);
+  // Equal points under different indices are repeated too.
+  const std::vector<Vec3> points{{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}};
+  std::vector<std::uint32_t> corners{0, 1, 2, 3, 4, 0};
+  remove_repeated_vertices(corners, points);
+  EXPECT_EQ(corners, (std::vector<std::uint32_t>{0, 2, 3}));
 }
 
 TEST(SceneFile, TriangulationCoversAConcavePolygon) {
