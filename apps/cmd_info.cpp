@@ -38,11 +38,12 @@ int run_info(const Args& args) {
   }
   const std::string path = scene.path;
 
+  // The whole 3-G-map: stats() makes the darts of every volume.
   const auto build_start = std::chrono::steady_clock::now();
   const SceneMap map(std::move(scene));
+  const SceneMapStats st = map.stats();
   const double build_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
-  const SceneMapStats st = map.stats();
   std::vector<std::string> problems;
   const bool valid = map.is_valid(&problems);
   for (const auto& p : problems) print_warning(path, p);

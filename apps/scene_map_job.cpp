@@ -57,6 +57,9 @@ SceneMapJob run_scene_map(const Options& options) {
   job.map.shading = shading_of(job.scene->scene(), job.map);
   job.map.stats.push_back({"seconds_load", load});
   job.map.stats.push_back({"seconds_scene_map", scene_map});
+  // The 3-G-map makes a volume's darts when the map first names one of its faces.
+  job.map.stats.push_back({"scene_volumes", double(job.scene->volume_count())});
+  job.map.stats.push_back({"scene_volumes_built", double(job.scene->volumes_built())});
   job.map.stats.push_back({"seconds_shading", lap()});
   return job;
 }

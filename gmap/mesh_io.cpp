@@ -320,6 +320,10 @@ void read_off(string_view text, const std::string& display, MeshData& mesh) {
   const long long nv = in.integer(w);
   const long long nf = in.integer(in.needed_word("a face count"));
   if (nv < 0 || nf < 0) in.fail("negative count");
+  // Room for the counts, within what the text can hold (a vertex takes 6
+  // characters at least, a face 8): a false count costs no memory.
+  mesh.vertices.reserve(std::size_t(std::min<long long>(nv, text.size() / 6)));
+  mesh.face_offsets.reserve(std::size_t(std::min<long long>(nf, text.size() / 8)) + 1);
 
   for (long long v = 0; v < nv; ++v) {
     const string_view x = in.first_word();
@@ -742,7 +746,9 @@ MeshData read_mesh(const std::string& path, const std::string& display_name) {
   if (!file) throw InputError(display, std::string("cannot open file: ") + std::strerror(errno));
   std::string data;
   try {  // libstdc++ throws here on read errors (a folder, say) even without exceptions()
-    data.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    char buffer[1 << 16];  // in blocks: a character at a time is slow on big meshes
+    for (std::streamsize got; (got = file.rdbuf()->sgetn(buffer, sizeof buffer)) > 0;)
+      data.append(buffer, std::size_t(got));
   } catch (const std::exception&) {
     file.setstate(std::ios::badbit);
   }

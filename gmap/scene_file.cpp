@@ -111,10 +111,11 @@ Transform read_transform(const JsonNode& node, const WarningSink& warn) {
 // Adds one input polygon under `source`, its corners indexing
 // scene.points (already transformed): a planar face, planar triangles if it
 // is not planar, or nothing if degenerate. Returns false when dropped.
-bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t> corners) {
+// `points` is scratch space, kept by the caller across polygons.
+bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t>& corners,
+                 std::vector<glm::dvec3>& points) {
   remove_repeated_vertices(corners, scene.points);
-  std::vector<glm::dvec3> points;
-  points.reserve(corners.size());
+  points.clear();
   for (const std::uint32_t c : corners) points.push_back(scene.points[c]);
   const PolygonShape shape = classify_polygon(points);
   if (shape.kind == PolygonKind::degenerate) {
@@ -184,6 +185,8 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     if (++dropped <= kMaxWarningsPerObject && warn)
       warn(where, "degenerate polygon (source face " + std::to_string(source) + ") dropped");
   };
+  std::vector<std::uint32_t> corners;  // one polygon's, reused
+  std::vector<glm::dvec3> points;
   if (node.has("polygons")) {
     const JsonNode polygons = node["polygons"];
     polygons.expect_array();
@@ -191,13 +194,13 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
       const JsonNode polygon = polygons.at(i);
       polygon.expect_array();
       if (polygon.size() < 3) polygon.fail("a polygon needs at least 3 vertices");
-      std::vector<std::uint32_t> corners;
+      corners.clear();
       for (std::size_t k = 0; k < polygon.size(); ++k) {
         corners.push_back(std::uint32_t(scene.points.size()));
         scene.points.push_back(placed(polygon.at(k).vec3()));
       }
       const int source = scene.source_count++;
-      if (!add_polygon(scene, index, source, std::move(corners))) note_dropped(polygon.where(), source);
+      if (!add_polygon(scene, index, source, corners, points)) note_dropped(polygon.where(), source);
     }
   } else {
     o.mesh = node["mesh"].string();
@@ -214,11 +217,11 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     scene.corners.reserve(scene.corners.size() + mesh.corners.size());
     scene.faces.reserve(scene.faces.size() + mesh.face_count());
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-      std::vector<std::uint32_t> corners;
+      corners.clear();
       for (std::uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k)
         corners.push_back(first_point + mesh.corners[k]);
       const int source = scene.source_count++;
-      if (!add_polygon(scene, index, source, std::move(corners)))
+      if (!add_polygon(scene, index, source, corners, points))
         note_dropped(path.string() + ": face " + std::to_string(f), source);
     }
   }

@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
@@ -12,9 +11,16 @@
 namespace faisceau {
 namespace {
 
+constexpr std::uint32_t kNone = ~std::uint32_t(0);
+
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
   return (std::uint64_t(a) << 32) | b;
+}
+
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
 }
 
 }  // namespace
@@ -23,133 +29,186 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.scene = std::move(scene);
   const Scene& s = m.scene;
-  SceneLcc& lcc = m.lcc;
-  m.face_dart.assign(s.faces.size(), SceneDart());
   m.welded.assign(s.corners.size(), 0);
-  constexpr std::uint32_t kUnwelded = ~std::uint32_t(0);
-  std::vector<std::uint32_t> point_weld(s.points.size(), kUnwelded);  // per scene point: welded id
+  m.mate.assign(s.corners.size(), kNone);
+  std::vector<std::uint32_t> point_weld(s.points.size(), kNone);  // per scene point: welded id
+  std::vector<std::uint32_t> parent(s.faces.size());              // union-find of faces sewn together
+  for (std::uint32_t f = 0; f < parent.size(); ++f) parent[f] = f;
 
   std::size_t first_face = 0;
   for (int object = 0; object < int(s.objects.size()); ++object) {
     // Faces of one object are consecutive in Scene::faces.
     std::size_t end_face = first_face;
     while (end_face < s.faces.size() && s.faces[end_face].object == object) ++end_face;
+    std::size_t corners = 0;
+    for (std::size_t f = first_face; f < end_face; ++f) corners += s.faces[f].corner_count;
+    const auto first_id = std::uint32_t(m.welded_points.size());  // the object's welded ids follow
 
     // Welding by value, through the points' indices: corners sharing a
     // point (a mesh's vertex) look it up once.
-    std::unordered_map<PointKey, std::uint32_t, PointKeyHash> weld;
-    std::size_t corners = 0;
-    for (std::size_t f = first_face; f < end_face; ++f) corners += s.faces[f].corner_count;
-    weld.reserve(std::min(corners, s.points.size()));
+    // The welded ids of the object's distinct points: open addressing in a
+    // power-of-two table at most half full (no allocation per point).
+    std::size_t slots = 2;
+    while (slots < 2 * std::min(corners, s.points.size())) slots *= 2;
+    std::vector<std::uint32_t> table(slots, kNone);
     auto welded_id = [&](std::uint32_t point) {
       std::uint32_t& id = point_weld[point];
-      if (id == kUnwelded) {
-        const Vec3& p = s.points[point];
-        const auto [it, fresh] = weld.emplace(PointKey(p), std::uint32_t(m.welded_points.size()));
-        if (fresh) m.welded_points.push_back(p);
-        id = it->second;
+      if (id != kNone) return id;
+      const Vec3& p = s.points[point];
+      std::size_t slot = PointKeyHash()(PointKey(p)) & (slots - 1);
+      while (table[slot] != kNone && m.welded_points[table[slot]] != p) slot = (slot + 1) & (slots - 1);
+      if (table[slot] == kNone) {
+        table[slot] = std::uint32_t(m.welded_points.size());
+        m.welded_points.push_back(p);
       }
-      return id;
+      return id = table[slot];
     };
-    // Each side of an edge: its welded endpoints' key and the dart at its
-    // first corner in face order (alpha0 of it is at the next corner),
-    // sorted by key so that an edge's sides end up next to each other.
-    std::vector<std::pair<std::uint64_t, SceneDart>> uses;
-    uses.reserve(corners);
+    // Each side of an edge: its welded endpoints' key, the corner it starts
+    // at (edge k of a face runs from corner k to k+1) and its face, sorted
+    // so that an edge's sides end up next to each other, in corner order.
+    struct Side {
+      std::uint64_t key;
+      std::uint32_t corner, face;
+    };
+    std::vector<Side> sides;
+    sides.reserve(corners);
     for (std::size_t f = first_face; f < end_face; ++f) {
       const Face& face = s.faces[f];
-      const std::uint32_t n = face.corner_count;
-      SceneFaceInfo info;
-      info.face = int(f);
-      info.source = face.source;
-      info.material = s.objects[object].material;
-      info.normal = face.normal;
-      info.offset = face.offset;
-      // The face's darts are made here: their attribute is set with no orbit walk.
-      const auto attribute = lcc.create_attribute<2>(info);
-      // Dart at corner k (`at`) and its alpha0 at corner k+1 (`back`) on edge k.
-      SceneDart first_at, back;
-      for (std::uint32_t k = 0; k < n; ++k) {
-        const std::uint32_t c = face.first_corner + k;
-        m.welded[c] = welded_id(s.corners[c]);
-        const SceneDart at = lcc.create_dart();
-        lcc.info(at) = c;
-        lcc.set_dart_attribute<2>(at, attribute);
-        if (k == 0) first_at = at;
-        else lcc.basic_link_alpha<1>(back, at);
-        back = lcc.create_dart();
-        lcc.info(back) = face.first_corner + (k + 1) % n;
-        lcc.set_dart_attribute<2>(back, attribute);
-        lcc.basic_link_alpha<0>(at, back);
-      }
-      lcc.basic_link_alpha<1>(back, first_at);
-      m.face_dart[f] = first_at;
-      SceneDart at = first_at;
-      for (std::uint32_t k = 0; k < n; ++k, at = lcc.alpha<0, 1>(at))
-        uses.emplace_back(edge_key(m.welded[face.first_corner + k], m.welded[face.first_corner + (k + 1) % n]), at);
+      for (std::uint32_t k = 0; k < face.corner_count; ++k)
+        m.welded[face.first_corner + k] = welded_id(s.corners[face.first_corner + k]);
+      for (std::uint32_t k = 0; k < face.corner_count; ++k)
+        sides.push_back({edge_key(m.welded[face.first_corner + k],
+                                  m.welded[face.first_corner + (k + 1) % face.corner_count]),
+                         face.first_corner + k, std::uint32_t(f)});
     }
-    std::stable_sort(uses.begin(), uses.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    // 2-sew the manifold edges: dart meets the dart at the same vertex.
-    for (std::size_t i = 0, j = 0; i < uses.size(); i = j) {
-      while (j < uses.size() && uses[j].first == uses[i].first) ++j;
+    // Sorted by key, ties in corner order (the order the sides were made
+    // in): stable counting sorts by the key's high, then low welded id.
+    {
+      const std::size_t ids = m.welded_points.size() - first_id;
+      std::vector<Side> sorted(sides.size());
+      std::vector<std::uint32_t> start(ids + 1);
+      for (const int shift : {0, 32}) {
+        const auto digit = [&](const Side& e) { return std::uint32_t(e.key >> shift) - first_id; };
+        std::fill(start.begin(), start.end(), 0);
+        for (const Side& e : sides) ++start[digit(e) + 1];
+        for (std::size_t i = 0; i < ids; ++i) start[i + 1] += start[i];
+        for (const Side& e : sides) sorted[start[digit(e)]++] = e;
+        sides.swap(sorted);
+      }
+    }
+    // An edge used by exactly two faces is manifold: its sides are mates
+    // (2-sewn when their volume is built), and their faces one volume.
+    for (std::size_t i = 0, j = 0; i < sides.size(); i = j) {
+      while (j < sides.size() && sides[j].key == sides[i].key) ++j;
       ++m.edges;
       if (j - i == 1) ++m.boundary_edges;
       if (j - i >= 3) ++m.non_manifold_edges;
       if (j - i != 2) continue;
-      SceneDart a = uses[i].second, b = uses[i + 1].second;
-      if (m.welded[lcc.info(a)] != m.welded[lcc.info(b)]) b = lcc.alpha<0>(b);
-      lcc.basic_link_alpha<2>(a, b);
-      lcc.basic_link_alpha<2>(lcc.alpha<0>(a), lcc.alpha<0>(b));
+      m.mate[sides[i].corner] = sides[i + 1].corner;
+      m.mate[sides[i + 1].corner] = sides[i].corner;
+      parent[find_root(parent, sides[i].face)] = find_root(parent, sides[i + 1].face);
     }
     first_face = end_face;
   }
+  // Volumes (3-cells) numbered by their first face, their faces listed in
+  // face order.
+  m.volume_of.assign(s.faces.size(), kNone);
+  std::vector<std::uint32_t> number(s.faces.size(), kNone);  // per root
+  std::uint32_t volumes = 0;
+  for (std::uint32_t f = 0; f < s.faces.size(); ++f) {
+    std::uint32_t& v = number[find_root(parent, f)];
+    if (v == kNone) v = volumes++;
+    m.volume_of[f] = v;
+  }
+  m.volume_start.assign(volumes + 1, 0);
+  for (const std::uint32_t v : m.volume_of) ++m.volume_start[v + 1];
+  for (std::uint32_t v = 0; v < volumes; ++v) m.volume_start[v + 1] += m.volume_start[v];
+  m.volume_faces.resize(s.faces.size());
+  std::vector<std::uint32_t> fill(m.volume_start.begin(), m.volume_start.end() - 1);
+  for (std::uint32_t f = 0; f < s.faces.size(); ++f) m.volume_faces[fill[m.volume_of[f]]++] = f;
+  m.built.assign(volumes, 0);
+  m.face_dart.assign(s.faces.size(), SceneDart());
+}
 
-  // One attribute per 0-cell (a welded vertex may split into several 0-cells
-  // at a non-manifold vertex: each gets its own attribute, same point), and
-  // per 3-cell. The orbits are walked here, a dart's attribute marking it
-  // seen: <alpha1, alpha2> around a vertex (no dart is 3-sewn), <alpha0,
-  // alpha1, alpha2> for a volume; CGAL's set_attribute would do the same
-  // with marks and a queue per cell.
-  std::vector<SceneDart> stack;
-  auto spread = [&](SceneDart start, auto has, auto set, auto next) {
-    set(start);
-    stack.assign(1, start);
-    while (!stack.empty()) {
-      const SceneDart x = stack.back();
-      stack.pop_back();
-      next(x, [&](SceneDart y) {
-        if (!has(y)) {
-          set(y);
-          stack.push_back(y);
-        }
-      });
+void SceneMap::Impl::build(std::uint32_t volume) {
+  if (built[volume]) return;
+  built[volume] = 1;
+  if (corner_dart.empty()) corner_dart.assign(scene.corners.size(), SceneDart());
+  const Scene& s = scene;
+  const std::uint32_t* const begin = volume_faces.data() + volume_start[volume];
+  const std::uint32_t* const end = volume_faces.data() + volume_start[volume + 1];
+  for (const std::uint32_t* f = begin; f != end; ++f) {
+    const Face& face = s.faces[*f];
+    const std::uint32_t n = face.corner_count;
+    SceneFaceInfo info;
+    info.face = int(*f);
+    info.source = face.source;
+    info.material = s.objects[face.object].material;
+    info.normal = face.normal;
+    info.offset = face.offset;
+    // The face's darts are made here: their attribute is set with no orbit walk.
+    const auto attribute = lcc.create_attribute<2>(info);
+    // Dart at corner k (`at`) and its alpha0 at corner k+1 (`back`) on edge k.
+    SceneDart first_at, back;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const SceneDart at = lcc.create_dart();
+      lcc.info(at) = face.first_corner + k;
+      lcc.set_dart_attribute<2>(at, attribute);
+      if (k == 0) first_at = at;
+      else lcc.basic_link_alpha<1>(back, at);
+      back = lcc.create_dart();
+      lcc.info(back) = face.first_corner + (k + 1) % n;
+      lcc.set_dart_attribute<2>(back, attribute);
+      lcc.basic_link_alpha<0>(at, back);
+      corner_dart[face.first_corner + k] = at;
     }
-  };
-  for (auto d = lcc.darts().begin(); d != lcc.darts().end(); ++d) {
-    if (lcc.attribute<0>(d) == lcc.null_handle) {
-      const Vec3& p = m.welded_points[m.welded[lcc.info(d)]];
-      const auto vertex = lcc.create_vertex_attribute(SceneLcc::Point(p.x, p.y, p.z));
-      spread(
-          d, [&](SceneDart y) { return lcc.attribute<0>(y) != lcc.null_handle; },
-          [&](SceneDart y) { lcc.set_dart_attribute<0>(y, vertex); },
-          [&](SceneDart x, const auto& visit) {
-            if (!lcc.is_free<1>(x)) visit(lcc.alpha<1>(x));
-            if (!lcc.is_free<2>(x)) visit(lcc.alpha<2>(x));
-          });
-    }
-    if (lcc.attribute<3>(d) == lcc.null_handle) {
-      const int face = lcc.info_of_attribute<2>(lcc.attribute<2>(d)).face;
-      const auto volume = lcc.create_attribute<3>(SceneVolumeInfo{s.faces[face].object});
-      spread(
-          d, [&](SceneDart y) { return lcc.attribute<3>(y) != lcc.null_handle; },
-          [&](SceneDart y) { lcc.set_dart_attribute<3>(y, volume); },
-          [&](SceneDart x, const auto& visit) {
-            if (!lcc.is_free<0>(x)) visit(lcc.alpha<0>(x));
-            if (!lcc.is_free<1>(x)) visit(lcc.alpha<1>(x));
-            if (!lcc.is_free<2>(x)) visit(lcc.alpha<2>(x));
-          });
+    lcc.basic_link_alpha<1>(back, first_at);
+    face_dart[*f] = first_at;
+  }
+  // 2-sew the manifold edges: a dart meets the dart at the same vertex.
+  for (const std::uint32_t* f = begin; f != end; ++f) {
+    const Face& face = s.faces[*f];
+    for (std::uint32_t c = face.first_corner; c < face.first_corner + face.corner_count; ++c) {
+      if (mate[c] == kNone || mate[c] < c) continue;
+      const SceneDart a = corner_dart[c];
+      SceneDart b = corner_dart[mate[c]];
+      if (welded[lcc.info(a)] != welded[lcc.info(b)]) b = lcc.alpha<0>(b);
+      lcc.basic_link_alpha<2>(a, b);
+      lcc.basic_link_alpha<2>(lcc.alpha<0>(a), lcc.alpha<0>(b));
     }
   }
+  // One attribute per 0-cell (a welded vertex may split into several 0-cells
+  // at a non-manifold vertex: each gets its own attribute, same point),
+  // spread over <alpha1, alpha2> around it (no dart is 3-sewn) by our own
+  // walk, a dart's attribute marking it seen; one for the volume, set on
+  // its darts, which are at hand.
+  const auto volume_attribute = lcc.create_attribute<3>(SceneVolumeInfo{s.faces[*begin].object});
+  std::vector<SceneDart> stack;
+  for (const std::uint32_t* f = begin; f != end; ++f) {
+    const Face& face = s.faces[*f];
+    for (std::uint32_t c = face.first_corner; c < face.first_corner + face.corner_count; ++c)
+      for (const SceneDart d : {corner_dart[c], lcc.alpha<0>(corner_dart[c])}) {
+        lcc.set_dart_attribute<3>(d, volume_attribute);
+        if (lcc.attribute<0>(d) != lcc.null_handle) continue;
+        const Vec3& p = welded_points[welded[lcc.info(d)]];
+        const auto vertex = lcc.create_vertex_attribute(SceneLcc::Point(p.x, p.y, p.z));
+        lcc.set_dart_attribute<0>(d, vertex);
+        stack.assign(1, d);
+        while (!stack.empty()) {
+          const SceneDart x = stack.back();
+          stack.pop_back();
+          for (const SceneDart y : {lcc.alpha<1>(x), lcc.alpha<2>(x)})
+            if (lcc.attribute<0>(y) == lcc.null_handle) {
+              lcc.set_dart_attribute<0>(y, vertex);
+              stack.push_back(y);
+            }
+        }
+      }
+  }
+}
+
+void SceneMap::Impl::build_all() {
+  for (std::uint32_t v = 0; v < built.size(); ++v) build(v);
 }
 
 SceneMap::~SceneMap() = default;
@@ -159,6 +218,7 @@ SceneMap& SceneMap::operator=(SceneMap&&) noexcept = default;
 const Scene& SceneMap::scene() const { return impl_->scene; }
 
 SceneMapStats SceneMap::stats() const {
+  impl_->build_all();
   const Impl& m = *impl_;
   SceneMapStats st;
   st.darts = m.lcc.number_of_darts();
@@ -188,6 +248,7 @@ SceneMapStats SceneMap::stats() const {
 }
 
 std::vector<SceneVolume> SceneMap::volumes() const {
+  impl_->build_all();
   const SceneLcc& lcc = impl_->lcc;
   std::vector<SceneVolume> out;
   const auto cells = lcc.one_dart_per_cell<3>();  // one range: its end() is not free
@@ -217,11 +278,18 @@ std::vector<SceneVolume> SceneMap::volumes() const {
   return out;
 }
 
+std::size_t SceneMap::volume_count() const { return impl_->built.size(); }
+
+std::size_t SceneMap::volumes_built() const {
+  return std::size_t(std::count(impl_->built.begin(), impl_->built.end(), 1));
+}
+
 std::uint32_t SceneMap::vertex(int face, std::uint32_t k) const {
   return impl_->welded[impl_->scene.faces[face].first_corner + k];
 }
 
 int SceneMap::neighbour(int face, std::uint32_t k) const {
+  impl_->build(impl_->volume_of[face]);
   const SceneLcc& lcc = impl_->lcc;
   SceneLcc::Dart_const_handle d = impl_->face_dart[face];
   for (std::uint32_t i = 0; i < k; ++i) d = lcc.alpha<0, 1>(d);
@@ -230,6 +298,7 @@ int SceneMap::neighbour(int face, std::uint32_t k) const {
 }
 
 bool SceneMap::is_valid(std::vector<std::string>* problems) const {
+  impl_->build_all();
   const Impl& m = *impl_;
   const SceneLcc& lcc = m.lcc;
   bool ok = true;

@@ -58,6 +58,10 @@ class SceneMap {
   // `problems` (if given).
   bool is_valid(std::vector<std::string>* problems = nullptr) const;
 
+  // Volumes (3-cells) in all, and how many have their darts made so far.
+  std::size_t volume_count() const;
+  std::size_t volumes_built() const;
+
   // The welded vertex at corner k of scene face f.
   std::uint32_t vertex(int face, std::uint32_t k) const;
   // The scene face across edge k (corner k to k+1) of face f, or -1 on a

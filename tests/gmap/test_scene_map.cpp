@@ -140,6 +140,29 @@ TEST(SceneMap, OneVolumePerConnectedComponentOfAnObject) {
   EXPECT_EQ(map.stats().boundary_loops, 2u);
 }
 
+// The darts of a volume are made when a query needs them: a neighbour
+// query makes its face's volume only, and gives what the whole map gives.
+TEST(SceneMap, VolumesAreBuiltWhenFirstNeeded) {
+  const std::string objects = mesh_object("cube", "ch-C-cube.obj") + "," +
+                              mesh_object("far", "ch-C-cube.obj", R"(, "transform": {"translate": [5, 0, 0]})") +
+                              R"(, {"name": "q", "material": "m", "polygons": [[[0,0,9],[1,0,9],[1,1,9],[0,1,9]]]})";
+  const SceneMap lazy(scene_with_objects(objects));
+  const SceneMap whole(scene_with_objects(objects));
+  EXPECT_EQ(whole.stats().cells[3], 3u);  // makes every volume
+  ASSERT_EQ(lazy.volume_count(), 3u);
+  EXPECT_EQ(lazy.volumes_built(), 0u);
+  EXPECT_EQ(whole.volumes_built(), 3u);
+  const int across = lazy.neighbour(7, 0);  // a face of the second cube: its neighbour is one too
+  EXPECT_GE(across, 6);
+  EXPECT_LE(across, 11);
+  EXPECT_EQ(lazy.volumes_built(), 1u);
+  for (int f = 0; f < int(lazy.scene().faces.size()); ++f)
+    for (std::uint32_t k = 0; k < lazy.scene().faces[f].corner_count; ++k)
+      EXPECT_EQ(lazy.neighbour(f, k), whole.neighbour(f, k)) << "face " << f << " edge " << k;
+  EXPECT_EQ(lazy.volumes_built(), 3u);
+  EXPECT_TRUE(lazy.is_valid());
+}
+
 TEST(SceneMap, NonManifoldEdgeIsCountedAndLeftUnsewn) {
   // Three triangles on the edge (0,0,0)-(1,0,0), like pages of a book.
   const SceneMap map(scene_with_objects(
