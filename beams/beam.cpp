@@ -75,10 +75,16 @@ Beam::Beam(const Apex& apex, const std::vector<Vec3>& corners) : apex_(apex), co
     if (sign == 0) continue;  // apex on the edge's line: no plane to test
     planes_.push_back(k);
     inside_sign_.push_back(sign);
+    // orientation(p, q, x, apex) = (x - p) · ((apex - p) × (q - p)).
+    side_filters_.push_back(apex_.has_double && !apex_.orthographic ? FilteredPlane(p, apex_.point_double, q)
+                                                                     : FilteredPlane());
   }
+  // orientation(a, b, c, x) = (x - a) · ((b - a) × (c - a)).
+  face_filter_ = FilteredPlane(corners_[a_], corners_[b_], corners_[c_]);
 }
 
 int Beam::side(std::size_t i, const Vec3& q) const {
+  if (const int s = side_filters_[i].sign(q)) return s * inside_sign_[i];
   const std::size_t k = planes_[i], n = corners_.size();
   const Vec3& p = corners_[k];
   const Vec3& r = corners_[(k + 1) % n];
@@ -86,6 +92,7 @@ int Beam::side(std::size_t i, const Vec3& q) const {
 }
 
 int Beam::depth_side(const Vec3& q) const {
+  if (const int s = face_filter_.sign(q)) return s * front_sign_;
   return orientation(corners_[a_], corners_[b_], corners_[c_], q) * front_sign_;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "beams/camera_frame.h"
+#include "beams/filtered_plane.h"
 #include "gmap/scene.h"
 
 namespace faisceau {
@@ -72,6 +73,10 @@ class Beam {
   std::vector<Vec3> corners_;
   std::vector<std::size_t> planes_;  // edges k with a proper side plane
   std::vector<int> inside_sign_;     // per planes_ entry
+  // Double-precision filters in front of the exact side() and depth_side()
+  // (side planes: only with the apex a scene point, else never deciding).
+  std::vector<FilteredPlane> side_filters_;  // per planes_ entry
+  FilteredPlane face_filter_;
   std::size_t a_ = 0, b_ = 1, c_ = 2;  // the three corners spanning the face plane
   int front_sign_ = 0;
   bool degenerate_ = false;

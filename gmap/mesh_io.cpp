@@ -101,7 +101,6 @@ class TextReader {
 
   // The next word on the current line, or "" at its end.
   string_view word() {
-    const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
     std::size_t b = 0;
     while (b < rest_.size() && is_space(rest_[b])) ++b;
     std::size_t e = b;
@@ -146,6 +145,20 @@ class TextReader {
     return *v;
   }
 
+  // needed_word(what) read as a coordinate or an integer: in place when it
+  // is a plain number followed by a space or the end of the line (the
+  // common case, one pass over it), else through the word and its checks.
+  double needed_coordinate(const char* what) {
+    double v;
+    if (in_place(v)) return v;
+    return coordinate(needed_word(what));
+  }
+  long long needed_integer(const char* what) {
+    long long v;
+    if (in_place(v)) return v;
+    return integer(needed_word(what));
+  }
+
   std::size_t next_offset() const { return next_; }  // where the next line starts
 
   int line() const { return line_; }
@@ -155,6 +168,22 @@ class TextReader {
   }
 
  private:
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+  template <class T>
+  bool in_place(T& v) {
+    std::size_t b = 0;
+    while (b < rest_.size() && is_space(rest_[b])) ++b;
+    const char* const begin = rest_.data() + b;
+    const char* const end = rest_.data() + rest_.size();
+    const auto [stop, ec] = std::from_chars(begin, end, v);
+    if (ec != std::errc() || stop == begin || (stop != end && !is_space(*stop))) return false;
+    if constexpr (std::is_floating_point_v<T>)
+      if (!std::isfinite(v)) return false;  // left for the word's own message
+    rest_.remove_prefix(std::size_t(stop - rest_.data()));
+    return true;
+  }
+
   bool next_line() {
     if (next_ > text_.size()) return false;
     std::size_t end = text_.find('\n', next_);
@@ -249,7 +278,7 @@ void read_obj(string_view text, const std::string& display, MeshData& mesh) {
   for (string_view w = in.first_word(); !w.empty(); w = in.first_word()) {
     if (w == "v") {
       glm::dvec3 p;
-      for (int k = 0; k < 3; ++k) p[k] = in.coordinate(in.needed_word("3 vertex coordinates"));
+      for (int k = 0; k < 3; ++k) p[k] = in.needed_coordinate("3 vertex coordinates");
       mesh.vertices.push_back(p);
     } else if (w == "f") {
       face.clear();
@@ -329,7 +358,7 @@ void read_off(string_view text, const std::string& display, MeshData& mesh) {
     const string_view x = in.first_word();
     if (x.empty()) in.fail(end_of_file(v, nv, "vertices"));
     glm::dvec3 p(in.coordinate(x), 0, 0);
-    for (int k = 1; k < 3; ++k) p[k] = in.coordinate(in.needed_word("3 vertex coordinates"));
+    for (int k = 1; k < 3; ++k) p[k] = in.needed_coordinate("3 vertex coordinates");
     mesh.vertices.push_back(p);  // anything after x y z (normal, colour) is ignored
   }
   std::vector<std::uint32_t> face;
@@ -340,7 +369,7 @@ void read_off(string_view text, const std::string& display, MeshData& mesh) {
     if (n < 3) in.fail("face with fewer than 3 corners");
     face.clear();
     for (long long j = 0; j < n; ++j) {
-      const long long i = in.integer(in.needed_word("a vertex index"));
+      const long long i = in.needed_integer("a vertex index");
       if (i < 0 || i >= nv) in.fail(out_of_range(i, nv));
       face.push_back(static_cast<std::uint32_t>(i));
     }  // colour fields after the indices are ignored

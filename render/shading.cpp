@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "gmap/point_key.h"
 
@@ -87,6 +88,15 @@ void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t
     for (std::uint32_t c = 0; c < f.corner_count; ++c) points.insert(PointKey(scene.corner(f, c)));
   }
   if (points.empty()) return;
+  // Their box: a point outside it is none of them, with no hash to compute.
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const PointKey& k : points) {
+    lo = glm::min(lo, glm::dvec3(k.x, k.y, k.z));
+    hi = glm::max(hi, glm::dvec3(k.x, k.y, k.z));
+  }
+  const auto wanted_point = [&](const glm::dvec3& p) {
+    return glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)) && points.count(PointKey(p));
+  };
   struct CornerRef {
     glm::dvec3 point;
     std::size_t face;
@@ -101,7 +111,7 @@ void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t
     if (!smooth_object[f.object]) continue;
     for (std::uint32_t c = 0; c < f.corner_count; ++c) {
       signed char& w = point_wanted[scene.corners[f.first_corner + c]];
-      if (w < 0) w = points.count(PointKey(scene.corner(f, c))) ? 1 : 0;
+      if (w < 0) w = wanted_point(scene.corner(f, c)) ? 1 : 0;
       if (w) refs.push_back({scene.corner(f, c), i, c, newell(scene, f)});
     }
   }

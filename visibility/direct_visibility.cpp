@@ -258,8 +258,9 @@ class Pipeline {
 
   // Rule 1 with the primary beam's planes, in doubles but with a margin of
   // 1e-9 of each corner's distance to the eye (a million times the rounding
-  // error), so that it only skips work: a face it misses is culled exactly
-  // later, by the near and screen cuts.
+  // error; the L1 distance, no smaller and with no square root), so that it
+  // only skips work: a face it misses is culled exactly later, by the near
+  // and screen cuts.
   bool surely_outside(const std::vector<Vec3>& corners) const {
     const Camera& cam = scene_.camera;
     const double t = camera_.t();
@@ -267,7 +268,7 @@ class Pipeline {
     bool behind = true, left = true, right = true, up = true, down = true;
     for (const Vec3& c : corners) {
       const Vec3 q = c - cam.eye;
-      const double margin = 1e-9 * (glm::length(q) + std::fabs(cam.near));
+      const double margin = 1e-9 * (std::fabs(q.x) + std::fabs(q.y) + std::fabs(q.z) + std::fabs(cam.near));
       const double x = glm::dot(q, camera_.r()), y = glm::dot(q, camera_.u()), z = glm::dot(q, camera_.f());
       behind &= z < cam.near - margin;
       const double half_w = (cam.orthographic ? 1.0 : z) * t * a, half_h = (cam.orthographic ? 1.0 : z) * t;
