@@ -28,8 +28,8 @@ trap 'rm -rf "$work" data/scenes/.plain-bunny.json' EXIT
 
 source bench/timing.sh
 
-echo "| scene | triangles | info (s) | map (s) | map / info | load | 3-G-map | prepare | order+beams+paint | output | faces classified | regions | classified / region |"
-echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| scene | triangles | info (s) | map (s) | map / info | load | 3-G-map | volumes built | prepare | order+beams+paint | output | faces classified | regions | classified / region |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for scene in data/scenes/.plain-bunny.json "$work/sphere75k.json" "$work/city1000-street.json" "$work/city10000-street.json" \
              "$work/city1000-above.json" "$work/city10000-above.json" "$work/subpixel.json"; do
   name=$(basename "$scene" .json); name=${name#.plain-}
@@ -38,14 +38,15 @@ for scene in data/scenes/.plain-bunny.json "$work/sphere75k.json" "$work/city100
   faces=$(stat scene_faces "$work/m.json")
   load=$(stat seconds_load "$work/m.json")
   gmap=$(stat seconds_scene_map "$work/m.json")
+  volumes="$(stat scene_volumes_built "$work/m.json") / $(stat scene_volumes "$work/m.json")"
   prep=$(stat seconds_prepare "$work/m.json")
   order=$(stat seconds_order "$work/m.json")
   paint=$(stat seconds_paint "$work/m.json")
   out=$(stat seconds_output "$work/m.json")
   classified=$(stat faces_classified "$work/m.json")
   regions=$(grep -o '"id": ' "$work/m.json" | wc -l)
-  printf "| %s | %s | %.3f | %.3f | %.1f | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %s | %.1f |\n" "$name" "$faces" "$info" \
-    "$map" "$(echo "$map / $info" | bc -l)" "$load" "$gmap" "$prep" "$(echo "$order + $paint" | bc -l)" "$out" \
+  printf "| %s | %s | %.3f | %.3f | %.1f | %.3f | %.3f | %s | %.3f | %.3f | %.3f | %s | %s | %.1f |\n" "$name" "$faces" "$info" \
+    "$map" "$(echo "$map / $info" | bc -l)" "$load" "$gmap" "$volumes" "$prep" "$(echo "$order + $paint" | bc -l)" "$out" \
     "$classified" "$regions" \
     "$(echo "$classified / $regions" | bc -l)"
 done

@@ -31,6 +31,7 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
   const Scene& s = m.scene;
   m.welded.assign(s.corners.size(), 0);
   m.mate.assign(s.corners.size(), kNone);
+  m.welded_points.reserve(s.points.size());  // at most one per point
   std::vector<std::uint32_t> point_weld(s.points.size(), kNone);  // per scene point: welded id
   std::vector<std::uint32_t> parent(s.faces.size());              // union-find of faces sewn together
   for (std::uint32_t f = 0; f < parent.size(); ++f) parent[f] = f;
@@ -45,9 +46,8 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
     const auto first_id = std::uint32_t(m.welded_points.size());  // the object's welded ids follow
 
     // Welding by value, through the points' indices: corners sharing a
-    // point (a mesh's vertex) look it up once.
-    // The welded ids of the object's distinct points: open addressing in a
-    // power-of-two table at most half full (no allocation per point).
+    // point (a mesh's vertex) look it up once, in an open-addressing table
+    // of a power-of-two size, at most half full (no allocation per point).
     std::size_t slots = 2;
     while (slots < 2 * std::min(corners, s.points.size())) slots *= 2;
     std::vector<std::uint32_t> table(slots, kNone);

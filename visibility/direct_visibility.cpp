@@ -39,6 +39,9 @@ struct Piece {
   bool pending = false;              // `screen` not computed yet (the box is from doubles)
 };
 
+// |x| + |y| + |z|: at least the length, with no square root (for margins).
+double l1_norm(const Vec3& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
+
 // The exact supporting plane of a scene face: through three of its corners.
 struct FacePlane {
   CameraFrame::Hit hit;  // t = a(s) / b(s) along the sight line through s
@@ -219,7 +222,6 @@ class Pipeline {
   // Step 1: the backfaces rule, convex pieces, near cut, projection, screen cut.
   void prepare() {
     stats_.faces = scene_.faces.size();
-    planes_.resize(scene_.faces.size());
     std::vector<Vec3> corners;  // one buffer: most faces are culled here, and cheaply
     for (int f = 0; f < int(scene_.faces.size()); ++f) {
       const Face& face = scene_.faces[f];
@@ -268,7 +270,7 @@ class Pipeline {
     bool behind = true, left = true, right = true, up = true, down = true;
     for (const Vec3& c : corners) {
       const Vec3 q = c - cam.eye;
-      const double margin = 1e-9 * (std::fabs(q.x) + std::fabs(q.y) + std::fabs(q.z) + std::fabs(cam.near));
+      const double margin = 1e-9 * (l1_norm(q) + std::fabs(cam.near));
       const double x = glm::dot(q, camera_.r()), y = glm::dot(q, camera_.u()), z = glm::dot(q, camera_.f());
       behind &= z < cam.near - margin;
       const double half_w = (cam.orthographic ? 1.0 : z) * t * a, half_h = (cam.orthographic ? 1.0 : z) * t;
@@ -292,15 +294,17 @@ class Pipeline {
   }
 
   // Face f's plane, built when first compared (most pieces are hidden by
-  // a beam before any comparison needs it).
+  // a beam before any comparison needs it), kept by face: a few hundred of
+  // a scene's faces, not a slot for each.
   const FacePlane& plane(int f) {
-    if (!planes_[f]) {
+    auto it = planes_.find(f);
+    if (it == planes_.end()) {
       const Face& face = scene_.faces[f];
       std::vector<Vec3> corners;
       for (std::uint32_t k = 0; k < face.corner_count; ++k) corners.push_back(scene_.corner(face, k));
-      planes_[f] = plane_of(corners);
+      it = planes_.emplace(f, plane_of(corners)).first;
     }
-    return *planes_[f];
+    return it->second;
   }
 
   FacePlane plane_of(const std::vector<Vec3>& c) const {
@@ -325,12 +329,13 @@ class Pipeline {
       return view_.parent < 0 ? camera_.depth(p) - near : view_.through_n * (p - view_.through_at);
     };
     // In the eye's view, depths in doubles beyond the near plane by 1e-9 of
-    // the distance (a million times their rounding error) need no exact test.
+    // the distance (a million times their rounding error; L1, no smaller
+    // than the distance) need no exact test.
     bool all_beyond = view_.parent < 0;
     for (const auto& c : corners) {
       if (!all_beyond) break;
       const Vec3 q = c - camera_.camera().eye;
-      const double margin = 1e-9 * (glm::length(q) + std::fabs(scene_.camera.near));
+      const double margin = 1e-9 * (l1_norm(q) + std::fabs(scene_.camera.near));
       all_beyond = glm::dot(q, camera_.f()) - scene_.camera.near > margin;
     }
     if (!all_beyond) {
@@ -348,8 +353,8 @@ class Pipeline {
       const double depth = glm::dot(q, camera_.f());
       piece.nearest = std::min(piece.nearest, depth);
       piece.farthest = std::max(piece.farthest, depth);
-      // 1e-9 of the distance: a million times the error of the difference and the dot product.
-      piece.depth_margin = std::max(piece.depth_margin, 1e-9 * glm::length(q));
+      // 1e-9 of the distance (L1): a million times the error of the difference and the dot product.
+      piece.depth_margin = std::max(piece.depth_margin, 1e-9 * l1_norm(q));
     }
     // Most pieces are hidden by a beam before anything needs their exact
     // projection: an uncut piece of the eye's view waits for it, with a
@@ -725,7 +730,7 @@ class Pipeline {
   LabelTable& labels_;
   VisibilityStats& stats_;
   bool quiet_;
-  std::vector<std::optional<FacePlane>> planes_;
+  std::unordered_map<int, FacePlane> planes_;
   std::vector<Piece> pieces_;
   std::vector<int> order_;
   std::vector<bool> alive_;
