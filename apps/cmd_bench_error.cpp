@@ -45,7 +45,8 @@ const char* const kHelp =
     "(Markdown), --csv writes it as CSV, --plot PREFIX draws wall time against\n"
     "RMSE, log-log, one series per scene (and a point per scene for the fast\n"
     "kernel), to PREFIX.svg and PREFIX.png.\n"
-    "--threads is the ray tracer's (default: every core; the map runs on one).\n";
+    "--threads is the ray tracer's (default: every core; the map runs on one, with its\n"
+    "scene's 3-G-map topology found on a second thread beside it).\n";
 
 constexpr double kOff = 1.0 / 255;  // one step of an 8-bit channel
 

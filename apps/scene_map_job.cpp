@@ -48,15 +48,15 @@ SceneMapJob run_scene_map(const Options& options) {
   };
   Scene scene = load_scene_option(options, options.positional()[0], job.width, job.height);
   const double load = lap();
-  job.scene = std::make_unique<SceneMap>(std::move(scene));
-  const double scene_map = lap();
+  job.scene = std::make_unique<SceneMap>(std::move(scene));  // its topology is found beside the pipeline
+  lap();
   DirectVisibility visibility =
       compute_direct_visibility(*job.scene, job.width, job.height, kernel, options.flag("--quiet"));
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   lap();
   job.map.shading = shading_of(job.scene->scene(), job.map);
   job.map.stats.push_back({"seconds_load", load});
-  job.map.stats.push_back({"seconds_scene_map", scene_map});
+  job.map.stats.push_back({"seconds_scene_map", job.scene->topology_seconds()});  // on its own thread
   // The 3-G-map makes a volume's darts when the map first names one of its faces.
   job.map.stats.push_back({"scene_volumes", double(job.scene->volume_count())});
   job.map.stats.push_back({"scene_volumes_built", double(job.scene->volumes_built())});

@@ -2,6 +2,9 @@
 // walked: it pulls CGAL's map templates into the translation unit.
 #pragma once
 
+#include <exception>
+#include <thread>
+
 #include <CGAL/Cell_attribute.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Linear_cell_complex_for_generalized_map.h>
@@ -41,12 +44,14 @@ using SceneLcc = CGAL::Linear_cell_complex_for_generalized_map<
     3, 3, CGAL::Linear_cell_complex_traits<3, CGAL::Epick>, SceneLccItems>;
 using SceneDart = SceneLcc::Dart_handle;  // CGAL 5.5 name, hidden here
 
-// The scene's topology is found when the map is made (welded vertices,
-// which edge sides are sewn, which faces form one volume); the darts of a
-// volume are made when first needed, so that a view that names a few faces
-// of a big scene pays for their volumes only.
+// The scene's topology (welded vertices, which edge sides are sewn, which
+// faces form one volume) is found by a worker thread started with the map
+// and joined by the first query; the darts of a volume are made when first
+// needed, so that a view that names a few faces of a big scene pays for
+// their volumes only.
 struct SceneMap::Impl {
-  Scene scene;
+  ~Impl();
+  Scene scene;  // read by both threads, written by neither
   std::vector<std::uint32_t> welded;        // per scene corner: welded vertex id
   std::vector<Vec3> welded_points;          // per welded vertex
   std::vector<std::uint32_t> mate;          // per corner c (edge c -> c+1): the sewn side's corner, or ~0
@@ -60,6 +65,11 @@ struct SceneMap::Impl {
   std::vector<SceneDart> face_dart;         // per scene face: the dart at corner 0, once built
   std::vector<SceneDart> corner_dart;       // per corner c: the dart at c on edge c -> c+1, once built
 
+  std::thread worker;            // running find_topology()
+  std::exception_ptr failure;    // what it threw
+  double topology_seconds = 0;   // its duration
+  void find_topology();
+  void ready();                  // joins the worker (rethrowing its failure)
   void build(std::uint32_t volume);
   void build_all();
 };

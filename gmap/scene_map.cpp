@@ -1,6 +1,9 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <system_error>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -26,8 +29,43 @@ std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
 }  // namespace
 
 SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
-  m.scene = std::move(scene);
+  impl_->scene = std::move(scene);
+  // The topology is found beside the caller's work on the scene (a view's
+  // culling and painting read only the scene); without a thread, here.
+  Impl* const m = impl_.get();
+  try {
+    m->worker = std::thread([m] {
+      try {
+        const auto start = std::chrono::steady_clock::now();
+        m->find_topology();
+        m->topology_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      } catch (...) {
+        m->failure = std::current_exception();
+      }
+    });
+  } catch (const std::system_error&) {
+    const auto start = std::chrono::steady_clock::now();
+    m->find_topology();
+    m->topology_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+}
+
+double SceneMap::topology_seconds() const {
+  impl_->ready();
+  return impl_->topology_seconds;
+}
+
+void SceneMap::Impl::ready() {
+  if (worker.joinable()) worker.join();
+  if (failure) std::rethrow_exception(std::exchange(failure, nullptr));
+}
+
+SceneMap::Impl::~Impl() {
+  if (worker.joinable()) worker.join();
+}
+
+void SceneMap::Impl::find_topology() {
+  Impl& m = *this;
   const Scene& s = m.scene;
   m.welded.assign(s.corners.size(), 0);
   m.mate.assign(s.corners.size(), kNone);
@@ -218,6 +256,7 @@ SceneMap& SceneMap::operator=(SceneMap&&) noexcept = default;
 const Scene& SceneMap::scene() const { return impl_->scene; }
 
 SceneMapStats SceneMap::stats() const {
+  impl_->ready();
   impl_->build_all();
   const Impl& m = *impl_;
   SceneMapStats st;
@@ -248,6 +287,7 @@ SceneMapStats SceneMap::stats() const {
 }
 
 std::vector<SceneVolume> SceneMap::volumes() const {
+  impl_->ready();
   impl_->build_all();
   const SceneLcc& lcc = impl_->lcc;
   std::vector<SceneVolume> out;
@@ -278,17 +318,23 @@ std::vector<SceneVolume> SceneMap::volumes() const {
   return out;
 }
 
-std::size_t SceneMap::volume_count() const { return impl_->built.size(); }
+std::size_t SceneMap::volume_count() const {
+  impl_->ready();
+  return impl_->built.size();
+}
 
 std::size_t SceneMap::volumes_built() const {
+  impl_->ready();
   return std::size_t(std::count(impl_->built.begin(), impl_->built.end(), 1));
 }
 
 std::uint32_t SceneMap::vertex(int face, std::uint32_t k) const {
+  impl_->ready();
   return impl_->welded[impl_->scene.faces[face].first_corner + k];
 }
 
 int SceneMap::neighbour(int face, std::uint32_t k) const {
+  impl_->ready();
   impl_->build(impl_->volume_of[face]);
   const SceneLcc& lcc = impl_->lcc;
   SceneLcc::Dart_const_handle d = impl_->face_dart[face];
@@ -298,6 +344,7 @@ int SceneMap::neighbour(int face, std::uint32_t k) const {
 }
 
 bool SceneMap::is_valid(std::vector<std::string>* problems) const {
+  impl_->ready();
   impl_->build_all();
   const Impl& m = *impl_;
   const SceneLcc& lcc = m.lcc;

@@ -12,10 +12,12 @@
 //   left unsewn;
 // - nothing is 3-sewn: one 3-cell per connected component of an object's
 //   faces, its attribute naming the object.
-// The topology is computed on construction; the darts of a 3-cell are made
-// when a query first needs them (neighbour() builds the face's 3-cell;
-// stats(), volumes() and is_valid() build them all). Queries are const but
-// may build: a SceneMap is not to be queried from two threads at once.
+// The topology is computed from construction on, by a worker thread that
+// the first query (anything but scene()) waits for; the darts of a 3-cell
+// are made when a query first needs them (neighbour() builds the face's
+// 3-cell; stats(), volumes() and is_valid() build them all). Queries are
+// const but may build: a SceneMap is not to be queried from two threads at
+// once.
 #pragma once
 
 #include <cstddef>
@@ -57,6 +59,9 @@ class SceneMap {
   // CGAL's is_valid() plus our invariants; each broken one is a line in
   // `problems` (if given).
   bool is_valid(std::vector<std::string>* problems = nullptr) const;
+
+  // The time the topology took on its worker thread (beside the caller).
+  double topology_seconds() const;
 
   // Volumes (3-cells) in all, and how many have their darts made so far.
   std::size_t volume_count() const;

@@ -163,6 +163,19 @@ TEST(SceneMap, VolumesAreBuiltWhenFirstNeeded) {
   EXPECT_TRUE(lazy.is_valid());
 }
 
+// The topology is found on a worker thread: the scene is readable at once,
+// and a map moved (or moved over) while it works answers as any other.
+TEST(SceneMap, MovedWhileItsTopologyIsFound) {
+  SceneMap first(scene_with_objects(mesh_object("bunny", "bunny.obj")));
+  EXPECT_EQ(first.scene().faces.size(), 3674u);  // no wait for the worker
+  SceneMap second(std::move(first));
+  SceneMap third(scene_with_objects(mesh_object("cube", "ch-C-cube.obj")));
+  third = std::move(second);  // the cube's map, perhaps still working, goes
+  EXPECT_GT(third.topology_seconds(), 0);
+  EXPECT_EQ(third.stats().cells[2], 3674u);
+  EXPECT_TRUE(third.is_valid());
+}
+
 TEST(SceneMap, NonManifoldEdgeIsCountedAndLeftUnsewn) {
   // Three triangles on the edge (0,0,0)-(1,0,0), like pages of a book.
   const SceneMap map(scene_with_objects(
