@@ -747,6 +747,67 @@ class Pipeline {
   std::vector<CellState> cell_state_;
 };
 
+// Convex polygons of one shadow (one face, one light) merged where two
+// share an edge by its very endpoints (neighbouring occluders' shadows
+// share their corners' point objects), lie on its two sides and their union
+// stays strictly convex: painting the union labels what painting each does,
+// with the edge between them never inserted. Counter-clockwise on return.
+void merge_convex_neighbours(std::vector<std::vector<ExactPoint2>>& polygons) {
+  for (auto& p : polygons)
+    if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::reverse(p.begin(), p.end());
+  auto id = [](const ExactPoint2& p) { return p.rep().id(); };
+  // Directed edge (a, b) by its endpoints' identities -> the polygon it is in.
+  std::map<std::pair<std::ptrdiff_t, std::ptrdiff_t>, std::size_t> edges;
+  auto enter = [&](std::size_t i, bool in) {
+    const auto& p = polygons[i];
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const auto key = std::make_pair(id(p[k]), id(p[(k + 1) % p.size()]));
+      if (in) edges[key] = i;
+      else edges.erase(key);
+    }
+  };
+  for (std::size_t i = 0; i < polygons.size(); ++i) enter(i, true);
+  std::vector<char> alive(polygons.size(), 1);
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    bool merged = true;
+    while (alive[i] && merged) {
+      merged = false;
+      const auto& p = polygons[i];
+      for (std::size_t k = 0; k < p.size() && !merged; ++k) {
+        const std::size_t n = p.size();
+        const auto it = edges.find({id(p[(k + 1) % n]), id(p[k])});  // the same edge, the other way round
+        if (it == edges.end() || it->second == i || !alive[it->second]) continue;
+        const std::size_t j = it->second;
+        const auto& q = polygons[j];
+        const std::size_t m = q.size();
+        std::size_t l = 0;  // q[l] = p[k + 1], q[l + 1] = p[k]
+        while (!q[l].rep().identical(p[(k + 1) % n].rep())) ++l;
+        // p from p[k + 1] round to p[k], then q after p[k] round to before p[k + 1].
+        std::vector<ExactPoint2> u;
+        for (std::size_t t = 1; t <= n; ++t) u.push_back(p[(k + t) % n]);
+        for (std::size_t t = 2; t < m; ++t) u.push_back(q[(l + t) % m]);
+        const std::size_t un = u.size(), a = n - 1, b = un - 1;  // u[a] = p[k], u[b] before u[0] = p[k + 1]
+        if (CGAL::orientation(u[a - 1], u[a], u[(a + 1) % un]) != CGAL::LEFT_TURN ||
+            CGAL::orientation(u[b], u[0], u[1]) != CGAL::LEFT_TURN)
+          continue;
+        enter(i, false);
+        enter(j, false);
+        alive[j] = 0;
+        polygons[i] = std::move(u);
+        enter(i, true);
+        merged = true;
+      }
+    }
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < polygons.size(); ++i)
+    if (alive[i]) {
+      if (kept != i) polygons[kept] = std::move(polygons[i]);
+      ++kept;
+    }
+  polygons.resize(kept);
+}
+
 const Material& material_of(const Scene& scene, int face) {
   return scene.materials[scene.objects[scene.faces[face].object].material];
 }
@@ -870,8 +931,9 @@ class Effects {
       const View& view = views_.at(labels[b].parent);
       const std::vector<ImageMap::LabelBox>& where = shows[b];
       ShadowPoints shared;
+      std::vector<std::vector<ExactPoint2>> screens;
       for (const auto& polygon : cache.at({labels[b].face, i}).polygons) {
-        const std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared);
+        std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared);
         if (screen.empty()) continue;
         double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
         for (const auto& p : screen) {
@@ -886,6 +948,12 @@ class Effects {
           ++out_.shadow.culled;
           continue;
         }
+        screens.push_back(std::move(screen));
+      }
+      const std::size_t cast_polygons = screens.size();
+      merge_convex_neighbours(screens);
+      out_.shadow.merged += cast_polygons - screens.size();
+      for (const auto& screen : screens) {
         out_.map.paint(screen, [&, b = b, i = i](int existing) {
           ImageMap::Comparison c;
           const int nl = existing < 0 ? -1 : labels.with_light_off(existing, b, i, lights_);
@@ -1147,6 +1215,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});
   out.stats.push_back({"light_covered_pieces", double(visibility.shadow.covered)});
   out.stats.push_back({"shadow_polygons_culled", double(visibility.shadow.culled)});
+  out.stats.push_back({"shadow_polygons_merged", double(visibility.shadow.merged)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   out.flags.push_back({"exact_kernel", visibility.kernel == Kernel::exact});
   return out;

@@ -18,6 +18,7 @@ struct ShadowStats {
   std::size_t polygons = 0;    // shadow polygons cast
   std::size_t covered = 0;     // pieces wholly hidden from the light by one face
   std::size_t culled = 0;      // shadow polygons far from where their face shows
+  std::size_t merged = 0;      // shadow polygons painted as part of a neighbour's (one edge shared)
 };
 
 // A corner of a shadow polygon, given by the point of the occluder that

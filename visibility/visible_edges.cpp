@@ -30,6 +30,17 @@ int edge_under(const Scene& scene, const CameraFrame& camera, int f, const glm::
   return -1;
 }
 
+// The scene faces made from face f's source polygon, [first, last): a
+// non-planar polygon's pieces, consecutive in Scene::faces. A region shows
+// a source polygon, and which of its pieces' labels it kept depends on the
+// order things were painted and merged in: its edges may be any piece's.
+std::pair<int, int> pieces_of(const Scene& scene, int f) {
+  int first = f, last = f + 1;
+  while (first > 0 && scene.faces[first - 1].source == scene.faces[f].source) --first;
+  while (last < int(scene.faces.size()) && scene.faces[last].source == scene.faces[f].source) ++last;
+  return {first, last};
+}
+
 }  // namespace
 
 std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
@@ -50,12 +61,17 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
     EdgeKind kind = EdgeKind::silhouette;
     for (const int f : {e.left, e.right}) {
       if (f < 0) continue;
-      const int k = edge_under(scene, camera, f, mid);
-      if (k < 0) continue;
-      const int across = map.neighbour(f, std::uint32_t(k));
       const int other = f == e.left ? e.right : e.left;
-      if (across >= 0 && across == other) kind = EdgeKind::crease;
-      else if (across < 0 && kind != EdgeKind::crease) kind = EdgeKind::boundary;
+      const auto [first, last] = pieces_of(scene, f);
+      for (int g = first; g < last; ++g) {
+        const int k = edge_under(scene, camera, g, mid);
+        if (k < 0) continue;
+        const int across = map.neighbour(g, std::uint32_t(k));
+        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source)
+          kind = EdgeKind::crease;
+        else if (across < 0 && kind != EdgeKind::crease)
+          kind = EdgeKind::boundary;
+      }
     }
     kinds.push_back(kind);
   }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -313,6 +314,17 @@ TEST(Effects, GlassSlabShadowsOnTheEyesFaces) { check_data_scene("glass-slab", 6
 TEST(Effects, PolyhedraShadows) { check_data_scene("polyhedra", 4); }
 TEST(Effects, TeapotShadows) { check_data_scene("teapot", 4); }
 TEST(Effects, BunnyShadows) { check_data_scene("bunny", 3); }
+
+// Neighbouring occluders' shadows on one face share edges by their very
+// corners: they are painted merged where their union stays convex (the
+// data-scene checks above run on such maps).
+TEST(Effects, NeighbouringShadowsArePaintedMerged) {
+  const Scene scene = load_scene(test::data_path("scenes/polyhedra.json"), nullptr);
+  const MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height);
+  std::map<std::string, double> stats(map.stats.begin(), map.stats.end());
+  EXPECT_GT(stats.at("shadow_polygons_merged"), 0);
+  EXPECT_LT(stats.at("shadow_polygons_merged"), stats.at("shadow_polygons"));
+}
 
 // A hand-made scene: a floor, a box and lights, seen from above at an angle.
 std::string scene_json(const std::string& lights, const std::string& objects) {

@@ -1,0 +1,98 @@
+// Edge kinds (visibility/visible_edges.h): from the 3-G-map's sewing of the
+// faces on the two sides, whichever piece of a split polygon a side's label
+// names, and on whole maps.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "gmap/scene_map.h"
+#include "support/reference_map_checks.h"
+#include "visibility/direct_visibility.h"
+#include "visibility/visible_edges.h"
+
+namespace faisceau {
+namespace {
+
+using namespace reference;
+
+// One object: a non-planar quad (split into two triangles, source 0) and a
+// planar quad (source 1) sharing the edge (1,0,0)-(1,1,0.2).
+Scene split_quad_and_neighbour() {
+  return scene_from_json(
+      R"({"camera": {"eye": [1, 0.5, 5], "look_at": [1, 0.5, 0], "fov_y_deg": 40, "width": 64, "height": 48},
+          "materials": {"m": {"color": [1, 1, 1]}},
+          "objects": [{"name": "o", "material": "m", "polygons": [
+                         [[0,0,0],[1,0,0],[1,1,0.2],[0,1,0]], [[1,0,0],[2,0,0],[2,1,0.2],[1,1,0.2]]]}]})");
+}
+
+bool has_corner(const Scene& s, int face, const Vec3& p) {
+  for (std::uint32_t k = 0; k < s.faces[face].corner_count; ++k)
+    if (s.corner(s.faces[face], k) == p) return true;
+  return false;
+}
+
+// A region shows a source polygon and keeps one of its pieces' labels,
+// whichever painting and merging left: the shared edge is a crease from
+// either piece, not only from the one it bounds.
+TEST(VisibleEdges, CreaseFromEitherPieceOfASplitPolygon) {
+  const SceneMap map(split_quad_and_neighbour());
+  const Scene& s = map.scene();
+  ASSERT_EQ(s.faces.size(), 3u);
+  ASSERT_EQ(s.faces[0].source, 0);
+  ASSERT_EQ(s.faces[1].source, 0);
+  ASSERT_EQ(s.faces[2].source, 1);
+  const Vec3 p(1, 0, 0), q(1, 1, 0.2);
+  const int bounding = has_corner(s, 0, p) && has_corner(s, 0, q) ? 0 : 1;
+  const int other_piece = 1 - bounding;
+  ASSERT_FALSE(has_corner(s, other_piece, p) && has_corner(s, other_piece, q));
+  const CameraFrame camera(s.camera, 64, 48);
+  LabelledEdge e;
+  ASSERT_TRUE(camera.project_approx(p, e.a.x, e.a.y));
+  ASSERT_TRUE(camera.project_approx(q, e.b.x, e.b.y));
+  e.right = 2;
+  for (const int piece : {bounding, other_piece}) {
+    e.left = piece;
+    EXPECT_EQ(edge_kinds(map, camera, {e}, {}).front(), EdgeKind::crease) << "left label: piece " << piece;
+  }
+  // Against the background the quad's outline is a boundary (no face of
+  // the object shares it), from either piece too.
+  const Vec3 r(0, 0, 0);
+  LabelledEdge outline;
+  ASSERT_TRUE(camera.project_approx(r, outline.a.x, outline.a.y));
+  ASSERT_TRUE(camera.project_approx(p, outline.b.x, outline.b.y));
+  outline.right = ImageMap::kBackground;
+  for (const int piece : {0, 1}) {
+    outline.left = piece;
+    EXPECT_EQ(edge_kinds(map, camera, {outline}, {}).front(), EdgeKind::boundary) << "left label: piece " << piece;
+  }
+}
+
+// A closed convex polyhedron seen from outside: every edge between two of
+// its faces is a crease, every edge against the background a silhouette.
+TEST(VisibleEdges, ClosedPolyhedronHasCreasesInsideAndSilhouettesAround) {
+  const Scene scene = scene_from_json(
+      R"({"camera": {"eye": [3, 2.5, 4], "look_at": [0, 0, 0], "fov_y_deg": 40, "width": 96, "height": 72},
+          "materials": {"m": {"color": [1, 1, 1]}},
+          "objects": [{"name": "cube", "material": "m", "backfaces": "culled", "mesh": "../meshes/ch-C-cube.obj"}]})");
+  const SceneMap scene_map{Scene(scene)};
+  DirectVisibility visibility = compute_direct_visibility(scene_map, 96, 72);
+  const MapData map = direct_map_data(scene_map, visibility, 96, 72);
+  ASSERT_TRUE(map.edges.has_value());
+  std::map<int, bool> background;  // region id -> shows the background
+  for (const Region& r : map.regions) background[r.id] = r.path.empty();
+  std::map<EdgeKind, int> count;
+  for (const MapEdge& e : *map.edges) {
+    ++count[e.kind];
+    if (e.left < 0 || e.right < 0) {  // the screen border
+      EXPECT_EQ(e.kind, EdgeKind::screen);
+      continue;
+    }
+    EXPECT_EQ(e.kind, background[e.left] || background[e.right] ? EdgeKind::silhouette : EdgeKind::crease);
+  }
+  EXPECT_EQ(count[EdgeKind::crease], 3);  // three faces seen, meeting at a corner
+  EXPECT_EQ(count[EdgeKind::silhouette], 6);
+  EXPECT_EQ(count[EdgeKind::screen], 4);
+}
+
+}  // namespace
+}  // namespace faisceau
