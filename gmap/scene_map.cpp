@@ -36,17 +36,13 @@ SceneMap::SceneMap(Scene scene) : impl_(std::make_unique<Impl>()) {
   try {
     m->worker = std::thread([m] {
       try {
-        const auto start = std::chrono::steady_clock::now();
         m->find_topology();
-        m->topology_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       } catch (...) {
         m->failure = std::current_exception();
       }
     });
   } catch (const std::system_error&) {
-    const auto start = std::chrono::steady_clock::now();
     m->find_topology();
-    m->topology_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 }
 
@@ -65,6 +61,7 @@ SceneMap::Impl::~Impl() {
 }
 
 void SceneMap::Impl::find_topology() {
+  const auto start = std::chrono::steady_clock::now();
   Impl& m = *this;
   const Scene& s = m.scene;
   m.welded.assign(s.corners.size(), 0);
@@ -166,6 +163,7 @@ void SceneMap::Impl::find_topology() {
   for (std::uint32_t f = 0; f < s.faces.size(); ++f) m.volume_faces[fill[m.volume_of[f]]++] = f;
   m.built.assign(volumes, 0);
   m.face_dart.assign(s.faces.size(), SceneDart());
+  m.topology_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void SceneMap::Impl::build(std::uint32_t volume) {
