@@ -117,12 +117,11 @@ class SegmentTraits : public CGAL::Arr_segment_traits_2<Exact> {
 using Segment = SegmentTraits::Curve_2;
 // Face data: the label (ImageMap::kBackground, a scene face, or kOutside
 // for the unbounded face around the screen). Halfedge data: see EdgeData.
+// (Which inserted segment an edge lies on needs no data of its own: the
+// pieces of one segment share its supporting line object, see
+// ImageMap::Impl::segment.)
 struct EdgeData {
   bool fixed = false;  // the screen border or the construction grid: painting never removes it
-  // The inserted segment the edge lies on, by the identities of its two
-  // endpoints (ordered), so that walking along a segment needs no exact
-  // collinearity test; 0, 0 when unknown.
-  std::ptrdiff_t s0 = 0, s1 = 0;
 };
 using Arrangement =
     CGAL::Arrangement_2<SegmentTraits, CGAL::Arr_extended_dcel<SegmentTraits, char, EdgeData, int>>;

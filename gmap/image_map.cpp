@@ -12,6 +12,7 @@
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Polygon_2_algorithms.h>
 
+#include "gmap/construction_grid.h"
 #include "gmap/image_arrangement.h"
 
 namespace faisceau {
@@ -41,17 +42,22 @@ bool backwards(const ExactPoint2& v, const ExactPoint2& t, const ExactPoint2& b)
 // which tightens once the exact value has been computed).
 std::ptrdiff_t identity(const ExactPoint2& p) { return p.rep().id(); }
 
-// Faces created by a split keep the label of the face they came from, and
+// Faces created by a split keep the label of the face they came from (and,
+// while a paint is being resolved, its cover: the polygons over it), and
 // new vertices enter an index by the identity of their point, so that a
 // point the caller passes again (the same exact object, e.g. a mesh vertex
 // shared by neighbouring faces) is found without an exact comparison.
 class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
  public:
   explicit Bookkeeper(Arrangement& arr) : CGAL::Arr_observer<Arrangement>(arr) {}
-  void after_split_face(Face_handle f, Face_handle new_f, bool) override { new_f->set_data(f->data()); }
-  void after_create_edge(Halfedge_handle e) override {
-    e->set_data(current);
-    e->twin()->set_data(current);
+  void after_split_face(Face_handle f, Face_handle new_f, bool) override {
+    new_f->set_data(f->data());
+    const auto it = cover_of.find(&*f);
+    if (it == cover_of.end()) return;
+    cover_of.emplace(&*new_f, it->second);
+    covered.push_back(new_f);
+    dirty.push_back(f);
+    dirty.push_back(new_f);
   }
   void after_split_edge(Halfedge_handle e1, Halfedge_handle e2) override {
     e2->set_data(e1->data());
@@ -66,7 +72,11 @@ class Bookkeeper : public CGAL::Arr_observer<Arrangement> {
   // Before the arrangement removes v.
   void forget(Vertex_handle v) { vertices.erase(identity(v->point())); }
 
-  EdgeData current;  // what edges created now lie on
+  // While a paint is resolved: each face under the polygons, with the
+  // index of its cover (faces split from one share it), and the faces
+  // whose label is to be worked out (again).
+  std::unordered_map<const void*, std::uint32_t> cover_of;
+  std::vector<Face_handle> covered, dirty;
 
  private:
   std::unordered_map<std::ptrdiff_t, Vertex_handle> vertices;
@@ -113,22 +123,13 @@ class GridLocator {
 
   GridLocator(Arrangement& arr, const Bookkeeper& book) : arr_(&arr), book_(&book) {}
 
-  // Grid lines at i·cell for 0 <= i < nx, and the border at i = nx.
-  void reset(double cell, int nx, int ny, int width, int height) {
-    cell_ = cell;
-    nx_ = nx;
-    ny_ = ny;
-    corners_.assign(std::size_t(nx + 1) * (ny + 1), Vertex_handle());
-    auto index = [&](const ExactFT& c, int n, int size) {
-      if (c == ExactFT(size)) return n;
-      const int i = int(std::lround(CGAL::to_double(c) / cell));
-      return i >= 0 && i < n && ExactFT(i * cell) == c ? i : -1;
-    };
-    for (auto v = arr_->vertices_begin(); v != arr_->vertices_end(); ++v) {
-      const int i = index(v->point().x(), nx, width), j = index(v->point().y(), ny, height);
-      if (i >= 0 && j >= 0) corners_[std::size_t(j) * (nx + 1) + i] = v;
-    }
-    CGAL_assertion(std::find(corners_.begin(), corners_.end(), Vertex_handle()) == corners_.end());
+  // The grid's corners, once its lines are in the map: every vertex then
+  // in the map is one (all at double coordinates).
+  void reset(const ConstructionGrid& grid) {
+    grid_ = &grid;
+    corners_.clear();
+    for (auto v = arr_->vertices_begin(); v != arr_->vertices_end(); ++v)
+      corners_.emplace(std::make_pair(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())), v);
   }
 
   // A vertex near the points to come (the other end of the segment being
@@ -180,25 +181,42 @@ class GridLocator {
   }
 
  private:
+  // The corner of p's grid cell nearest to p.
   Vertex_handle corner(const ExactPoint2& p) const {
-    const int i = std::clamp(int(std::lround(CGAL::to_double(p.x()) / cell_)), 0, nx_);
-    const int j = std::clamp(int(std::lround(CGAL::to_double(p.y()) / cell_)), 0, ny_);
-    return corners_[std::size_t(j) * (nx_ + 1) + i];
+    const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y());
+    const ConstructionGrid::Cell& c = grid_->cells()[grid_->cell_at(x, y)];
+    const double cx = x - c.x0 < c.x1 - x ? c.x0 : c.x1, cy = y - c.y0 < c.y1 - y ? c.y0 : c.y1;
+    const auto it = corners_.find({cx, cy});
+    CGAL_assertion(it != corners_.end());
+    return it == corners_.end() ? Vertex_handle() : it->second;
   }
 
+  struct PairHash {
+    std::size_t operator()(const std::pair<double, double>& p) const {
+      return std::hash<double>()(p.first) * 0x9E3779B97F4A7C15ull ^ std::hash<double>()(p.second);
+    }
+  };
   Arrangement* arr_;
   const Bookkeeper* book_;
-  double cell_ = 1;
-  int nx_ = 1, ny_ = 1;
-  std::vector<Vertex_handle> corners_;
+  const ConstructionGrid* grid_ = nullptr;
+  std::unordered_map<std::pair<double, double>, Vertex_handle, PairHash> corners_;
 };
 
-// The key of segment a-b in EdgeData.
-EdgeData segment_key(const ExactPoint2& a, const ExactPoint2& b) {
+// A segment by the identities of its endpoints, in either direction.
+using SegmentKey = std::pair<std::ptrdiff_t, std::ptrdiff_t>;
+SegmentKey segment_key(const ExactPoint2& a, const ExactPoint2& b) {
   const std::ptrdiff_t i = identity(a), j = identity(b);
-  return {false, std::min(i, j), std::max(i, j)};
+  return {std::min(i, j), std::max(i, j)};
 }
-bool on_segment(const EdgeData& d, const EdgeData& key) { return d.s0 == key.s0 && d.s1 == key.s1 && d.s0 != 0; }
+struct SegmentKeyHash {
+  std::size_t operator()(const SegmentKey& k) const {
+    return std::hash<std::ptrdiff_t>()(k.first) * 0x9E3779B97F4A7C15ull ^ std::hash<std::ptrdiff_t>()(k.second);
+  }
+};
+
+// Does the edge lie on the segment whose supporting line is `line`? The
+// pieces of an inserted segment keep its line object.
+bool on_line(Halfedge_handle h, const Exact::Line_2& line) { return h->curve().line().rep().identical(line.rep()); }
 
 // The outgoing halfedge of v whose target is the identical point `b`.
 Halfedge_handle edge_to(Vertex_handle v, const ExactPoint2& b) {
@@ -212,168 +230,6 @@ Halfedge_handle edge_to(Vertex_handle v, const ExactPoint2& b) {
 }
 
 }  // namespace
-
-struct ImageMap::Impl {
-  Arrangement arr;
-  Bookkeeper book{arr};
-  GridLocator locator{arr, book};
-
-  Vertex_handle vertex_at(const ExactPoint2& p) {
-    const Vertex_handle v = book.identical(p);
-    if (v != Vertex_handle()) return v;
-    const auto located = locator.locate(p);
-    const Vertex_const_handle* found = boost::get<Vertex_const_handle>(&located);
-    CGAL_assertion(found != nullptr);
-    return arr.non_const_handle(*found);
-  }
-
-  // Inserts segment a-b unless a chain of edges from these very points
-  // already covers it (the common case of an edge shared by two mesh
-  // faces, perhaps cut by the grid or other edges since).
-  void insert(const ExactPoint2& a, const ExactPoint2& b) {
-    Vertex_handle v = book.identical(a), previous;
-    while (v != Vertex_handle()) {
-      const Halfedge_handle h = next_along(v, previous, a, b);
-      if (h == Halfedge_handle()) break;
-      previous = v;
-      v = h->target();
-      if (v->point().rep().identical(b.rep())) return;
-    }
-    // Keep the endpoints alive: their identities name the segment's edges.
-    anchors.push_back(a);
-    anchors.push_back(b);
-    book.current = segment_key(a, b);
-    locator.hint = book.identical(b);
-    if (locator.hint == Vertex_handle()) locator.hint = book.identical(a);
-    CGAL::insert(arr, Segment(a, b), locator);
-    locator.hint = Vertex_handle();
-    book.current = EdgeData();
-  }
-  std::vector<ExactPoint2> anchors;
-
-  // The next halfedge from v along the segment a -> b (b not reached yet;
-  // `previous` the vertex the walk came from), or none.
-  Halfedge_handle next_along(Vertex_handle v, Vertex_handle previous, const ExactPoint2& a,
-                             const ExactPoint2& b) {
-    if (v->is_isolated()) return Halfedge_handle();
-    const Halfedge_handle direct = edge_to(v, b);
-    if (direct != Halfedge_handle()) return direct;
-    // An edge created by inserting a-b itself lies on it: no test needed.
-    const EdgeData key = segment_key(a, b);
-    {
-      auto around = v->incident_halfedges();
-      const auto first = around;
-      do {
-        const Halfedge_handle out = around->twin();
-        if (on_segment(out->data(), key) && out->target() != previous) return out;
-      } while (++around != first);
-    }
-    // Candidates: outgoing edges that intervals cannot show off the line.
-    std::vector<Halfedge_handle> maybe;
-    auto around = v->incident_halfedges();
-    const auto first = around;
-    do {
-      const Halfedge_handle out = around->twin();
-      if (filtered_orientation(a, b, out->target()->point()) == CGAL::ZERO) maybe.push_back(out);
-    } while (++around != first);
-    for (const Halfedge_handle out : maybe) {
-      const ExactPoint2& t = out->target()->point();
-      if (backwards(v->point(), t, b)) continue;
-      if (CGAL::collinear(a, b, t) && CGAL::collinear_are_ordered_along_line(v->point(), t, b) &&
-          !equal_points(t, v->point()))
-        return out;
-    }
-    return Halfedge_handle();
-  }
-
-  // The halfedges along the polygon's boundary, each directed so that the
-  // polygon is on its left (the polygon is counter-clockwise).
-  std::vector<Halfedge_handle> boundary(const std::vector<ExactPoint2>& polygon) {
-    std::vector<Halfedge_handle> out;
-    const std::size_t n = polygon.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const ExactPoint2& a = polygon[k];
-      const ExactPoint2& b = polygon[(k + 1) % n];
-      Vertex_handle v = vertex_at(a), previous;
-      for (;;) {
-        const Halfedge_handle h = next_along(v, previous, a, b);
-        CGAL_assertion(h != Halfedge_handle());  // a -> b was inserted
-        out.push_back(h);
-        previous = v;
-        v = h->target();
-        if (equal_points(v->point(), b)) break;
-      }
-    }
-    return out;
-  }
-
-  // Faces inside the polygon: those left of its boundary and all reachable
-  // from them without crossing it.
-  std::vector<Face_handle> inside(const std::vector<Halfedge_handle>& boundary) {
-    std::unordered_set<const void*> wall;
-    for (const auto& h : boundary) {
-      wall.insert(&*h);
-      wall.insert(&*h->twin());
-    }
-    std::vector<Face_handle> faces;
-    std::unordered_set<const void*> seen;
-    for (const auto& h : boundary)
-      if (seen.insert(&*h->face()).second) faces.push_back(h->face());
-    for (std::size_t i = 0; i < faces.size(); ++i) {
-      const Face_handle f = faces[i];
-      auto visit_ccb = [&](Ccb_halfedge_circulator c) {
-        const auto first = c;
-        do {
-          if (!wall.count(&*c)) {
-            const Face_handle g = c->twin()->face();
-            if (seen.insert(&*g).second) faces.push_back(g);
-          }
-        } while (++c != first);
-      };
-      CGAL_assertion(!f->is_unbounded());  // the polygon is inside the screen
-      if (!f->is_unbounded()) visit_ccb(f->outer_ccb());
-      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit_ccb(*hole);
-    }
-    return faces;
-  }
-
-  // Removes the edges among `edges` whose two faces are `same`, then the
-  // vertices left isolated or in the middle of a straight edge. Returns the
-  // number of edges removed.
-  template <class Same>
-  std::size_t remove_redundant(const std::vector<Halfedge_handle>& edges, const Same& same) {
-    std::unordered_set<const void*> seen;
-    std::vector<Halfedge_handle> redundant;
-    for (const Halfedge_handle h : edges) {
-      if (!seen.insert(&*h).second || !seen.insert(&*h->twin()).second) continue;
-      if (!h->data().fixed && same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
-    }
-    std::unordered_set<const void*> touched_set;
-    std::vector<Vertex_handle> touched;
-    for (const Halfedge_handle h : redundant)
-      for (const Vertex_handle v : {h->source(), h->target()})
-        if (touched_set.insert(&*v).second) touched.push_back(v);
-    for (const Halfedge_handle h : redundant) arr.remove_edge(h, false, false);
-    for (const Vertex_handle v : touched) {
-      if (v->is_isolated()) {
-        book.forget(v);
-        arr.remove_isolated_vertex(v);
-      } else if (v->degree() == 2) {
-        const Halfedge_handle e1 = v->incident_halfedges();                     // ends at v
-        const Halfedge_handle e2 = std::next(v->incident_halfedges())->twin();  // starts at v
-        const ExactPoint2& a = e1->source()->point();
-        const ExactPoint2& c = e2->target()->point();
-        // Two edges on one inserted segment are collinear: no test needed.
-        const bool one_segment = on_segment(e1->data(), e2->data());
-        if (one_segment || (filtered_orientation(a, v->point(), c) == CGAL::ZERO && CGAL::collinear(a, v->point(), c))) {
-          book.forget(v);
-          arr.merge_edge(e1, e2, Segment(a, c));
-        }
-      }
-    }
-    return redundant.size();
-  }
-};
 
 namespace {
 
@@ -437,32 +293,386 @@ std::vector<ExactPoint2> clip_to_faces(const std::vector<ExactPoint2>& polygon,
 
 }  // namespace
 
-ImageMap::ImageMap(int width, int height, double cell) : impl_(std::make_unique<Impl>()) {
+struct ImageMap::Impl {
+  using Ring = ImageMap::Ring;
+  using Shape = std::vector<Ring>;  // rings with the shape on their left
+  Impl(int width, int height) : grid(width, height) {}
+  Arrangement arr;
+  Bookkeeper book{arr};
+  GridLocator locator{arr, book};
+  ConstructionGrid grid;
+
+  // The supporting line of every segment inserted, by its endpoints'
+  // identities (kept alive in `anchors`, so that identities are not
+  // reused). The segment traits copy a curve's line into its pieces when
+  // they split it, so an edge lies on an inserted segment iff it has that
+  // very line object: walking along a segment, or merging two of its
+  // pieces, needs no exact collinearity test.
+  std::unordered_map<SegmentKey, Exact::Line_2, SegmentKeyHash> lines;
+  std::vector<ExactPoint2> anchors;
+
+  // Segment a-b on its shared line (made, and the line computed, once).
+  Segment segment(const ExactPoint2& a, const ExactPoint2& b) {
+    const SegmentKey key = segment_key(a, b);
+    const auto it = lines.find(key);
+    if (it != lines.end()) return on(it->second, a, b);
+    anchors.push_back(a);
+    anchors.push_back(b);
+    Segment s(a, b);
+    lines.emplace(key, s.line());
+    return s;
+  }
+  // Segment a-c on `line`, which holds both (the constructor that checks
+  // it would evaluate exactly in builds with assertions).
+  static Segment on(const Exact::Line_2& line, const ExactPoint2& a, const ExactPoint2& c) {
+    return Segment(line, a, c, CGAL::compare_xy(a, c) == CGAL::SMALLER, line.is_vertical(), false);
+  }
+  const Exact::Line_2* line_of(const ExactPoint2& a, const ExactPoint2& b) const {
+    const auto it = lines.find(segment_key(a, b));
+    return it == lines.end() ? nullptr : &it->second;
+  }
+
+  Vertex_handle vertex_at(const ExactPoint2& p) {
+    const Vertex_handle v = book.identical(p);
+    if (v != Vertex_handle()) return v;
+    const auto located = locator.locate(p);
+    const Vertex_const_handle* found = boost::get<Vertex_const_handle>(&located);
+    CGAL_assertion(found != nullptr);
+    return arr.non_const_handle(*found);
+  }
+
+  // Is segment a-b already covered by a chain of edges from these very
+  // points (the common case of an edge shared by two mesh faces, perhaps
+  // cut by the grid or other edges since)?
+  bool present(const ExactPoint2& a, const ExactPoint2& b) {
+    Vertex_handle v = book.identical(a), previous;
+    while (v != Vertex_handle()) {
+      const Halfedge_handle h = next_along(v, previous, a, b);
+      if (h == Halfedge_handle()) return false;
+      previous = v;
+      v = h->target();
+      if (v->point().rep().identical(b.rep())) return true;
+    }
+    return false;
+  }
+
+  // Inserts segment a-b unless present, by a walk from a point near it
+  // (an endpoint already in the map, else `near`).
+  void insert(const ExactPoint2& a, const ExactPoint2& b, Vertex_handle near = Vertex_handle()) {
+    if (present(a, b)) return;
+    const Segment s = segment(a, b);
+    locator.hint = book.identical(b);
+    if (locator.hint == Vertex_handle()) locator.hint = book.identical(a);
+    if (locator.hint == Vertex_handle()) locator.hint = near;
+    CGAL::insert(arr, s, locator);
+    locator.hint = Vertex_handle();
+  }
+
+  // Inserts the edges of the polygons not present yet, all in one plane
+  // sweep (with the map's edges): cheaper than one walk each when there
+  // are many. Returns the number of segments inserted.
+  std::size_t insert_by_sweep(const std::vector<Shape>& shapes) {
+    std::vector<Segment> segments;
+    std::unordered_set<SegmentKey, SegmentKeyHash> seen;
+    for (const Shape& shape : shapes)
+      for (const Ring& ring : shape)
+        for (std::size_t k = 0; k < ring.size(); ++k) {
+          const ExactPoint2& a = ring[k];
+          const ExactPoint2& b = ring[(k + 1) % ring.size()];
+          if (!seen.insert(segment_key(a, b)).second || present(a, b)) continue;
+          segments.push_back(segment(a, b));
+        }
+    if (!segments.empty()) CGAL::insert(arr, segments.begin(), segments.end());
+    return segments.size();
+  }
+
+  // The next halfedge from v along the segment a -> b (b not reached yet;
+  // `previous` the vertex the walk came from), or none.
+  Halfedge_handle next_along(Vertex_handle v, Vertex_handle previous, const ExactPoint2& a,
+                             const ExactPoint2& b) {
+    if (v->is_isolated()) return Halfedge_handle();
+    const Halfedge_handle direct = edge_to(v, b);
+    if (direct != Halfedge_handle()) return direct;
+    // An edge created by inserting a-b itself lies on it: no test needed.
+    if (const Exact::Line_2* line = line_of(a, b)) {
+      auto around = v->incident_halfedges();
+      const auto first = around;
+      do {
+        const Halfedge_handle out = around->twin();
+        if (on_line(out, *line) && out->target() != previous) return out;
+      } while (++around != first);
+    }
+    // Candidates: outgoing edges that intervals cannot show off the line.
+    std::vector<Halfedge_handle> maybe;
+    auto around = v->incident_halfedges();
+    const auto first = around;
+    do {
+      const Halfedge_handle out = around->twin();
+      if (filtered_orientation(a, b, out->target()->point()) == CGAL::ZERO) maybe.push_back(out);
+    } while (++around != first);
+    for (const Halfedge_handle out : maybe) {
+      const ExactPoint2& t = out->target()->point();
+      if (backwards(v->point(), t, b)) continue;
+      if (CGAL::collinear(a, b, t) && CGAL::collinear_are_ordered_along_line(v->point(), t, b) &&
+          !equal_points(t, v->point()))
+        return out;
+    }
+    return Halfedge_handle();
+  }
+
+  // The halfedges along a shape's rings, each directed so that the shape
+  // is on its left (as its rings are).
+  std::vector<Halfedge_handle> boundary(const Shape& shape) {
+    std::vector<Halfedge_handle> out;
+    for (const Ring& ring : shape) boundary(ring, out);
+    return out;
+  }
+  void boundary(const Ring& ring, std::vector<Halfedge_handle>& out) {
+    const std::size_t n = ring.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const ExactPoint2& a = ring[k];
+      const ExactPoint2& b = ring[(k + 1) % n];
+      Vertex_handle v = vertex_at(a), previous;
+      for (;;) {
+        const Halfedge_handle h = next_along(v, previous, a, b);
+        CGAL_assertion(h != Halfedge_handle());  // a -> b was inserted
+        out.push_back(h);
+        previous = v;
+        v = h->target();
+        if (equal_points(v->point(), b)) break;
+      }
+    }
+  }
+
+  // Faces inside the polygon: those left of its boundary and all reachable
+  // from them without crossing it.
+  std::vector<Face_handle> inside(const std::vector<Halfedge_handle>& boundary) {
+    std::unordered_set<const void*> wall;
+    for (const auto& h : boundary) {
+      wall.insert(&*h);
+      wall.insert(&*h->twin());
+    }
+    std::vector<Face_handle> faces;
+    std::unordered_set<const void*> seen;
+    for (const auto& h : boundary)
+      if (seen.insert(&*h->face()).second) faces.push_back(h->face());
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const Face_handle f = faces[i];
+      auto visit_ccb = [&](Ccb_halfedge_circulator c) {
+        const auto first = c;
+        do {
+          if (!wall.count(&*c)) {
+            const Face_handle g = c->twin()->face();
+            if (seen.insert(&*g).second) faces.push_back(g);
+          }
+        } while (++c != first);
+      };
+      CGAL_assertion(!f->is_unbounded());  // the polygon is inside the screen
+      if (!f->is_unbounded()) visit_ccb(f->outer_ccb());
+      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit_ccb(*hole);
+    }
+    return faces;
+  }
+
+  // Removes the edges among `edges` whose two faces are `same`, then the
+  // vertices left isolated or in the middle of a straight edge. Returns the
+  // number of edges removed.
+  template <class Same>
+  std::size_t remove_redundant(const std::vector<Halfedge_handle>& edges, const Same& same) {
+    std::unordered_set<const void*> seen;
+    std::vector<Halfedge_handle> redundant;
+    for (const Halfedge_handle h : edges) {
+      if (!seen.insert(&*h).second || !seen.insert(&*h->twin()).second) continue;
+      if (!h->data().fixed && same(h->face()->data(), h->twin()->face()->data())) redundant.push_back(h);
+    }
+    std::unordered_set<const void*> touched_set;
+    std::vector<Vertex_handle> touched;
+    for (const Halfedge_handle h : redundant)
+      for (const Vertex_handle v : {h->source(), h->target()})
+        if (touched_set.insert(&*v).second) touched.push_back(v);
+    for (const Halfedge_handle h : redundant) arr.remove_edge(h, false, false);
+    straighten(touched);
+    return redundant.size();
+  }
+
+  // Removes the vertices among `vertices` left isolated, or in the middle
+  // of a straight edge (two edges in line, and nothing else).
+  void straighten(const std::vector<Vertex_handle>& vertices) {
+    for (const Vertex_handle v : vertices) {
+      if (v->is_isolated()) {
+        book.forget(v);
+        arr.remove_isolated_vertex(v);
+      } else if (v->degree() == 2) {
+        const Halfedge_handle e1 = v->incident_halfedges();                     // ends at v
+        const Halfedge_handle e2 = std::next(v->incident_halfedges())->twin();  // starts at v
+        const ExactPoint2& a = e1->source()->point();
+        const ExactPoint2& c = e2->target()->point();
+        // Two edges on one inserted segment are collinear: no test needed.
+        const bool one_segment = e1->curve().line().rep().identical(e2->curve().line().rep());
+        if (one_segment) {
+          book.forget(v);
+          arr.merge_edge(e1, e2, on(e1->curve().line(), a, c));
+        } else if (filtered_orientation(a, v->point(), c) == CGAL::ZERO && CGAL::collinear(a, v->point(), c)) {
+          book.forget(v);
+          arr.merge_edge(e1, e2, Segment(a, c));
+        }
+      }
+    }
+  }
+
+  // Paints shapes in one batch: their edges by one sweep, then resolve.
+  template <class Compare>
+  bool paint_shapes(const std::vector<Shape>& shapes, const Compare& compare, Counters& counters,
+                    std::set<std::pair<int, int>>& crossings) {
+    counters.cut_segments += insert_by_sweep(shapes);
+    std::map<std::pair<std::size_t, int>, Comparison> verdicts;
+    return resolve(shapes, [&](std::size_t k, int existing) -> const Comparison& {
+      auto it = verdicts.find({k, existing});
+      if (it == verdicts.end()) it = verdicts.emplace(std::make_pair(k, existing), compare(k, existing)).first;
+      return it->second;
+    }, counters, crossings);
+  }
+
+  // The labels of the faces under `polygons` (counter-clockwise, their
+  // edges in the map), painted one after the other, polygon k's verdicts
+  // being verdict(k, label): each face is relabelled once, with what the
+  // verdicts of the polygons over it reach in order; where a polygon and
+  // what it meets cross in depth, the exact line of equal depth splits the
+  // faces first. Then edges with one label on both sides go.
+  bool resolve(const std::vector<Shape>& polygons,
+               const std::function<const Comparison&(std::size_t, int)>& verdict, Counters& counters,
+               std::set<std::pair<int, int>>& crossings, bool merge = true) {
+    struct Cover {
+      int label;                           // the face's label before this paint
+      std::vector<std::uint32_t> polygons;  // over it, in painting order
+    };
+    std::vector<Cover> covers;
+    std::vector<Halfedge_handle> edges;
+    for (std::size_t k = 0; k < polygons.size(); ++k) {
+      const std::vector<Halfedge_handle> wall = boundary(polygons[k]);
+      edges.insert(edges.end(), wall.begin(), wall.end());
+      for (const Face_handle f : inside(wall)) {
+        const auto [it, added] = book.cover_of.emplace(&*f, std::uint32_t(covers.size()));
+        if (added) {
+          covers.push_back({f->data(), {}});
+          book.covered.push_back(f);
+        }
+        covers[it->second].polygons.push_back(std::uint32_t(k));
+      }
+    }
+    book.dirty = book.covered;
+    bool changed = false;
+    for (int round = 0; !book.dirty.empty(); ++round) {
+      CGAL_assertion(round < 64);
+      // Each dirty face's label; or, where a verdict crosses over it, the
+      // split to make first.
+      std::map<std::pair<std::uint32_t, int>, std::vector<Face_handle>> crossed;
+      std::unordered_set<const void*> done;
+      std::vector<Face_handle> dirty;
+      dirty.swap(book.dirty);
+      for (const Face_handle f : dirty) {
+        if (!done.insert(&*f).second) continue;
+        const Cover& cover = covers[book.cover_of.at(&*f)];
+        int label = cover.label;
+        bool split = false;
+        for (const std::uint32_t k : cover.polygons) {
+          const Comparison& c = verdict(k, label);
+          if (c.label == label || c.kind == Comparison::farther) continue;
+          if (c.kind == Comparison::nearer) {
+            label = c.label;
+            continue;
+          }
+          const CGAL::Sign s = sign_over(f, c.nearer_where);
+          if (s == CGAL::POSITIVE) label = c.label;
+          if (s != CGAL::ZERO) continue;
+          crossed[{k, label}].push_back(f);
+          split = true;
+          break;
+        }
+        if (split || label == f->data()) continue;
+        f->set_data(label);
+        ++counters.faces_relabelled;
+        changed = true;
+      }
+      // Every split line is found before any is inserted: an insertion
+      // splits faces, and a face handle kept in `crossed` then names only
+      // part of its former face, which would cut the next line short.
+      struct Split {
+        ExactPoint2 p, q;
+        Vertex_handle near;  // a vertex of a face the split crosses: point location starts there
+      };
+      std::vector<Split> splits;
+      for (const auto& [key, where] : crossed) {
+        const Comparison& c = verdict(key.first, key.second);
+        ExactPoint2 p, q;
+        CGAL_assertion(polygons[key.first].size() == 1);  // verdicts cross only over convex polygons
+        if (clip_line(clip_to_faces(polygons[key.first][0], where), c.nearer_where, p, q)) {
+          splits.push_back({p, q, where.front()->outer_ccb()->target()});
+          crossings.insert({c.label, key.second});
+        }
+        // Split or not, these faces are looked at again.
+        book.dirty.insert(book.dirty.end(), where.begin(), where.end());
+      }
+      for (const Split& split : splits) {
+        insert(split.p, split.q, split.near);
+        ++counters.depth_splits;
+      }
+    }
+    // Keep faces maximal: remove every edge inside or around the polygons
+    // with the same label on both sides.
+    if (!merge) {
+      book.cover_of.clear();
+      book.covered.clear();
+      return changed;
+    }
+    for (const Face_handle f : book.covered) {
+      auto visit = [&](Ccb_halfedge_circulator c) {
+        const auto first = c;
+        do edges.push_back(c);
+        while (++c != first);
+      };
+      visit(f->outer_ccb());
+      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit(*hole);
+    }
+    book.cover_of.clear();
+    book.covered.clear();
+    counters.edges_removed += remove_redundant(edges, [](int a, int b) { return a == b; });
+    return changed;
+  }
+};
+
+
+ImageMap::ImageMap(int width, int height)
+    : impl_(std::make_unique<Impl>(width, height)), width_(width), height_(height) {
   Arrangement& arr = impl_->arr;
   arr.unbounded_face()->set_data(kOutside);
-  // The screen border and the construction grid, by one sweep. Grid lines
-  // sit at integer multiples of the cell size (exact doubles).
-  const int nx = std::max(1, int(std::ceil(width / cell))), ny = std::max(1, int(std::ceil(height / cell)));
-  cell_ = cell;
-  cells_x_ = nx;
-  cells_y_ = ny;
-  width_ = width;
-  height_ = height;
-  std::vector<Segment> lines;
+  std::vector<Segment> border;
   const ExactFT w(width), h(height);
-  lines.emplace_back(ExactPoint2(0, 0), ExactPoint2(w, 0));
-  lines.emplace_back(ExactPoint2(w, 0), ExactPoint2(w, h));
-  lines.emplace_back(ExactPoint2(w, h), ExactPoint2(0, h));
-  lines.emplace_back(ExactPoint2(0, h), ExactPoint2(0, 0));
-  for (int i = 1; i < nx; ++i)
-    if (i * cell < width) lines.emplace_back(ExactPoint2(i * cell, 0), ExactPoint2(i * cell, h));
-  for (int j = 1; j < ny; ++j)
-    if (j * cell < height) lines.emplace_back(ExactPoint2(0, j * cell), ExactPoint2(w, j * cell));
-  CGAL::insert(arr, lines.begin(), lines.end());
-  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true, 0, 0});
+  border.emplace_back(ExactPoint2(0, 0), ExactPoint2(w, 0));
+  border.emplace_back(ExactPoint2(w, 0), ExactPoint2(w, h));
+  border.emplace_back(ExactPoint2(w, h), ExactPoint2(0, h));
+  border.emplace_back(ExactPoint2(0, h), ExactPoint2(0, 0));
+  CGAL::insert(arr, border.begin(), border.end());
+  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
     if (!f->is_unbounded()) f->set_data(kBackground);
-  impl_->locator.reset(cell, nx, ny, width, height);
+  impl_->locator.reset(impl_->grid);
+}
+
+const ConstructionGrid& ImageMap::grid() const { return impl_->grid; }
+
+void ImageMap::set_grid(ConstructionGrid grid) {
+  CGAL_precondition(counters_.paints == 0);
+  CGAL_precondition(grid.width() == width_ && grid.height() == height_);
+  impl_->grid = std::move(grid);
+  Arrangement& arr = impl_->arr;
+  // The grid lines, by one sweep; their coordinates are doubles (exact).
+  std::vector<Segment> lines;
+  for (const ConstructionGrid::Line& l : impl_->grid.lines())
+    lines.emplace_back(ExactPoint2(l.x0, l.y0), ExactPoint2(l.x1, l.y1));
+  CGAL::insert(arr, lines.begin(), lines.end());
+  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
+  impl_->locator.reset(impl_->grid);
 }
 
 ImageMap::~ImageMap() = default;
@@ -478,112 +688,101 @@ ImageMap::PaintRecorder& paint_recorder() {
 
 void ImageMap::record_paints(PaintRecorder recorder) { paint_recorder() = std::move(recorder); }
 
+namespace {
+// Convex with no three consecutive vertices collinear: any three tell the
+// orientation (CGAL's polygon orientation starts from the leftmost vertex,
+// an exact evaluation whenever an edge is vertical).
+std::vector<ExactPoint2> counter_clockwise(std::vector<ExactPoint2> polygon) {
+  if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
+    std::reverse(polygon.begin(), polygon.end());
+  return polygon;
+}
+}  // namespace
+
 bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compare) {
   if (paint_recorder()) paint_recorder()(input, compare(kBackground).label);
   Impl& m = *impl_;
   ++counters_.paints;
-  std::vector<ExactPoint2> polygon = input;
-  // Convex with no three consecutive vertices collinear: any three tell the
-  // orientation (CGAL's polygon orientation starts from the leftmost vertex,
-  // an exact evaluation whenever an edge is vertical).
-  if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
-    std::reverse(polygon.begin(), polygon.end());
+  const std::vector<Impl::Shape> polygons{{counter_clockwise(input)}};
+  const std::vector<ExactPoint2>& polygon = polygons[0][0];
   const std::size_t n = polygon.size();
   for (std::size_t k = 0; k < n; ++k) m.insert(polygon[k], polygon[(k + 1) % n]);
   counters_.cut_segments += n;
-
   std::map<int, Comparison> verdicts;
-  auto verdict = [&](int existing) -> const Comparison& {
+  return m.resolve(polygons, [&](std::size_t, int existing) -> const Comparison& {
     auto it = verdicts.find(existing);
     if (it == verdicts.end()) it = verdicts.emplace(existing, compare(existing)).first;
     return it->second;
-  };
-
-  // Where the new face crosses a face it overlaps, the exact line of equal
-  // depth splits the map first, only across the faces it crosses.
-  std::vector<Halfedge_handle> wall = m.boundary(polygon);
-  std::vector<Face_handle> faces = m.inside(wall);
-  std::map<int, std::vector<Face_handle>> crossed;
-  for (const Face_handle f : faces) {
-    const Comparison& c = verdict(f->data());
-    if (c.label == f->data()) continue;
-    if (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::ZERO)
-      crossed[f->data()].push_back(f);
-  }
-  // Every split line is found before any is inserted: an insertion splits
-  // faces, and a face handle kept in `crossed` then names only part of its
-  // former face, which would cut the next line short.
-  std::vector<std::pair<ExactPoint2, ExactPoint2>> splits;
-  for (const auto& [other, where] : crossed) {
-    ExactPoint2 p, q;
-    if (clip_line(clip_to_faces(polygon, where), verdicts[other].nearer_where, p, q)) {
-      splits.emplace_back(p, q);
-      crossings_.insert({verdicts[other].label, other});
-    }
-  }
-  for (const auto& [p, q] : splits) {
-    m.insert(p, q);
-    ++counters_.depth_splits;
-  }
-  if (!crossed.empty()) {
-    wall = m.boundary(polygon);
-    faces = m.inside(wall);
-  }
-
-  bool changed = false;
-  for (const Face_handle f : faces) {
-    const int existing = f->data();
-    const Comparison& c = verdict(existing);
-    if (c.label == existing) continue;
-    const bool wins = c.kind == Comparison::nearer ||
-                      (c.kind == Comparison::crossing && sign_over(f, c.nearer_where) == CGAL::POSITIVE);
-    if (!wins) continue;
-    f->set_data(c.label);
-    ++counters_.faces_relabelled;
-    changed = true;
-  }
-
-  // Keep faces maximal: remove every edge inside or around the polygon with
-  // the same label on both sides.
-  std::vector<Halfedge_handle> edges = wall;
-  for (const Face_handle f : faces) {
-    auto visit = [&](Ccb_halfedge_circulator c) {
-      const auto first = c;
-      do edges.push_back(c);
-      while (++c != first);
-    };
-    visit(f->outer_ccb());
-    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit(*hole);
-  }
-  counters_.edges_removed += m.remove_redundant(edges, [](int a, int b) { return a == b; });
-  return changed;
+  }, counters_, crossings_);
 }
 
-bool ImageMap::cell_shows(int i, int j, int label) const {
+bool ImageMap::paint_batch(const std::vector<std::vector<ExactPoint2>>& input, const BatchCompare& compare) {
+  if (input.empty()) return false;
+  if (paint_recorder())
+    for (std::size_t k = 0; k < input.size(); ++k) paint_recorder()(input[k], compare(k, kBackground).label);
   Impl& m = *impl_;
-  // From the face at the cell's centre (exact doubles, off every grid line),
-  // over the edges the grid does not fix.
-  const double x0 = i * cell_, x1 = std::min((i + 1) * cell_, double(width_));
-  const double y0 = j * cell_, y1 = std::min((j + 1) * cell_, double(height_));
-  const auto located = m.locator.locate(ExactPoint2((x0 + x1) / 2, (y0 + y1) / 2));
-  Face_handle start;
-  if (const auto* f = boost::get<Face_const_handle>(&located)) start = m.arr.non_const_handle(*f);
-  else if (const auto* h = boost::get<Halfedge_const_handle>(&located)) start = m.arr.non_const_handle(*h)->face();
-  else start = m.arr.non_const_handle(*boost::get<Vertex_const_handle>(&located))->incident_halfedges()->face();
-  std::vector<Face_handle> faces{start};
-  std::unordered_set<const void*> seen{&*start};
-  for (std::size_t k = 0; k < faces.size(); ++k) {
-    if (faces[k]->data() == label) return true;
-    auto visit = [&](Ccb_halfedge_circulator c) {
-      const auto first = c;
-      do
-        if (!c->data().fixed && seen.insert(&*c->twin()->face()).second) faces.push_back(c->twin()->face());
-      while (++c != first);
-    };
-    visit(faces[k]->outer_ccb());
-    for (auto hole = faces[k]->inner_ccbs_begin(); hole != faces[k]->inner_ccbs_end(); ++hole) visit(*hole);
+  ++counters_.batches;
+  counters_.paints += input.size();
+  std::vector<Impl::Shape> polygons;
+  polygons.reserve(input.size());
+  for (const auto& p : input) polygons.push_back({counter_clockwise(p)});
+  return m.paint_shapes(polygons, compare, counters_, crossings_);
+}
+
+bool ImageMap::paint_shapes(const std::vector<std::vector<Ring>>& shapes, const BatchCompare& compare) {
+  if (shapes.empty()) return false;
+  ++counters_.batches;
+  counters_.paints += shapes.size();
+  return impl_->paint_shapes(shapes, [&](std::size_t k, int existing) {
+    Comparison c = compare(k, existing);
+    CGAL_assertion(c.kind != Comparison::crossing);
+    return c;
+  }, counters_, crossings_);
+}
+
+std::vector<ImageMap::Ring> ImageMap::union_of(const std::vector<std::vector<ExactPoint2>>& polygons, int width,
+                                               int height) {
+  constexpr int kIn = 0;
+  ImageMap map(width, height);
+  std::vector<glm::dvec2> corners;
+  for (const auto& p : polygons)
+    for (const auto& v : p) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
+  map.set_grid(ConstructionGrid(width, height, std::move(corners), 64, 0));
+  std::vector<Impl::Shape> shapes;
+  shapes.reserve(polygons.size());
+  for (const auto& p : polygons) shapes.push_back({counter_clockwise(p)});
+  Impl& m = *map.impl_;
+  m.insert_by_sweep(shapes);
+  const Comparison in{Comparison::nearer, {}, kIn};
+  // The faces inside are labelled, not merged: the boundary walk goes
+  // round the edges between them.
+  m.resolve(shapes, [&](std::size_t, int) -> const Comparison& { return in; }, map.counters_, map.crossings_, false);
+  return map.boundary_of([](int label) { return label == kIn; });
+}
+
+std::vector<ImageMap::Ring> ImageMap::boundary_of(const std::function<bool(int)>& inside) const {
+  std::vector<Ring> rings;
+  Arrangement& arr = impl_->arr;
+  std::unordered_set<const void*> done;
+  // From each halfedge with the union on its left and not on its right,
+  // on to the next such halfedge around its target.
+  auto on_boundary = [&](Halfedge_handle h) { return inside(h->face()->data()) && !inside(h->twin()->face()->data()); };
+  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) {
+    const Halfedge_handle first = e;
+    if (!on_boundary(first) || done.count(&*first)) continue;
+    Ring ring;
+    Halfedge_handle h = first;
+    do {
+      done.insert(&*h);
+      Halfedge_handle next = h->next();
+      while (!on_boundary(next)) next = next->twin()->next();
+      // A vertex between two pieces of one inserted segment is no corner.
+      if (!on_line(next, h->curve().line())) ring.push_back(h->target()->point());
+      h = next;
+    } while (h != first);
+    if (ring.size() >= 3) rings.push_back(std::move(ring));
   }
-  return false;
+  return rings;
 }
 
 void ImageMap::merge_equal(const std::function<long(int)>& key) {
@@ -599,6 +798,12 @@ void ImageMap::merge_equal(const std::function<long(int)>& key) {
   }
   auto same = [&](int a, int b) { return a != kOutside && b != kOutside && key(a) == key(b); };
   counters_.edges_removed += m.remove_redundant(edges, same);
+  // However the edges were inserted (one segment, or pieces of one line
+  // inserted apart), no vertex is left between two edges in line.
+  std::vector<Vertex_handle> vertices;
+  for (auto v = m.arr.vertices_begin(); v != m.arr.vertices_end(); ++v)
+    if (v->degree() == 2) vertices.push_back(v);
+  m.straighten(vertices);
 }
 
 void ImageMap::relabel(const std::function<int(int)>& relabel) {

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "gmap/construction_grid.h"
 #include "gmap/exact.h"
 
 namespace faisceau {
@@ -30,12 +31,8 @@ class ImageMap {
  public:
   static constexpr int kBackground = -1;
 
-  // The map starts as the screen cut by a construction grid of `cell`
-  // pixels: its edges keep every face small (CGAL's walks and zone
-  // computations scan whole face boundaries, holes included) and its
-  // corners are the landmarks point location walks from. The grid goes
-  // away in merge_equal(), after which the map takes no more paint.
-  ImageMap(int width, int height, double cell = 32);
+  // The map starts as the screen, one background face.
+  ImageMap(int width, int height);
   ~ImageMap();
   ImageMap(ImageMap&&) noexcept;
   ImageMap& operator=(ImageMap&&) noexcept;
@@ -57,6 +54,33 @@ class ImageMap {
   // the map changed label.
   bool paint(const std::vector<ExactPoint2>& polygon, const Compare& compare);
 
+  // Paints many polygons (each as paint() takes it) with the result of
+  // painting them one after the other in the order given, polygon k's
+  // comparisons being compare(k, existing label): wherever polygons
+  // overlap, each point ends with the label the comparisons of the
+  // polygons over it reach in that order. Faster than one paint() per
+  // polygon: their edges enter the map in one plane sweep, and each face
+  // is relabelled once. Returns true when some part of the map changed
+  // label.
+  using BatchCompare = std::function<Comparison(std::size_t polygon, int existing_label)>;
+  bool paint_batch(const std::vector<std::vector<ExactPoint2>>& polygons, const BatchCompare& compare);
+
+  // The same for shapes of any form: each a set of rings with the shape on
+  // their left (outer rings counter-clockwise, holes clockwise; simple, and
+  // disjoint but for shared points). Their verdicts never cross (no line
+  // of equal depth is looked for).
+  using Ring = std::vector<ExactPoint2>;
+  bool paint_shapes(const std::vector<std::vector<Ring>>& shapes, const BatchCompare& compare);
+
+  // The boundary of the union of the faces whose labels `inside` holds for:
+  // rings with the union on their left (as paint_shapes takes them), with
+  // no vertex between two pieces of one segment painted.
+  std::vector<Ring> boundary_of(const std::function<bool(int)>& inside) const;
+
+  // The union of convex polygons inside the screen [0, width] x [0, height],
+  // as boundary_of gives it: painted in one batch into a map of its own.
+  static std::vector<Ring> union_of(const std::vector<std::vector<ExactPoint2>>& polygons, int width, int height);
+
   // Called at the start of every paint(), on every ImageMap, while set
   // (bench/gmap_clip_* replays the calls): the polygon as passed (its
   // points shared, not copied) and the label it takes over background.
@@ -77,14 +101,13 @@ class ImageMap {
   };
   std::vector<LabelBox> label_boxes() const;
 
-  // The construction grid: cells of cell_size() pixels, cells_x() by
-  // cells_y() (the last ones cut by the screen border). Until
-  // merge_equal(), every face of the map lies in one cell.
-  double cell_size() const { return cell_; }
-  int cells_x() const { return cells_x_; }
-  int cells_y() const { return cells_y_; }
-  // Does some face inside cell (i, j) carry `label`? (Before merge_equal.)
-  bool cell_shows(int i, int j, int label) const;
+  // The construction grid (gmap/construction_grid.h): its lines become
+  // fixed edges of the map, so that faces stay small where the picture is
+  // dense. Set it before the first paint; it goes away in merge_equal(),
+  // after which the map takes no more paint. Until then every face of the
+  // map lies in one of its cells.
+  void set_grid(ConstructionGrid grid);
+  const ConstructionGrid& grid() const;
 
   // Removes the edges between faces whose labels have the same key (e.g.
   // the same visibility path), so that the final faces are maximal, and the
@@ -92,7 +115,8 @@ class ImageMap {
   void merge_equal(const std::function<long(int)>& key);
 
   struct Counters {
-    std::size_t paints = 0;          // paint() calls
+    std::size_t paints = 0;          // polygons painted (by paint() or in batches)
+    std::size_t batches = 0;         // paint_batch() calls
     std::size_t cut_segments = 0;    // polygon edges inserted
     std::size_t depth_splits = 0;    // crossing lines inserted
     std::size_t faces_relabelled = 0;
@@ -126,8 +150,7 @@ class ImageMap {
 
  private:
   std::unique_ptr<Impl> impl_;
-  double cell_ = 32;
-  int cells_x_ = 1, cells_y_ = 1, width_ = 1, height_ = 1;
+  int width_ = 1, height_ = 1;
   Counters counters_;
   std::set<std::pair<int, int>> crossings_;
 };

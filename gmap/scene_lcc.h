@@ -65,6 +65,12 @@ struct SceneMap::Impl {
   std::vector<SceneDart> face_dart;         // per scene face: the dart at corner 0, once built
   std::vector<SceneDart> corner_dart;       // per corner c: the dart at c on edge c -> c+1, once built
 
+  // Per volume, once asked (solid_around): 1 a closed outward solid, 0 not;
+  // its bounding box.
+  std::vector<signed char> solid;
+  std::vector<std::pair<Vec3, Vec3>> box;
+  void find_solid(std::uint32_t volume);
+
   std::thread worker;            // running find_topology()
   std::exception_ptr failure;    // what it threw
   double topology_seconds = 0;   // its duration

@@ -5,6 +5,7 @@
 #include <system_error>
 #include <utility>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "gmap/point_key.h"
@@ -339,6 +340,62 @@ int SceneMap::neighbour(int face, std::uint32_t k) const {
   for (std::uint32_t i = 0; i < k; ++i) d = lcc.alpha<0, 1>(d);
   if (lcc.is_free<2>(d)) return -1;
   return lcc.info<2>(lcc.alpha<2>(d)).face;
+}
+
+void SceneMap::Impl::find_solid(std::uint32_t volume) {
+  if (solid.empty()) {
+    solid.assign(volume_start.size() - 1, -1);
+    box.assign(volume_start.size() - 1, {});
+  }
+  if (solid[volume] >= 0) return;
+  const Scene& s = scene;
+  Vec3 lo(INFINITY), hi(-INFINITY);
+  bool closed = true;
+  // Six times the signed volume, as a sum of fan tetrahedra from the
+  // first corner, and the sum of the terms' magnitudes for its error bound.
+  double six = 0, magnitude = 0;
+  std::size_t terms = 0;
+  const Vec3 origin = s.corner(s.faces[volume_faces[volume_start[volume]]], 0);
+  for (std::uint32_t i = volume_start[volume]; i < volume_start[volume + 1]; ++i) {
+    const Face& face = s.faces[volume_faces[i]];
+    for (std::uint32_t k = 0; k < face.corner_count; ++k) {
+      const std::uint32_t c = face.first_corner + k, next = face.first_corner + (k + 1) % face.corner_count;
+      lo = glm::min(lo, s.points[s.corners[c]]);
+      hi = glm::max(hi, s.points[s.corners[c]]);
+      const std::uint32_t m = mate[c];
+      if (m == kNone) {
+        closed = false;
+        continue;
+      }
+      // The mate runs the other way: from this side's end to its start.
+      if (welded[m] != welded[next]) closed = false;
+    }
+    const Vec3 a = s.corner(face, 0) - origin;
+    for (std::uint32_t k = 1; k + 1 < face.corner_count; ++k) {
+      const Vec3 b = s.corner(face, k) - origin, c = s.corner(face, k + 1) - origin;
+      const double d = glm::dot(a, glm::cross(b, c));
+      six += d;
+      ++terms;
+      magnitude += std::fabs(a.x) * (std::fabs(b.y * c.z) + std::fabs(b.z * c.y)) +
+                   std::fabs(a.y) * (std::fabs(b.z * c.x) + std::fabs(b.x * c.z)) +
+                   std::fabs(a.z) * (std::fabs(b.x * c.y) + std::fabs(b.y * c.x));
+    }
+  }
+  // Each term's rounding (differences, products) is a few ulps of its
+  // magnitude, and summing n terms adds at most n ulps of the magnitudes:
+  // (16 + n) ulps of them bound the error with room.
+  const double bound = double(16 + terms) * 0x1p-53 * magnitude;
+  solid[volume] = closed && six > bound;
+  box[volume] = {lo, hi};
+}
+
+bool SceneMap::solid_around(int face, const Vec3& point) const {
+  impl_->ready();
+  const std::uint32_t v = impl_->volume_of[std::size_t(face)];
+  impl_->find_solid(v);
+  if (!impl_->solid[v]) return false;
+  const auto& [lo, hi] = impl_->box[v];
+  return point.x < lo.x || point.y < lo.y || point.z < lo.z || point.x > hi.x || point.y > hi.y || point.z > hi.z;
 }
 
 bool SceneMap::is_valid(std::vector<std::string>* problems) const {

@@ -73,6 +73,17 @@ class SceneMap {
   // boundary or non-manifold edge.
   int neighbour(int face, std::uint32_t k) const;
 
+  // Is face f's volume a closed solid -- every edge sewn to exactly one
+  // other face, in the opposite direction, and the faces' normals
+  // (right-hand rule) pointing out (its signed volume, bounded in doubles,
+  // positive) -- and is `point` outside its bounding box? Then the
+  // winding number is 0 at `point` and nowhere negative on a solid that
+  // does not turn itself inside out, so a segment from `point` that
+  // crosses a face seen from behind also crosses one seen from the front:
+  // for light, the faces of such a solid that turn their back to it block
+  // nothing the others do not already block.
+  bool solid_around(int face, const Vec3& point) const;
+
  private:
   struct Impl;  // gmap/scene_lcc.h
   std::unique_ptr<Impl> impl_;

@@ -193,7 +193,11 @@ class Pipeline {
     order();
     stats_.seconds_order += since(t);
     t = Clock::now();
+    if (view_.parent < 0 && map_.counters().paints == 0) map_.set_grid(construction_grid());
+    cell_farthest_.assign(map_.grid().cells().size(), -INFINITY);
+    cell_covered_.assign(map_.grid().cells().size(), false);
     paint_all();
+    flush();
     stats_.seconds_paint += since(t);
   }
 
@@ -459,10 +463,27 @@ class Pipeline {
         for (int bx = bx0; bx <= bx1; ++bx) bins_[std::size_t(by) * bins_x_ + bx].push_back(i);
     }
     mailbox_.assign(pieces_.size(), -1);
-    const std::size_t cells = std::size_t(map_.cells_x()) * map_.cells_y();
-    cell_farthest_.assign(cells, -INFINITY);
-    cell_state_.assign(cells, CellState::open);
   }
+
+  // The image map's construction grid, from where the pieces' corners
+  // project (rounded: the grid only needs to follow the picture's density).
+  ConstructionGrid construction_grid() const {
+    std::vector<glm::dvec2> points;
+    for (const Piece& p : pieces_) {
+      if (!p.pending) {
+        for (const auto& v : p.screen) points.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
+        continue;
+      }
+      for (const Vec3& c : p.corners) {
+        double x, y;
+        if (camera_.project_approx(c, x, y)) points.emplace_back(x, y);
+      }
+    }
+    return ConstructionGrid(camera_.width(), camera_.height(), std::move(points), kCellPoints);
+  }
+  // At most this many distinct corners per grid cell: enough to keep
+  // faces small, few enough that grid lines add few crossings.
+  static constexpr std::size_t kCellPoints = 64;
 
   void bin_range(const Piece& p, int& bx0, int& by0, int& bx1, int& by1) const {
     auto clamp = [](double v, int n) { return std::max(0, std::min(n - 1, int(std::floor(v)))); };
@@ -580,59 +601,73 @@ class Pipeline {
   }
 
   // Coverage culling (the eye's view): a piece is hidden when every
-  // construction-grid cell its box meets shows no background any more and
-  // everything painted there is nearer than the piece's nearest corner. In
-  // a covered cell every point shows a painted piece whose box meets the
-  // cell, at a depth at most that piece's farthest corner (depth along the
-  // view axis is affine on a face and grows along every sight line).
+  // construction-grid cell its box meets is covered by a piece painted
+  // before (one convex piece holds the whole cell: every point of the cell
+  // then shows it or something nearer), and everything painted there is
+  // nearer than the piece's nearest corner (depth along the view axis is
+  // affine on a face and grows along every sight line). It looks at the
+  // pieces, not the map, which takes the painted pieces in one batch.
   // Secondary views order by the virtual camera's axis, which is only a
   // heuristic there: they rely on beams alone.
   bool hidden_by_coverage(int i) {
     if (view_.parent >= 0) return false;
     const Piece& p = pieces_[i];
     const double near = p.nearest - p.depth_margin;
-    if (!for_cells(p, [&](std::size_t c) { return cell_farthest_[c] < near; })) return false;
-    return for_cells(p, [&](std::size_t c) {
-      if (cell_state_[c] == CellState::unchecked)
-        cell_state_[c] = map_.cell_shows(int(c % map_.cells_x()), int(c / map_.cells_x()), view_.target())
-                             ? CellState::open
-                             : CellState::covered;
-      return cell_state_[c] == CellState::covered;
-    });
+    return for_cells(p, [&](std::size_t c) { return cell_covered_[c] && cell_farthest_[c] < near; });
   }
 
   // Calls visit(cell) for the grid cells piece p's box meets while it
   // returns true; false if some call did.
   template <class Visit>
   bool for_cells(const Piece& p, const Visit& visit) const {
-    const double cell = map_.cell_size();
-    auto clamp = [](double v, int n) { return std::max(0, std::min(n - 1, int(std::floor(v)))); };
-    const int i0 = clamp(p.x0 / cell, map_.cells_x()), i1 = clamp(p.x1 / cell, map_.cells_x());
-    const int j0 = clamp(p.y0 / cell, map_.cells_y()), j1 = clamp(p.y1 / cell, map_.cells_y());
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        if (!visit(std::size_t(j) * map_.cells_x() + i)) return false;
+    return map_.grid().for_cells(p.x0, p.y0, p.x1, p.y1, visit);
+  }
+
+  // Does the convex polygon hold the cell (its corners, doubles)?
+  static bool holds(const std::vector<ExactPoint2>& polygon, const ConstructionGrid::Cell& cell) {
+    const bool ccw = CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::LEFT_TURN;
+    const ExactPoint2 corners[4] = {{cell.x0, cell.y0}, {cell.x1, cell.y0}, {cell.x1, cell.y1}, {cell.x0, cell.y1}};
+    for (std::size_t k = 0; k < polygon.size(); ++k) {
+      const ExactPoint2 &a = polygon[k], &b = polygon[(k + 1) % polygon.size()];
+      for (const ExactPoint2& c : corners) {
+        const CGAL::Orientation o = CGAL::orientation(a, b, c);
+        if (o == (ccw ? CGAL::RIGHT_TURN : CGAL::LEFT_TURN)) return false;
+      }
+    }
     return true;
   }
 
   // Step 4: paint a piece, comparing depths exactly along sight lines.
+  // A view's pieces are painted in one batch once its loop is done
+  // (ImageMap::paint_batch: one sweep for their edges): the same map as
+  // painting each in turn.
   void paint(int i) {
     if (!ensure_screen(i)) return;
     const Piece& p = pieces_[i];
     alive_[i] = false;
     ++stats_.painted;
-    const int my_source = source(i);
-    const int my_label = label_of(p.face);
-    for_cells(p, [&](std::size_t c) {
-      cell_farthest_[c] = std::max(cell_farthest_[c], p.farthest + p.depth_margin);
-      if (cell_state_[c] == CellState::open) cell_state_[c] = CellState::unchecked;
-      return true;
-    });
-    const Beam beam(camera_, p.corners);
+    if (view_.parent < 0)
+      for_cells(p, [&](std::size_t c) {
+        cell_farthest_[c] = std::max(cell_farthest_[c], p.farthest + p.depth_margin);
+        const ConstructionGrid::Cell& cell = map_.grid().cells()[c];
+        if (!cell_covered_[c] && p.x0 <= cell.x0 && p.y0 <= cell.y0 && p.x1 >= cell.x1 && p.y1 >= cell.y1)
+          cell_covered_[c] = holds(p.screen, cell);
+        return true;
+      });
+    batch_.push_back(i);
+  }
+
+  void flush() {
+    if (batch_.empty()) return;
+    std::vector<std::vector<ExactPoint2>> polygons;
+    polygons.reserve(batch_.size());
+    for (const int i : batch_) polygons.push_back(pieces_[i].screen);
+    std::vector<std::unique_ptr<Beam>> beams(batch_.size());
     std::vector<Vec3> corners;
-    map_.paint(p.screen, [&](int existing) {
+    map_.paint_batch(polygons, [&](std::size_t k, int existing) {
+      const int i = batch_[k];
       ImageMap::Comparison c;
-      c.label = my_label;
+      c.label = label_of(pieces_[i].face);
       if (existing == view_.target()) return c;  // nearer
       const Label& other = labels_[existing];
       if (existing < 0 || other.parent != view_.parent || other.event != view_.event) {
@@ -643,13 +678,15 @@ class Pipeline {
       // the apex side of this piece's plane is nearer wherever both are
       // seen, one wholly beyond it farther; only a face across the plane
       // needs the line of equal depth.
+      const Piece& p = pieces_[i];
+      if (!beams[k]) beams[k] = std::make_unique<Beam>(camera_, p.corners);
       const Face& of = scene_.faces[other.face];
       corners.clear();
-      for (std::uint32_t k = 0; k < of.corner_count; ++k) corners.push_back(scene_.corner(of, k));
-      const DepthSide side = beam.depth_of(corners.data(), of.corner_count);
+      for (std::uint32_t n = 0; n < of.corner_count; ++n) corners.push_back(scene_.corner(of, n));
+      const DepthSide side = beams[k]->depth_of(corners.data(), of.corner_count);
       if (side == DepthSide::on) {
         // Same plane: the contract's tie rule, lowest source index.
-        c.kind = my_source < of.source ? ImageMap::Comparison::nearer : ImageMap::Comparison::farther;
+        c.kind = source(i) < of.source ? ImageMap::Comparison::nearer : ImageMap::Comparison::farther;
         return c;
       }
       if (side != DepthSide::straddles) {
@@ -669,6 +706,7 @@ class Pipeline {
                                     : ImageMap::Comparison::farther;
       return c;
     });
+    batch_.clear();
   }
 
   // D(s) > 0 where face `mine` is nearer than face `other` along the sight
@@ -739,74 +777,12 @@ class Pipeline {
   double bin_w_ = 1, bin_h_ = 1;
   std::vector<int> mailbox_;
   int stamp_ = 0;
+  std::vector<int> batch_;  // pieces painted, not yet in the map
   // Per construction-grid cell: the farthest depth painted there (plus its
-  // margin), and whether the map shows background there (unchecked: some
-  // paint since the last look).
-  enum class CellState : char { open, unchecked, covered };
+  // margin), and whether one painted piece holds the whole cell.
   std::vector<double> cell_farthest_;
-  std::vector<CellState> cell_state_;
+  std::vector<char> cell_covered_;
 };
-
-// Convex polygons of one shadow (one face, one light) merged where two
-// share an edge by its very endpoints (neighbouring occluders' shadows
-// share their corners' point objects), lie on its two sides and their union
-// stays strictly convex: painting the union labels what painting each does,
-// with the edge between them never inserted. Counter-clockwise on return.
-void merge_convex_neighbours(std::vector<std::vector<ExactPoint2>>& polygons) {
-  for (auto& p : polygons)
-    if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::reverse(p.begin(), p.end());
-  auto id = [](const ExactPoint2& p) { return p.rep().id(); };
-  // Directed edge (a, b) by its endpoints' identities -> the polygon it is in.
-  std::map<std::pair<std::ptrdiff_t, std::ptrdiff_t>, std::size_t> edges;
-  auto enter = [&](std::size_t i, bool in) {
-    const auto& p = polygons[i];
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      const auto key = std::make_pair(id(p[k]), id(p[(k + 1) % p.size()]));
-      if (in) edges[key] = i;
-      else edges.erase(key);
-    }
-  };
-  for (std::size_t i = 0; i < polygons.size(); ++i) enter(i, true);
-  std::vector<char> alive(polygons.size(), 1);
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
-    bool merged = true;
-    while (alive[i] && merged) {
-      merged = false;
-      const auto& p = polygons[i];
-      for (std::size_t k = 0; k < p.size() && !merged; ++k) {
-        const std::size_t n = p.size();
-        const auto it = edges.find({id(p[(k + 1) % n]), id(p[k])});  // the same edge, the other way round
-        if (it == edges.end() || it->second == i || !alive[it->second]) continue;
-        const std::size_t j = it->second;
-        const auto& q = polygons[j];
-        const std::size_t m = q.size();
-        std::size_t l = 0;  // q[l] = p[k + 1], q[l + 1] = p[k]
-        while (!q[l].rep().identical(p[(k + 1) % n].rep())) ++l;
-        // p from p[k + 1] round to p[k], then q after p[k] round to before p[k + 1].
-        std::vector<ExactPoint2> u;
-        for (std::size_t t = 1; t <= n; ++t) u.push_back(p[(k + t) % n]);
-        for (std::size_t t = 2; t < m; ++t) u.push_back(q[(l + t) % m]);
-        const std::size_t un = u.size(), a = n - 1, b = un - 1;  // u[a] = p[k], u[b] before u[0] = p[k + 1]
-        if (CGAL::orientation(u[a - 1], u[a], u[(a + 1) % un]) != CGAL::LEFT_TURN ||
-            CGAL::orientation(u[b], u[0], u[1]) != CGAL::LEFT_TURN)
-          continue;
-        enter(i, false);
-        enter(j, false);
-        alive[j] = 0;
-        polygons[i] = std::move(u);
-        enter(i, true);
-        merged = true;
-      }
-    }
-  }
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < polygons.size(); ++i)
-    if (alive[i]) {
-      if (kept != i) polygons[kept] = std::move(polygons[i]);
-      ++kept;
-    }
-  polygons.resize(kept);
-}
 
 const Material& material_of(const Scene& scene, int face) {
   return scene.materials[scene.objects[scene.faces[face].object].material];
@@ -816,8 +792,9 @@ const Material& material_of(const Scene& scene, int face) {
 // refracting face that shows, up to the depth limit; then the shadows.
 class Effects {
  public:
-  Effects(const Scene& scene, int width, int height, DirectVisibility& out, bool quiet)
-      : scene_(scene), out_(out), lights_(scene.lights.size()), quiet_(quiet) {
+  Effects(const SceneMap& scene_map, int width, int height, DirectVisibility& out, bool quiet)
+      : scene_map_(scene_map), scene_(scene_map.scene()), out_(out), lights_(scene_.lights.size()), quiet_(quiet) {
+    const Scene& scene = scene_;
     View eye{CameraFrame(scene.camera, width, height), Constructions(out.kernel, width, height)};
     views_.emplace(-1, eye);
     queue_.push_back(std::move(eye));
@@ -883,6 +860,21 @@ class Effects {
     std::vector<std::pair<int, std::size_t>> cast;
     std::map<std::pair<int, std::size_t>, FaceShadow> cache;  // per face and light, whatever the view
     const SceneGrid grid(scene_);
+    // Per light: faces of closed solids turned away from it block nothing
+    // that their solid's other faces do not (SceneMap::solid_around).
+    std::vector<std::function<bool(int)>> redundant;
+    std::vector<std::vector<signed char>> turned(lights_);
+    std::vector<EdgeCuts> edge_cuts(lights_);
+    for (std::size_t i = 0; i < lights_; ++i)
+      redundant.push_back([&, i](int g) {
+        if (turned[i].empty()) turned[i].assign(scene_.faces.size(), -1);
+        signed char& t = turned[i][std::size_t(g)];
+        if (t < 0) {
+          const Vec3& light = scene_.lights[i].position;
+          t = side_of(scene_, scene_.faces[std::size_t(g)], light) <= 0 && scene_map_.solid_around(g, light);
+        }
+        return t == 1;
+      });
     Progress occluders("shadows: occluders", "faces seen", bases.size(), quiet_);
     for (const int b : bases) {
       occluders.advance();
@@ -899,7 +891,9 @@ class Effects {
         }
         auto it = cache.find({info.face, i});
         if (it == cache.end())
-          it = cache.emplace(std::make_pair(info.face, i), shadow_of(grid, info.face, light, out_.shadow)).first;
+          it = cache.emplace(std::make_pair(info.face, i),
+                             shadow_of(grid, info.face, light, out_.shadow, redundant[i], edge_cuts[i]))
+                   .first;
         if (it->second.covered) behind[b].push_back(i);
         else if (!it->second.polygons.empty()) cast.push_back({b, i});
       }
@@ -925,15 +919,26 @@ class Effects {
         if (box.label >= 0)
           for (const int a : labels.chain(box.label)) shows[labels.base(a)].push_back(box);
     occluders.finish();
-    Progress painted("shadows: painting", "faces and lights", cast.size(), quiet_);
+    // Shadow polygons of one face and light overlap (one per occluder): they
+    // are joined first, in a map of their own (one batch, its faces merged),
+    // into disjoint regions, which are painted with every other face's in
+    // one batch: turning one light off over one face's labels commutes
+    // with every other such paint.
+    Progress painted("shadows: joining", "faces and lights", cast.size(), quiet_);
+    std::vector<std::vector<ImageMap::Ring>> shapes;
+    std::vector<std::pair<int, std::size_t>> shape_of;  // (face label, light) per shape
+    // Cut points' projections per view, by the 3D point's identity: shadows
+    // on neighbouring faces share the points where they cross their edge.
+    std::map<int, CutPoints> cut_projections;
     for (const auto& [b, i] : cast) {
       painted.advance();
       const View& view = views_.at(labels[b].parent);
       const std::vector<ImageMap::LabelBox>& where = shows[b];
       ShadowPoints shared;
+      CutPoints& shared_cuts = cut_projections[labels[b].parent];
       std::vector<std::vector<ExactPoint2>> screens;
       for (const auto& polygon : cache.at({labels[b].face, i}).polygons) {
-        std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared);
+        std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts);
         if (screen.empty()) continue;
         double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
         for (const auto& p : screen) {
@@ -950,19 +955,25 @@ class Effects {
         }
         screens.push_back(std::move(screen));
       }
-      const std::size_t cast_polygons = screens.size();
-      merge_convex_neighbours(screens);
-      out_.shadow.merged += cast_polygons - screens.size();
-      for (const auto& screen : screens) {
-        out_.map.paint(screen, [&, b = b, i = i](int existing) {
-          ImageMap::Comparison c;
-          const int nl = existing < 0 ? -1 : labels.with_light_off(existing, b, i, lights_);
-          c.label = nl < 0 ? existing : nl;
-          if (nl < 0) c.kind = ImageMap::Comparison::farther;
-          return c;
-        });
+      if (screens.empty()) continue;
+      if (screens.size() == 1) {
+        std::vector<ExactPoint2>& p = screens[0];
+        if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::reverse(p.begin(), p.end());
+        shapes.push_back({std::move(p)});
+      } else {
+        ++out_.shadow.unions;
+        shapes.push_back(ImageMap::union_of(screens, view.camera.width(), view.camera.height()));
       }
+      shape_of.emplace_back(b, i);
     }
+    out_.map.paint_shapes(shapes, [&](std::size_t k, int existing) {
+      ImageMap::Comparison c;
+      const auto [b, i] = shape_of[k];
+      const int nl = existing < 0 ? -1 : labels.with_light_off(existing, b, i, lights_);
+      c.label = nl < 0 ? existing : nl;
+      if (nl < 0) c.kind = ImageMap::Comparison::farther;
+      return c;
+    });
   }
 
   // A 3D polygon on a face seen in `view`, as the view shows it: cut where
@@ -971,9 +982,10 @@ class Effects {
   // shows them: computed once, so that the polygons of neighbouring
   // occluders share their corners' exact values (see View::projected).
   using ShadowPoints = std::unordered_map<PointKey, ExactPoint2, PointKeyHash>;
+  using CutPoints = std::unordered_map<std::ptrdiff_t, ExactPoint2>;  // by the 3D point's identity
 
   std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon, const Vec3& light,
-                                   ShadowPoints& shared) const {
+                                   ShadowPoints& shared, CutPoints& shared_cuts) const {
     // Homogeneous corners (n, d > 0): the cut is linear in them.
     struct H {
       ExactVector3 n;
@@ -1015,6 +1027,12 @@ class Effects {
           it = shared.emplace(PointKey(h.corner->original), view.constructions.point(view.camera.project(h.n, h.d)))
                    .first;
         screen.push_back(it->second);
+      } else if (h.corner) {  // a cut point, one object for every polygon it is a corner of
+        auto it = shared_cuts.find(h.corner->point.rep().id());
+        if (it == shared_cuts.end())
+          it = shared_cuts.emplace(h.corner->point.rep().id(), view.constructions.point(view.camera.project(h.n, h.d)))
+                   .first;
+        screen.push_back(it->second);
       } else {
         screen.push_back(view.constructions.point(view.camera.project(h.n, h.d)));
       }
@@ -1022,6 +1040,7 @@ class Effects {
     return view.constructions.polygon(clean(std::move(screen)));
   }
 
+  const SceneMap& scene_map_;
   const Scene& scene_;
   DirectVisibility& out_;
   std::size_t lights_;
@@ -1090,7 +1109,7 @@ DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int
                                            bool quiet) {
   DirectVisibility out(ImageMap(width, height), LabelTable(scene.scene().faces.size()));
   out.kernel = kernel;
-  Effects(scene.scene(), width, height, out, quiet).run();
+  Effects(scene, width, height, out, quiet).run();
   return out;
 }
 
@@ -1158,25 +1177,37 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     out.regions.push_back(std::move(r));
   }
   // Visible edges: the rounded map's, with kinds; sides by region.
-  // Kinds: between two parts of one path in light and shadow, `shadow`;
-  // between paths that part after the eye, how they part (`reflection`,
-  // `refraction`); else the eye's faces decide (visible_edges.h).
+  // Kinds follow the paths on the two sides (not which of a region's
+  // labels the rounding kept): paths that differ only in which lights are
+  // on meet at a `shadow` edge; paths that part after the eye, where they
+  // part (`reflection`, `refraction`); else the eye's faces decide
+  // (visible_edges.h).
+  LabelTable& labels = visibility.labels;
+  std::map<int, std::vector<std::pair<int, PathEvent>>> courses;  // by label: (source face, event) from the eye
+  auto course = [&](int label) -> const std::vector<std::pair<int, PathEvent>>& {
+    auto it = courses.find(label);
+    if (it == courses.end()) {
+      std::vector<std::pair<int, PathEvent>> c;
+      for (const int l : labels.chain(label)) c.emplace_back(scene.faces[labels[l].face].source, labels[l].event);
+      it = courses.emplace(label, std::move(c)).first;
+    }
+    return it->second;
+  };
   std::vector<LabelledEdge> labelled;
   std::vector<std::optional<EdgeKind>> decided;
-  LabelTable& labels = visibility.labels;
   auto eye_face = [&](int label) { return label < 0 ? label : labels[labels.chain(label).front()].face; };
   for (const auto& e : rounded.edges) {
     std::optional<EdgeKind> kind;
     if (e.left >= 0 && e.right >= 0) {
-      const std::vector<int> a = labels.chain(e.left), b = labels.chain(e.right);
-      if (labels.base(e.left) == labels.base(e.right)) {
+      const auto &a = course(e.left), &b = course(e.right);
+      if (a == b) {
         kind = EdgeKind::shadow;
       } else {
         std::size_t k = 0;
-        while (k < a.size() && k < b.size() && labels.base(a[k]) == labels.base(b[k])) ++k;
+        while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
         if (k > 0) {
-          const int deeper = k < a.size() ? a[k] : b[k];
-          kind = labels[deeper].event == PathEvent::refract ? EdgeKind::refraction : EdgeKind::reflection;
+          const PathEvent deeper = k < a.size() ? a[k].second : b[k].second;
+          kind = deeper == PathEvent::refract ? EdgeKind::refraction : EdgeKind::reflection;
         }
       }
     }
@@ -1215,7 +1246,8 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});
   out.stats.push_back({"light_covered_pieces", double(visibility.shadow.covered)});
   out.stats.push_back({"shadow_polygons_culled", double(visibility.shadow.culled)});
-  out.stats.push_back({"shadow_polygons_merged", double(visibility.shadow.merged)});
+  out.stats.push_back({"shadow_unions", double(visibility.shadow.unions)});
+  out.stats.push_back({"shadow_occluders_redundant", double(visibility.shadow.redundant)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   out.flags.push_back({"exact_kernel", visibility.kernel == Kernel::exact});
   return out;

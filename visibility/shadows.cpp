@@ -1,12 +1,16 @@
 #include "visibility/shadows.h"
 
 #include <algorithm>
+#include <map>
+#include <tuple>
+#include <unordered_map>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <glm/geometric.hpp>
 
 #include "beams/beam.h"
 #include "beams/camera_frame.h"
+#include "gmap/point_key.h"
 #include "gmap/polygon.h"
 
 namespace faisceau {
@@ -52,7 +56,7 @@ void ShadowPolygon::shadow(std::size_t k, const ExactPoint3& light, ExactVector3
   const ShadowCorner& c = corners[k];
   const ExactVector3 x = c.point - CGAL::ORIGIN;
   if (c.on_plane) {
-    n = x;
+    n = exact(c.original) - CGAL::ORIGIN;
     d = 1;
     return;
   }
@@ -89,11 +93,18 @@ int plane_side(const Scene& scene, const Face& face, const ExactPoint3& point) {
   return int(CGAL::sign(fan_normal(scene, face) * (point - exact(scene.corner(face, 0)))));
 }
 
+int side_of(const Scene& scene, const Face& face, const Vec3& point) {
+  if (face.corner_count == 3)
+    return orientation(scene.corner(face, 0), scene.corner(face, 1), scene.corner(face, 2), point);
+  return plane_side(scene, face, exact(point));
+}
+
 int plane_side_toward(const Scene& scene, const Face& face, const ExactVector3& toward) {
   return int(CGAL::sign(fan_normal(scene, face) * toward));
 }
 
-FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, ShadowStats& stats) {
+FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, ShadowStats& stats,
+                     const std::function<bool(int)>& redundant, EdgeCuts& edge_cuts) {
   const Scene& scene = grid.scene();
   const Face& face = scene.faces[std::size_t(face_index)];
   const ExactPoint3 apex = exact(light);
@@ -127,54 +138,122 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
     if (cuts.front().sign == 0) continue;
     const ExactVector3 normal = cuts.front().normal;
     const ExactPoint3 on_plane = exact(piece[0]);
+    // One exact object per point, whichever occluders share it (a scene
+    // point, or where one cut meets an edge two occluders share), so that
+    // the shadows of neighbouring occluders meet at the very same points
+    // and nothing downstream compares two copies of one value exactly.
+    std::unordered_map<PointKey, ExactPoint3, PointKeyHash> scene_points;
+    auto point_of = [&](const Vec3& v) -> const ExactPoint3& {
+      auto it = scene_points.find(PointKey(v));
+      if (it == scene_points.end()) it = scene_points.emplace(PointKey(v), exact(v)).first;
+      return it->second;
+    };
+    // A cut point: where cut c meets the edge a-b of a clipped occluder.
+    // On c, and on every plane both ends are on. Where an occluder's own
+    // edge meets a side plane, the neighbouring receiver across that edge
+    // makes the same point: it is shared through `edge_cuts`.
+    std::map<std::tuple<std::size_t, std::ptrdiff_t, std::ptrdiff_t>, ExactPoint3> cut_points;
+    auto cut_corner = [&](std::size_t c, const ShadowCorner& a, const ShadowCorner& b) {
+      ShadowCorner x;
+      x.planes = (a.planes & b.planes) | (1u << c);
+      const Cut& cut = cuts[c];
+      auto make = [&] {
+        const ExactFT va = cut.normal * (a.point - cut.at), vb = cut.normal * (b.point - cut.at);
+        return lerp3(a.point, b.point, va / (va - vb));
+      };
+      if (c > 0 && a.scene_point && b.scene_point) {
+        x.point = edge_cuts.get(piece[c - 1], piece[c % n], a.original, b.original, make);
+        return x;
+      }
+      const std::ptrdiff_t ia = a.point.rep().id(), ib = b.point.rep().id();
+      const auto key = std::make_tuple(c, std::min(ia, ib), std::max(ia, ib));
+      auto it = cut_points.find(key);
+      if (it == cut_points.end()) it = cut_points.emplace(key, make()).first;
+      x.point = it->second;
+      return x;
+    };
+    bool hidden = false;
     for (const std::uint32_t g : grid.faces_in_beam(ConvexBeam::from_apex(light, piece, BeamExtent::front))) {
       if (int(g) == face_index) continue;
-      const Face& other = scene.faces[g];
-      std::vector<Vec3> corners;
-      for (std::uint32_t k = 0; k < other.corner_count; ++k) corners.push_back(scene.corner(other, k));
-      ++stats.candidates;
-      const BeamClass c = beam.classify(corners.data(), std::uint32_t(corners.size()));
-      // Only what lies strictly between the light and the piece's plane blocks.
-      if (c.beam == BeamSide::outside || c.depth == DepthSide::back || c.depth == DepthSide::on) continue;
-      // One convex face met by the segments to every corner hides the
-      // whole (convex) piece.
-      if (c.depth == DepthSide::front && hides(corners, light, piece)) {
-        cast.clear();
-        ++covered;
-        ++stats.covered;
-        break;
+      if (redundant(int(g))) {
+        ++stats.redundant;
+        continue;
       }
-      std::vector<ShadowCorner> poly;
-      for (const auto& v : corners) poly.push_back({exact(v), true, v});
-      for (const Cut& cut : cuts) {
-        auto value_sign = [&](const ShadowCorner& x) {
-          return x.scene_point ? cut.sign * orientation(cut.a, cut.b, cut.c, x.original)
-                               : cut.sign * int(CGAL::sign(cut.normal * (x.point - cut.at)));
-        };
-        std::vector<ShadowCorner> kept;
-        const std::size_t m = poly.size();
-        std::vector<int> signs(m);
-        for (std::size_t k = 0; k < m; ++k) signs[k] = value_sign(poly[k]);
-        for (std::size_t k = 0; k < m; ++k) {
-          const std::size_t j = (k + 1) % m;
-          if (signs[k] >= 0) kept.push_back(poly[k]);
-          if (signs[k] * signs[j] < 0) {
-            const ExactFT va = cut.normal * (poly[k].point - cut.at), vb = cut.normal * (poly[j].point - cut.at);
-            kept.push_back({lerp3(poly[k].point, poly[j].point, va / (va - vb))});
+      // A concave occluder blocks as its convex pieces do: the cuts below
+      // and the test that one occluder hides the whole piece hold for
+      // convex polygons only.
+      for (const auto& corners : convex_pieces(scene, scene.faces[g])) {
+        ++stats.candidates;
+        const BeamClass c = beam.classify(corners.data(), std::uint32_t(corners.size()));
+        // Only what lies strictly between the light and the piece's plane blocks.
+        if (c.beam == BeamSide::outside || c.depth == DepthSide::back || c.depth == DepthSide::on) continue;
+        // One convex polygon met by the segments to every corner hides the
+        // whole (convex) piece.
+        if (c.depth == DepthSide::front && hides(corners, light, piece)) {
+          hidden = true;
+          break;
+        }
+        std::vector<ShadowCorner> poly;
+        for (const auto& v : corners) poly.push_back({point_of(v), true, v});
+        for (auto& x : poly)
+          for (std::size_t c = 0; c < cuts.size(); ++c)
+            if (orientation(cuts[c].a, cuts[c].b, cuts[c].c, x.original) == 0) x.planes |= 1u << c;
+        for (const Cut& cut : cuts) {
+          auto value_sign = [&](const ShadowCorner& x) {
+            return x.scene_point ? cut.sign * orientation(cut.a, cut.b, cut.c, x.original)
+                                 : cut.sign * int(CGAL::sign(cut.normal * (x.point - cut.at)));
+          };
+          std::vector<ShadowCorner> kept;
+          const std::size_t m = poly.size();
+          std::vector<int> signs(m);
+          for (std::size_t k = 0; k < m; ++k) signs[k] = value_sign(poly[k]);
+          for (std::size_t k = 0; k < m; ++k) {
+            const std::size_t j = (k + 1) % m;
+            if (signs[k] >= 0) kept.push_back(poly[k]);
+            if (signs[k] * signs[j] < 0) {
+              kept.push_back(cut_corner(std::size_t(&cut - cuts.data()), poly[k], poly[j]));
+            }
+          }
+          poly = std::move(kept);
+          if (poly.size() < 3) break;
+        }
+        if (poly.size() < 3) continue;
+        // A face through the light blocks none of the open segments.
+        bool through_light = false;
+        for (const auto& x : poly) through_light |= x.scene_point && x.original == light;
+        if (through_light) continue;
+        // A scene point already on the piece's plane is its own shadow; so
+        // is the piece's corner k for a point on the side planes of its
+        // edges k - 1 and k (on the line from the light through it).
+        ShadowPolygon shadow{std::move(poly), normal, on_plane};
+        for (auto& x : shadow.corners) {
+          x.on_plane = x.scene_point && (x.planes & 1u);
+          for (std::size_t k = 0; k < n && !x.on_plane; ++k) {
+            const std::uint32_t both = (1u << (1 + (k + n - 1) % n)) | (1u << (1 + k));
+            if ((x.planes & both) == both) {
+              x.on_plane = true;
+              x.original = piece[k];
+            }
           }
         }
-        poly = std::move(kept);
-        if (poly.size() < 3) break;
+        cast.push_back(std::move(shadow));
       }
-      if (poly.size() < 3) continue;
-      // A face through the light blocks none of the open segments.
-      bool through_light = false;
-      for (const auto& x : poly) through_light |= x.scene_point && x.original == light;
-      if (through_light) continue;
-      // A scene point already on the piece's plane is its own shadow.
-      ShadowPolygon shadow{std::move(poly), normal, on_plane};
-      for (auto& x : shadow.corners) x.on_plane = x.scene_point && orientation(piece[0], piece[1], piece[2], x.original) == 0;
-      cast.push_back(std::move(shadow));
+      if (hidden) break;
+    }
+    if (hidden) {
+      // The whole piece is in shadow: where the face has other pieces (a
+      // concave face), the piece itself is this one's shadow polygon.
+      cast.clear();
+      ShadowPolygon whole{{}, normal, on_plane};
+      for (const Vec3& v : piece) {
+        ShadowCorner c{point_of(v), true, v};
+        c.on_plane = true;
+        c.planes = 1;
+        whole.corners.push_back(c);
+      }
+      cast.push_back(std::move(whole));
+      ++covered;
+      ++stats.covered;
     }
     stats.polygons += cast.size();
     for (auto& p : cast) out.polygons.push_back(std::move(p));

@@ -4,10 +4,15 @@
 // plane does not clip light (CONTRACT.md, "Light").
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "gmap/exact.h"
 #include "beams/scene_grid.h"
+#include "gmap/point_key.h"
 #include "gmap/scene.h"
 
 namespace faisceau {
@@ -18,7 +23,8 @@ struct ShadowStats {
   std::size_t polygons = 0;    // shadow polygons cast
   std::size_t covered = 0;     // pieces wholly hidden from the light by one face
   std::size_t culled = 0;      // shadow polygons far from where their face shows
-  std::size_t merged = 0;      // shadow polygons painted as part of a neighbour's (one edge shared)
+  std::size_t redundant = 0;   // occluders skipped: faces of a closed solid turned away from the light
+  std::size_t unions = 0;      // faces and lights whose shadow polygons were joined into disjoint regions
 };
 
 // A corner of a shadow polygon, given by the point of the occluder that
@@ -29,7 +35,43 @@ struct ShadowCorner {
   ExactPoint3 point;
   bool scene_point = false;
   Vec3 original{0, 0, 0};
-  bool on_plane = false;
+  bool on_plane = false;  // `original` (a scene point) is the shadow itself
+  std::uint32_t planes = 0;  // bit c: on cut plane c (0 the piece's plane, 1 + k the side plane of its edge k)
+};
+
+// Where an occluder's edge (two scene points) meets the plane through the
+// light and a receiving piece's edge (two scene points), one exact point
+// for all the receivers that share that edge, so that the shadows cast on
+// neighbouring faces meet at the very same point object. Per light.
+class EdgeCuts {
+ public:
+  // The point, made by `make` the first time.
+  template <class Make>
+  const ExactPoint3& get(const Vec3& r0, const Vec3& r1, const Vec3& o0, const Vec3& o1, const Make& make) {
+    Key key{ordered(r0, r1), ordered(o0, o1)};
+    auto it = points_.find(key);
+    if (it == points_.end()) it = points_.emplace(key, make()).first;
+    return it->second;
+  }
+
+ private:
+  using Edge = std::pair<Vec3, Vec3>;
+  static Edge ordered(const Vec3& a, const Vec3& b) {
+    const bool less = a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z)));
+    return less ? Edge(a, b) : Edge(b, a);
+  }
+  struct Key {
+    Edge receiver, occluder;
+    bool operator==(const Key& o) const { return receiver == o.receiver && occluder == o.occluder; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      const PointKeyHash h;
+      return h(PointKey(k.receiver.first)) ^ (h(PointKey(k.receiver.second)) * 3) ^
+             (h(PointKey(k.occluder.first)) * 5) ^ (h(PointKey(k.occluder.second)) * 7);
+    }
+  };
+  std::unordered_map<Key, ExactPoint3, KeyHash> points_;
 };
 
 // A shadow polygon: the central projection from the light onto the plane
@@ -53,8 +95,10 @@ struct FaceShadow {
   std::vector<ShadowPolygon> polygons;
 };
 // Occluder candidates come from the scene's grid: the faces of the cells
-// the light beam (light to piece, front part) meets.
-FaceShadow shadow_of(const SceneGrid& grid, int face, const Vec3& light, ShadowStats& stats);
+// the light beam (light to piece, front part) meets, but those for which
+// `redundant(face)` holds (faces that block only where others do).
+FaceShadow shadow_of(const SceneGrid& grid, int face, const Vec3& light, ShadowStats& stats,
+                     const std::function<bool(int)>& redundant, EdgeCuts& edge_cuts);
 
 // Twice the vector area of a scene face: the exact sum of its fan's cross
 // products, along its normal (right-hand rule on the vertex order).
@@ -69,6 +113,8 @@ std::vector<std::vector<Vec3>> convex_pieces(const Scene& scene, const Face& fac
 // The side of the face's plane a point is on: +1 the side its normal (the
 // exact sum of the fan's cross products) points to, -1 the other, 0 on it.
 int plane_side(const Scene& scene, const Face& face, const ExactPoint3& point);
+// The same, in Epick for a triangle (exact, and cheaper than the sum).
+int side_of(const Scene& scene, const Face& face, const Vec3& point);
 // The same for a point at infinity in direction `toward`.
 int plane_side_toward(const Scene& scene, const Face& face, const ExactVector3& toward);
 

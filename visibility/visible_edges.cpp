@@ -47,18 +47,24 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
                                  const std::vector<LabelledEdge>& edges,
                                  const std::set<std::pair<int, int>>& crossings) {
   const Scene& scene = map.scene();
+  // Crossings by source polygon: a region shows a source polygon, whichever
+  // of its pieces' labels it kept.
+  std::set<std::pair<int, int>> crossed;
+  for (const auto& [a, b] : crossings)
+    if (a >= 0 && b >= 0 && a < int(scene.faces.size()) && b < int(scene.faces.size())) {
+      const int sa = scene.faces[a].source, sb = scene.faces[b].source;
+      crossed.insert({std::min(sa, sb), std::max(sa, sb)});
+    }
   std::vector<EdgeKind> kinds;
   for (const LabelledEdge& e : edges) {
     if (e.left == ImageMap::kOutside || e.right == ImageMap::kOutside) {
       kinds.push_back(EdgeKind::screen);
       continue;
     }
-    if (crossings.count({e.left, e.right}) || crossings.count({e.right, e.left})) {
-      kinds.push_back(EdgeKind::intersection);
-      continue;
-    }
+    // Along a 3D edge of either face: shared by the two faces (crease), or
+    // of no other face (boundary).
     const glm::dvec2 mid = 0.5 * (e.a + e.b);
-    EdgeKind kind = EdgeKind::silhouette;
+    bool crease = false, border = false;
     for (const int f : {e.left, e.right}) {
       if (f < 0) continue;
       const int other = f == e.left ? e.right : e.left;
@@ -67,13 +73,18 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
         const int k = edge_under(scene, camera, g, mid);
         if (k < 0) continue;
         const int across = map.neighbour(g, std::uint32_t(k));
-        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source)
-          kind = EdgeKind::crease;
-        else if (across < 0 && kind != EdgeKind::crease)
-          kind = EdgeKind::boundary;
+        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source) crease = true;
+        else if (across < 0) border = true;
       }
     }
-    kinds.push_back(kind);
+    const bool intersection =
+        e.left >= 0 && e.right >= 0 &&
+        crossed.count({std::min(scene.faces[e.left].source, scene.faces[e.right].source),
+                       std::max(scene.faces[e.left].source, scene.faces[e.right].source)});
+    kinds.push_back(crease         ? EdgeKind::crease
+                    : intersection ? EdgeKind::intersection
+                    : border       ? EdgeKind::boundary
+                                   : EdgeKind::silhouette);
   }
   return kinds;
 }

@@ -1,59 +1,170 @@
-// The image map's construction-grid queries (coverage culling asks them).
+// The image map's construction grid and its two ways of painting: one
+// polygon at a time, and a batch in one sweep, which must give the very
+// same map.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+
+#include "gmap/construction_grid.h"
 #include "gmap/image_map.h"
 
 namespace faisceau {
 namespace {
 
-ImageMap::Compare takes(int label) {
-  return [label](int) {
-    ImageMap::Comparison c;
-    c.label = label;
-    return c;
-  };
-}
-
 std::vector<ExactPoint2> box(double x0, double y0, double x1, double y1) {
   return {ExactPoint2(x0, y0), ExactPoint2(x1, y0), ExactPoint2(x1, y1), ExactPoint2(x0, y1)};
 }
 
-TEST(ImageMapCells, CellShowsTellsWhichCellsStillShowALabel) {
-  ImageMap map(70, 48, 16);  // 5 x 3 cells, the last column 6 px wide
-  ASSERT_EQ(map.cells_x(), 5);
-  ASSERT_EQ(map.cells_y(), 3);
-  EXPECT_EQ(map.cell_size(), 16);
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 5; ++i) EXPECT_TRUE(map.cell_shows(i, j, ImageMap::kBackground)) << i << " " << j;
-
-  // Cells (0,0) and (1,0) covered exactly, (2,0) three quarters, the thin
-  // last column wholly, by two paints that meet along x = 66.
-  map.paint(box(0, 0, 44, 16), takes(7));
-  map.paint(box(62, 0, 66, 48), takes(8));
-  map.paint(box(66, 0, 70, 48), takes(9));
-  EXPECT_FALSE(map.cell_shows(0, 0, ImageMap::kBackground));
-  EXPECT_FALSE(map.cell_shows(1, 0, ImageMap::kBackground));
-  EXPECT_TRUE(map.cell_shows(2, 0, ImageMap::kBackground));
-  EXPECT_TRUE(map.cell_shows(0, 0, 7));
-  EXPECT_FALSE(map.cell_shows(0, 0, 8));
-  EXPECT_TRUE(map.cell_shows(3, 1, ImageMap::kBackground));  // x in [48, 64): 62..64 painted only
-  EXPECT_TRUE(map.cell_shows(3, 1, 8));
-  for (int j = 0; j < 3; ++j) {
-    EXPECT_FALSE(map.cell_shows(4, j, ImageMap::kBackground)) << j;
-    EXPECT_TRUE(map.cell_shows(4, j, 8)) << j;
-    EXPECT_TRUE(map.cell_shows(4, j, 9)) << j;
+// Per label: exact area (Green's formula over the edges) and the number of
+// faces, once the grid has been merged away.
+std::map<int, std::pair<ExactFT, int>> summary(ImageMap& map) {
+  map.merge_equal([](int label) { return long(label); });
+  std::map<int, std::pair<ExactFT, int>> out;
+  for (const ImageMap::Edge& e : map.edges()) {
+    const ExactFT twice = e.a.x() * e.b.y() - e.b.x() * e.a.y();
+    if (e.left != ImageMap::kOutside) out.emplace(e.left, std::make_pair(ExactFT(0), 0)).first->second.first += twice / 2;
+    if (e.right != ImageMap::kOutside) out.emplace(e.right, std::make_pair(ExactFT(0), 0)).first->second.first -= twice / 2;
   }
+  for (const ImageMap::LabelBox& b : map.label_boxes()) ++out[b.label].second;
+  return out;
+}
 
-  // A hole: a ring around the centre of cell (1, 1) leaves background in it.
-  map.paint(box(16, 16, 32, 32), takes(5));
-  EXPECT_FALSE(map.cell_shows(1, 1, ImageMap::kBackground));
-  map.paint(box(20, 20, 28, 28), [](int) {
+TEST(ConstructionGrid, CellsFollowThePointsAndScaleWithTheScreen) {
+  // A dense cluster in one corner of a sparse screen.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<glm::dvec2> points;
+  for (int k = 0; k < 2000; ++k) points.emplace_back(10 * u(rng), 10 * u(rng));
+  for (int k = 0; k < 20; ++k) points.emplace_back(320 * u(rng), 240 * u(rng));
+  const ConstructionGrid grid(320, 240, points, 16, 2, 14);
+  double area = 0, smallest = 1e300, largest = 0;
+  std::size_t most = 0;
+  for (const auto& c : grid.cells()) {
+    const double a = (c.x1 - c.x0) * (c.y1 - c.y0);
+    area += a;
+    smallest = std::min(smallest, a);
+    largest = std::max(largest, a);
+    std::size_t in = 0;
+    for (const auto& p : points) in += p.x >= c.x0 && p.x < c.x1 && p.y >= c.y0 && p.y < c.y1;
+    most = std::max(most, in);
+  }
+  EXPECT_EQ(area, 320.0 * 240.0);  // the cells tile the screen (areas are exact here)
+  EXPECT_LE(most, 16u);             // every cell holds at most max_points
+  EXPECT_GE(largest, 80.0 * 60.0);  // the sparse part keeps the min_depth cells
+  EXPECT_LT(smallest, 1.0);         // the cluster is cut fine
+  EXPECT_EQ(grid.cells()[grid.cell_at(5, 5)].x0 <= 5, true);
+
+  // The same picture at 8 times the size: the same cells, 8 times larger.
+  std::vector<glm::dvec2> scaled;
+  for (const auto& p : points) scaled.push_back(8.0 * p);
+  const ConstructionGrid big(2560, 1920, scaled, 16, 2, 14);
+  ASSERT_EQ(big.cells().size(), grid.cells().size());
+  for (std::size_t k = 0; k < grid.cells().size(); ++k) {
+    EXPECT_EQ(big.cells()[k].x0, 8 * grid.cells()[k].x0);
+    EXPECT_EQ(big.cells()[k].y1, 8 * grid.cells()[k].y1);
+  }
+  // Boxes visit exactly the cells they meet.
+  std::size_t visited = 0;
+  grid.for_cells(0, 0, 320, 240, [&](std::size_t) { return ++visited, true; });
+  EXPECT_EQ(visited, grid.cells().size());
+}
+
+// Polygons painted in depth order with a comparison that sometimes crosses
+// (a linear "depth" per label): the batch must give what painting one by
+// one gives, label by label, to the exact area.
+TEST(ImageMap, BatchPaintsWhatPaintingInTurnPaints) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  struct Poly {
+    std::vector<ExactPoint2> points;
+    double a, b, c;  // depth a x + b y + c: lower is nearer
+  };
+  std::vector<Poly> polys;
+  for (int k = 0; k < 60; ++k) {
+    const double cx = 14 + 52 * u(rng), cy = 14 + 32 * u(rng), r = 2 + 10 * u(rng);  // inside the screen
+    std::vector<ExactPoint2> p;
+    const int n = 3 + int(u(rng) * 4);
+    for (int i = 0; i < n; ++i) {
+      const double t = 6.283185307179586 * (i + 0.3 * u(rng)) / n;
+      p.emplace_back(std::round((cx + r * std::cos(t)) * 64) / 64, std::round((cy + r * std::sin(t)) * 64) / 64);
+    }
+    polys.push_back({p, u(rng) - 0.5, u(rng) - 0.5, 100 * u(rng)});
+  }
+  // Label k+1 is polygon k; the comparison of polygon k against label l.
+  auto compare = [&](std::size_t k, int existing) {
     ImageMap::Comparison c;
-    c.label = ImageMap::kBackground;
+    c.label = int(k) + 1;
+    if (existing == ImageMap::kBackground) return c;
+    const Poly &p = polys[k], &q = polys[std::size_t(existing - 1)];
+    // Nearer where p's depth is below q's: (q - p) > 0.
+    c.nearer_where = {ExactFT(q.a) - ExactFT(p.a), ExactFT(q.b) - ExactFT(p.b), ExactFT(q.c) - ExactFT(p.c)};
+    bool positive = false, negative = false;
+    for (const auto& v : p.points) {
+      const CGAL::Sign s = sign_at(c.nearer_where, v);
+      positive |= s == CGAL::POSITIVE;
+      negative |= s == CGAL::NEGATIVE;
+    }
+    c.kind = positive && negative ? ImageMap::Comparison::crossing
+             : positive           ? ImageMap::Comparison::nearer
+                                  : ImageMap::Comparison::farther;
     return c;
-  });
-  EXPECT_TRUE(map.cell_shows(1, 1, ImageMap::kBackground));
-  EXPECT_TRUE(map.cell_shows(1, 1, 5));
+  };
+  std::vector<glm::dvec2> corners;
+  for (const auto& p : polys)
+    for (const auto& v : p.points) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
+
+  ImageMap one(80, 60), batch(80, 60);
+  one.set_grid(ConstructionGrid(80, 60, corners, 8, 1, 10));
+  batch.set_grid(ConstructionGrid(80, 60, corners, 8, 1, 10));
+  for (std::size_t k = 0; k < polys.size(); ++k)
+    one.paint(polys[k].points, [&](int existing) { return compare(k, existing); });
+  std::vector<std::vector<ExactPoint2>> all;
+  for (const auto& p : polys) all.push_back(p.points);
+  EXPECT_TRUE(batch.paint_batch(all, compare));
+  EXPECT_TRUE(one.is_valid());
+  EXPECT_TRUE(batch.is_valid());
+  EXPECT_GT(batch.counters().depth_splits, 0u);  // the comparisons did cross
+  EXPECT_EQ(batch.counters().batches, 1u);
+  const auto a = summary(one), b = summary(batch);
+  ASSERT_EQ(a.size(), b.size());
+  ExactFT total = 0;
+  for (const auto& [label, area_faces] : a) {
+    ASSERT_TRUE(b.count(label)) << label;
+    EXPECT_TRUE(area_faces.first == b.at(label).first) << label;  // exact areas
+    EXPECT_EQ(area_faces.second, b.at(label).second) << label;
+    total += area_faces.first;
+  }
+  EXPECT_TRUE(total == ExactFT(80 * 60));
+  // One polygon painted alone takes its area from the background.
+  ImageMap single(80, 60);
+  single.paint_batch({box(10, 10, 20, 30)}, [](std::size_t, int) { return ImageMap::Comparison{ImageMap::Comparison::nearer, {}, 5}; });
+  const auto s = summary(single);
+  EXPECT_TRUE(s.at(5).first == ExactFT(200));
+  EXPECT_EQ(s.at(5).second, 1);
+}
+
+// After merging, no vertex is left between two edges in line: where the
+// edge between two faces of one key goes, its ends go too.
+TEST(ImageMap, MergedMapHasNoVertexInTheMiddleOfAStraightEdge) {
+  ImageMap map(40, 40);
+  auto takes = [](int label) {
+    return [label](int) {
+      ImageMap::Comparison c;
+      c.label = label;
+      return c;
+    };
+  };
+  map.paint(box(0, 0, 10, 20), takes(1));
+  map.paint(box(10, 0, 20, 20), takes(2));
+  map.paint(box(0, 20, 20, 40), takes(3));  // its lower edge runs along two edges already there
+  map.merge_equal([](int label) { return long(label == 2 ? 1 : label); });
+  // Left: the screen's 4 corners, (20, 0), (0, 20), (20, 20), (20, 40).
+  EXPECT_EQ(map.vertex_count(), 8u);
+  for (const ImageMap::Edge& e : map.edges())
+    if (e.a.y() == 20 && e.b.y() == 20) {
+      EXPECT_TRUE(CGAL::abs(e.b.x() - e.a.x()) == 20);
+    }
   EXPECT_TRUE(map.is_valid());
 }
 

@@ -32,9 +32,40 @@ using FT = K::FT;
 P3 ex(const Vec3& p) { return P3(p.x, p.y, p.z); }
 V3 exv(const Vec3& v) { return V3(v.x, v.y, v.z); }
 
-struct Tri {
+// A scene face as the tracer sees it: its corners and the plane through
+// corner 0 and the two corners spanning the largest triangle with it (the
+// reference ray cast's choice for faces planar only within the contract's
+// tolerance); a point of that plane is on the face when it is inside the
+// polygon of the corners seen along the plane's dominant axis (exact:
+// crossing number, edges included), so concave faces are what they are.
+struct TracedFace {
   int source;
-  P3 a, b, c;
+  std::vector<P3> corners;
+  P3 at;
+  V3 normal;
+  int drop;  // the dominant axis of the normal
+
+  // Is p (on the plane) inside or on the polygon?
+  bool holds(const P3& p) const {
+    const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+    auto c = [](const P3& q, int k) { return k == 0 ? q.x() : k == 1 ? q.y() : q.z(); };
+    const FT pu = c(p, u), pv = c(p, v);
+    bool inside = false;
+    for (std::size_t i = 0, j = corners.size() - 1; i < corners.size(); j = i++) {
+      const FT au = c(corners[j], u), av = c(corners[j], v), bu = c(corners[i], u), bv = c(corners[i], v);
+      const FT cross = (bu - au) * (pv - av) - (bv - av) * (pu - au);
+      // On the edge: collinear and between its ends.
+      if (CGAL::is_zero(cross) && CGAL::min(au, bu) <= pu && pu <= CGAL::max(au, bu) && CGAL::min(av, bv) <= pv &&
+          pv <= CGAL::max(av, bv))
+        return true;
+      if ((av > pv) != (bv > pv)) {
+        // The edge crosses the line v = pv to the right of p?
+        const bool up = bv > av;
+        if (up ? cross > 0 : cross < 0) inside = !inside;
+      }
+    }
+    return inside;
+  }
 };
 
 class ExactTracer {
@@ -42,11 +73,21 @@ class ExactTracer {
   ExactTracer(const Scene& scene, int width, int height)
       : scene_(scene), frame_(reference::contract_frame(scene.camera, width, height)), grid_(scene) {
     for (const Face& f : scene.faces) {
-      tris_of_.emplace_back();
-      for (std::uint32_t k = 1; k + 1 < f.corner_count; ++k) {
-        tris_of_.back().push_back(tris_.size());
-        tris_.push_back({f.source, ex(scene.corner(f, 0)), ex(scene.corner(f, k)), ex(scene.corner(f, k + 1))});
-      }
+      TracedFace t;
+      t.source = f.source;
+      for (std::uint32_t k = 0; k < f.corner_count; ++k) t.corners.push_back(ex(scene.corner(f, k)));
+      std::size_t b = 1, d = 2;
+      FT best = -1;
+      for (std::size_t i = 1; i + 1 < t.corners.size(); ++i)
+        for (std::size_t j = i + 1; j < t.corners.size(); ++j) {
+          const V3 n = CGAL::cross_product(t.corners[i] - t.corners[0], t.corners[j] - t.corners[0]);
+          if (n * n > best) best = n * n, b = i, d = j;
+        }
+      t.at = t.corners[0];
+      t.normal = CGAL::cross_product(t.corners[b] - t.corners[0], t.corners[d] - t.corners[0]);
+      const FT ax = CGAL::abs(t.normal.x()), ay = CGAL::abs(t.normal.y()), az = CGAL::abs(t.normal.z());
+      t.drop = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+      faces_.push_back(std::move(t));
     }
     const GridBox box = grid_.bounds();
     far_ = 4 * (glm::length(box.hi - box.lo) + glm::length(frame_.eye - box.lo)) + 1;
@@ -107,11 +148,10 @@ class ExactTracer {
   // against brute force): the faces along a segment well past the scene,
   // or toward the light. The grid takes doubles: a face it missed because
   // of that rounding would show here as a mismatch, never hide one.
-  std::vector<const Tri*> along(const P3& from, const Vec3& to) const {
-    std::vector<const Tri*> out;
+  std::vector<const TracedFace*> along(const P3& from, const Vec3& to) const {
+    std::vector<const TracedFace*> out;
     const Vec3 p(CGAL::to_double(from.x()), CGAL::to_double(from.y()), CGAL::to_double(from.z()));
-    for (const std::uint32_t f : grid_.faces_in_segment(p, to))
-      for (const std::size_t t : tris_of_[f]) out.push_back(&tris_[t]);
+    for (const std::uint32_t f : grid_.faces_in_segment(p, to)) out.push_back(&faces_[f]);
     return out;
   }
 
@@ -119,17 +159,16 @@ class ExactTracer {
     std::optional<Hit> best;
     const Vec3 d(CGAL::to_double(dir.x()), CGAL::to_double(dir.y()), CGAL::to_double(dir.z()));
     const Vec3 o(CGAL::to_double(origin.x()), CGAL::to_double(origin.y()), CGAL::to_double(origin.z()));
-    for (const Tri* candidate : along(origin, o + glm::normalize(d) * far_)) {
-      const Tri& tri = *candidate;
-      const V3 n = CGAL::cross_product(tri.b - tri.a, tri.c - tri.a);
-      const FT along = n * dir;
+    for (const TracedFace* candidate : along(origin, o + glm::normalize(d) * far_)) {
+      const TracedFace& face = *candidate;
+      const FT along = face.normal * dir;
       if (CGAL::is_zero(along)) continue;
-      const FT t = (n * (tri.a - origin)) / along;
+      const FT t = (face.normal * (face.at - origin)) / along;
       if (t <= 0) continue;
       const P3 p = origin + dir * t;
       if (primary && (p - ex(frame_.eye)) * exv(frame_.f) < FT(frame_.near)) continue;
-      if (!K::Triangle_3(tri.a, tri.b, tri.c).has_on(p)) continue;
-      if (!best || t < best->t || (t == best->t && tri.source < best->source)) best = Hit{tri.source, p, n, t};
+      if (!face.holds(p)) continue;
+      if (!best || t < best->t || (t == best->t && face.source < best->source)) best = Hit{face.source, p, face.normal, t};
     }
     return best;
   }
@@ -139,18 +178,14 @@ class ExactTracer {
   bool lit(const Hit& hit, const V3& dir, const Vec3& light) const {
     const P3 l = ex(light);
     if (CGAL::sign(hit.normal * (l - hit.point)) != -CGAL::sign(hit.normal * dir)) return false;
-    const K::Segment_3 segment(hit.point, l);
-    for (const Tri* candidate : along(hit.point, light)) {
-      const Tri& tri = *candidate;
-      const K::Triangle_3 t(tri.a, tri.b, tri.c);
-      if (!CGAL::do_intersect(segment, t)) continue;
-      const auto x = CGAL::intersection(segment, t);
-      if (const P3* p = boost::get<P3>(&*x)) {
-        if (*p == hit.point || *p == l) continue;  // the open segment's ends
-      } else if (t.has_on(hit.point)) {
-        continue;  // the face itself (or one coplanar with it, at the point)
-      }
-      return false;
+    for (const TracedFace* candidate : along(hit.point, light)) {
+      const TracedFace& face = *candidate;
+      const FT a = face.normal * (hit.point - face.at), b = face.normal * (l - face.at);
+      // The open segment meets the plane strictly between its ends, at one
+      // point (a face containing the segment, or the point, blocks nothing).
+      if (CGAL::is_zero(a) || CGAL::is_zero(b) || CGAL::sign(a) == CGAL::sign(b)) continue;
+      const P3 x = hit.point + (l - hit.point) * (a / (a - b));
+      if (face.holds(x)) return false;
     }
     return true;
   }
@@ -158,8 +193,7 @@ class ExactTracer {
   const Scene& scene_;
   reference::ContractFrame frame_;
   SceneGrid grid_;
-  std::vector<Tri> tris_;
-  std::vector<std::vector<std::size_t>> tris_of_;  // per scene face
+  std::vector<TracedFace> faces_;  // per scene face
   double far_ = 1;
 };
 
@@ -239,9 +273,16 @@ Agreement check_effects(const Scene& scene, const MapData& map, int per_region =
       if (out.mismatches == 0) {
         std::ostringstream s;
         s << "region " << id << " at (" << p.x << ", " << p.y << "): map";
-        for (const auto& e : region.path) s << " " << e.face << "/" << (e.lit && !e.lit->empty() ? (*e.lit)[0] : -1);
+        for (const auto& e : region.path) {
+          s << " " << e.face << "/";
+          if (e.lit)
+            for (double v : *e.lit) s << v;
+        }
         s << ", traced";
-        for (const auto& e : traced) s << " " << e.face << "/" << (e.lit.empty() ? -1 : e.lit[0]);
+        for (const auto& e : traced) {
+          s << " " << e.face << "/";
+          for (double v : e.lit) s << v;
+        }
         out.first = s.str();
       }
       ++out.mismatches;
@@ -315,15 +356,17 @@ TEST(Effects, PolyhedraShadows) { check_data_scene("polyhedra", 4); }
 TEST(Effects, TeapotShadows) { check_data_scene("teapot", 4); }
 TEST(Effects, BunnyShadows) { check_data_scene("bunny", 3); }
 
-// Neighbouring occluders' shadows on one face share edges by their very
-// corners: they are painted merged where their union stays convex (the
-// data-scene checks above run on such maps).
-TEST(Effects, NeighbouringShadowsArePaintedMerged) {
+// A face's shadow polygons are joined into disjoint regions before they
+// are painted (the data-scene checks above run on such maps), and the
+// faces of a closed solid turned away from a light are not taken as
+// occluders: on the polyhedra (closed solids), both happen.
+TEST(Effects, ShadowPolygonsAreJoinedAndSolidsBackFacesSkipped) {
   const Scene scene = load_scene(test::data_path("scenes/polyhedra.json"), nullptr);
   const MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height);
   std::map<std::string, double> stats(map.stats.begin(), map.stats.end());
-  EXPECT_GT(stats.at("shadow_polygons_merged"), 0);
-  EXPECT_LT(stats.at("shadow_polygons_merged"), stats.at("shadow_polygons"));
+  EXPECT_GT(stats.at("shadow_unions"), 0);
+  EXPECT_LT(stats.at("shadow_unions"), stats.at("shadow_polygons"));
+  EXPECT_GT(stats.at("shadow_occluders_redundant"), 0);
 }
 
 // A hand-made scene: a floor, a box and lights, seen from above at an angle.
@@ -424,6 +467,60 @@ TEST(Effects, OrthographicViewWithAMirrorAndShadows) {
   EXPECT_EQ(a.mismatches, 0u) << a.first;
   EXPECT_GT(a.reflected, 0u);
   EXPECT_GT(a.shadowed, 0u);
+}
+
+// Concave faces casting and receiving shadows (issue 12's crash: a
+// concave quad above a triangle, with a light, broke the shadow pass; the
+// pass now takes a concave occluder by its convex pieces).
+TEST(Effects, ConcaveOccluderCastsItsShadow) {
+  const Scene scene = reference::scene_from_json(
+      R"({"camera": {"eye": [0.3, 0.4, 3], "look_at": [0, 0, 0], "fov_y_deg": 50, "width": 97, "height": 61},
+          "materials": {"r": {"color": [1, 0, 0]}, "g": {"color": [0, 1, 0]}},
+          "lights": [{"type": "point", "position": [0, 2, 2], "color": [1, 1, 1], "intensity": 1}],
+          "objects": [{"name": "co1", "material": "r", "polygons": [[[-1, -1, 0], [1, -1, 0], [0, 1.5, 0]]]},
+                      {"name": "concave", "material": "g",
+                       "polygons": [[[-1, 0, 0.3], [0, 0.2, 0.3], [1, 0, 0.3], [0, 1, 0.3]]]}]})");
+  const MapData map = reference::direct_map(scene, 97, 61);
+  bool shadowed = false;
+  for (const Region& r : map.regions)
+    if (!r.path.empty() && r.path[0].object == "co1") shadowed |= (*r.path[0].lit)[0] == 0;
+  EXPECT_TRUE(shadowed);
+  const Agreement a = check_effects(scene, map, 16);
+  EXPECT_EQ(a.mismatches, 0u) << a.first;
+}
+
+// Its kind: random arrowheads (concave quads) over random triangles and
+// over each other, lit from random points above, every region's path and
+// lights checked by the exact tracer.
+TEST(Effects, RandomConcaveFacesCastAndReceiveShadows) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto num = [](double v) { return std::to_string(std::round(v * 1024) / 1024); };
+  auto point = [&](double x, double y, double z) { return "[" + num(x) + ", " + num(y) + ", " + num(z) + "]"; };
+  std::size_t points = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::string objects;
+    for (int k = 0; k < 4; ++k) {
+      const double cx = 0.6 * u(rng), cy = 0.6 * u(rng), z = 0.25 * k, r = 0.5 + 0.3 * u(rng);
+      const double a = 3.14159 * u(rng), tip = 0.1 + 0.3 * (u(rng) + 1) / 2;  // the notch's depth
+      auto at = [&](double t, double rr) { return point(cx + rr * std::cos(a + t), cy + rr * std::sin(a + t), z); };
+      const std::string arrow = "[" + at(0, r) + ", " + at(2.0, r) + ", " + at(3.14159, tip * r) + ", " + at(4.28, r) + "]";
+      const std::string tri = "[" + at(0.5, r) + ", " + at(2.6, r) + ", " + at(4.7, r) + "]";
+      if (!objects.empty()) objects += ",";
+      objects += R"({"name": "o)" + std::to_string(k) + R"(", "material": "w", "polygons": [)" + (k % 2 ? tri : arrow) + "]}";
+    }
+    const std::string json = R"({"camera": {"eye": )" + point(0.4 * u(rng), 0.4 * u(rng), 3.5) +
+                             R"(, "look_at": [0, 0, 0.3], "fov_y_deg": 50, "width": 80, "height": 60},
+        "materials": {"w": {"color": [0.8, 0.8, 0.8]}},
+        "lights": [{"position": )" + point(u(rng), u(rng), 2.5) + R"(}, {"position": )" + point(u(rng), u(rng), 1.6) +
+                             R"(}], "objects": [)" + objects + "]}";
+    const Scene scene = reference::scene_from_json(json);
+    const MapData map = reference::direct_map(scene, 80, 60);
+    const Agreement a = check_effects(scene, map, 6);
+    EXPECT_EQ(a.mismatches, 0u) << "trial " << trial << ": " << a.first << "\n" << json;
+    points += a.shadowed;
+  }
+  EXPECT_GT(points, 0u);  // some shadows were there to check
 }
 
 }  // namespace
