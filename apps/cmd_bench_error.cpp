@@ -97,7 +97,9 @@ struct FlatImage {
 FlatImage flat_image(const Scene& loaded, int width, int height, Kernel kernel) {
   FlatImage out;
   out.scene = std::make_unique<SceneMap>(loaded);
-  DirectVisibility visibility = compute_direct_visibility(*out.scene, width, height, kernel);
+  VisibilityOptions what(kernel);
+  what.shadows = false;  // the flat image has none
+  DirectVisibility visibility = compute_direct_visibility(*out.scene, width, height, what);
   out.map = direct_map_data(*out.scene, visibility, width, height);
   out.image = rasterize(out.map, ShadingMode::flat, RasterView{}, print_warning);
   return out;

@@ -11,18 +11,19 @@ namespace faisceau::app {
 namespace {
 
 int run_map(const Args& args) {
-  const Options options(args, kMapOptions, {"--help", "--quiet"});
+  const Options options(args, kMapOptions, {"--help", "--quiet", "--no-shadows"});
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau map SCENE.json -o MAP.json [--size WxH] [--max-depth N]\n"
-        "                    [--kernel exact|fast] [--quiet]\n"
+        "                    [--no-shadows] [--kernel exact|fast] [--threads N] [--quiet]\n"
         "Computes the exact image 2-G-map of what the camera sees and writes it as\n"
         "JSON (regions with their visibility path, colour and rings; visible edges;\n"
         "the pipeline's counters in \"stats\"; what lit shading needs in \"shading\").\n"
         "Each path lists the faces met from the eye outwards: shadows from every point\n"
         "light (\"lit\"), planar mirrors followed up to --max-depth (default: the\n"
         "scene's render.max_depth), glass by Heckbert's virtual-eye approximation of\n"
-        "refraction (\"refract\": approximate, see the README). \"stats\" records the\n"
+        "refraction (\"refract\": approximate, see the README). --no-shadows computes\n"
+        "no shadow: paths then have no \"lit\". \"stats\" records the\n"
         "kernel (\"exact_kernel\": true or false). Progress goes to stderr after the\n"
         "first second unless --quiet.\n%s",
         kKernelHelp);
@@ -30,7 +31,7 @@ int run_map(const Args& args) {
   }
   const std::string output = options.output();
   const auto start = std::chrono::steady_clock::now();
-  SceneMapJob job = run_scene_map(options);
+  SceneMapJob job = run_scene_map(options, {!options.flag("--no-shadows"), true});
   job.map.stats.push_back(
       {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
   write_file_atomically(output, [&](std::ostream& out) { write_map_json(job.map, out); });

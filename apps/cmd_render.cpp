@@ -17,13 +17,15 @@ int run_render(const Args& args) {
     std::printf(
         "usage: faisceau render SCENE.json -o OUT.svg|.pdf|.png|.pfm [--shading flat|lit]\n"
         "                       [--edges] [--srgb] [--quiet] [--size WxH] [--max-depth N]\n"
-        "                       [--kernel exact|fast]\n"
+        "                       [--kernel exact|fast] [--threads N]\n"
         "Computes the exact image map of the scene and draws it.\n%s%s",
         kPictureHelp, kKernelHelp);
     return 0;
   }
   const PictureOutput output = picture_output(options);
-  const SceneMapJob job = run_scene_map(options);
+  // Shadows show in lit shading and as edges; flat shading without edges needs none.
+  const bool lit = output.mode == ShadingMode::lit;
+  const SceneMapJob job = run_scene_map(options, {lit || output.edges, lit});
   write_picture(job.map, output, {});
   return 0;
 }

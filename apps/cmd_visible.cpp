@@ -24,14 +24,14 @@ int run_visible(const Args& args) {
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau visible SCENE.json [-o OUT.csv] [--size WxH] [--kernel exact|fast]\n"
-        "                        [--quiet]\n"
+        "                        [--threads N] [--quiet]\n"
         "Writes face,object,area: per source face index in order, the screen area in\n"
         "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n"
         "Progress goes to stderr after the first second unless --quiet.\n%s",
         kKernelHelp);
     return 0;
   }
-  const SceneMapJob job = run_scene_map(options);
+  const SceneMapJob job = run_scene_map(options, {false, false});  // areas need neither shadows nor shading
   std::vector<double> area(std::size_t(job.scene->scene().source_count), 0.0);
   for (const auto& region : job.map.regions) {
     if (region.path.empty()) continue;

@@ -1,20 +1,25 @@
 #include "apps/scene_map_job.h"
 
+#include <sys/resource.h>
+
 #include <chrono>
 
+#include "gmap/parallel.h"
 #include "render/shading.h"
 #include "visibility/direct_visibility.h"
 
 namespace faisceau::app {
 
 const std::set<std::string> kSceneOptions = {"--size", "--max-depth", "--output"};
-const std::set<std::string> kMapOptions = {"--size", "--max-depth", "--output", "--kernel"};
+const std::set<std::string> kMapOptions = {"--size", "--max-depth", "--output", "--kernel", "--threads"};
 const char* const kKernelHelp =
     "--kernel exact (default) computes every construction exactly, as CONTRACT.md\n"
     "promises. --kernel fast is OUTSIDE THE CONTRACT: it rounds each constructed\n"
     "screen point and depth comparison to doubles (exact predicates, inexact\n"
     "constructions), so positions carry rounding error and thin or nearly\n"
-    "degenerate features may get the wrong label; the map stays a valid planar map.\n";
+    "degenerate features may get the wrong label; the map stays a valid planar map.\n"
+    "--threads N runs on N threads (default 0: every core this process may use);\n"
+    "the output does not depend on it.\n";
 
 Scene load_scene_option(const Options& options, const std::string& path, int& width, int& height) {
   Scene scene = load_scene(path, print_warning);
@@ -27,6 +32,12 @@ Scene load_scene_option(const Options& options, const std::string& path, int& wi
   return scene;
 }
 
+int threads_option(const Options& options) {
+  const int threads = options.int_value("--threads", 0);
+  if (threads < 0) throw InputError("--threads", "must be 0 (every core this process may use) or more");
+  return threads == 0 ? available_threads() : threads;
+}
+
 Kernel kernel_option(const Options& options) {
   const std::string name = options.value("--kernel").value_or("exact");
   const std::optional<Kernel> kernel = kernel_named(name);
@@ -34,7 +45,7 @@ Kernel kernel_option(const Options& options) {
   return *kernel;
 }
 
-SceneMapJob run_scene_map(const Options& options) {
+SceneMapJob run_scene_map(const Options& options, const MapNeeds& needs) {
   options.expect_positional(1, "SCENE");
   const Kernel kernel = kernel_option(options);
   SceneMapJob job;
@@ -50,17 +61,23 @@ SceneMapJob run_scene_map(const Options& options) {
   const double load = lap();
   job.scene = std::make_unique<SceneMap>(std::move(scene));  // its topology is found beside the pipeline
   lap();
-  DirectVisibility visibility =
-      compute_direct_visibility(*job.scene, job.width, job.height, kernel, options.flag("--quiet"));
+  VisibilityOptions what(kernel);
+  what.quiet = options.flag("--quiet");
+  what.shadows = needs.shadows;
+  what.threads = threads_option(options);
+  DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height, what);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   lap();
-  job.map.shading = shading_of(job.scene->scene(), job.map);
+  if (needs.shading) job.map.shading = shading_of(job.scene->scene(), job.map);
   job.map.stats.push_back({"seconds_load", load});
   job.map.stats.push_back({"seconds_scene_map", job.scene->topology_seconds()});  // on its own thread
   // The 3-G-map makes a volume's darts when the map first names one of its faces.
   job.map.stats.push_back({"scene_volumes", double(job.scene->volume_count())});
   job.map.stats.push_back({"scene_volumes_built", double(job.scene->volumes_built())});
   job.map.stats.push_back({"seconds_shading", lap()});
+  rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  job.map.stats.push_back({"peak_memory_bytes", 1024.0 * double(usage.ru_maxrss)});  // Linux: kilobytes
   return job;
 }
 

@@ -31,11 +31,21 @@ struct SceneMapJob {
 // `height` get the camera's size or --size.
 Scene load_scene_option(const Options& options, const std::string& path, int& width, int& height);
 
+// --threads N (default 0: every core this process may use, its affinity
+// mask and cgroup quota considered); the output does not depend on it.
+int threads_option(const Options& options);
+
 // --kernel exact|fast (default exact); anything else is a usage error.
 Kernel kernel_option(const Options& options);
 
+// What a command needs of the map: a scene pays only for what is asked.
+struct MapNeeds {
+  bool shadows = true;  // else paths have no `lit`
+  bool shading = true;  // the map's "shading" member, for lit pictures
+};
+
 // Loads SCENE (the one positional argument) with load_scene_option, then
-// computes the image map (exact unless --kernel fast).
-SceneMapJob run_scene_map(const Options& options);
+// computes the image map (exact unless --kernel fast) with what `needs` asks.
+SceneMapJob run_scene_map(const Options& options, const MapNeeds& needs = {});
 
 }  // namespace faisceau::app

@@ -89,10 +89,11 @@ struct RingHit {
   Halfedge_handle on_edge;
   Vertex_handle on_vertex;
 };
-RingHit locate_in_ccb(Ccb_halfedge_circulator c, const ExactPoint2& p) {
+RingHit locate_in_ccb(Ccb_halfedge_circulator c, const ExactPoint2& p, std::size_t& edges_tested) {
   RingHit hit;
   const auto first = c;
   do {
+    ++edges_tested;
     const ExactPoint2& a = c->source()->point();
     const ExactPoint2& b = c->target()->point();
     const bool a_above = CGAL::compare_y(a, p) == CGAL::LARGER;
@@ -136,14 +137,22 @@ class GridLocator {
   // inserted): the search starts around it, then around the grid corner.
   Vertex_handle hint;
 
+  // What point location cost: points searched for (not found by
+  // identity), faces they visited, ring edges tested.
+  mutable std::size_t points = 0, faces_visited = 0, edges_tested = 0;
+
   result_type locate(const ExactPoint2& p) const {
     using R = CGAL::Arr_point_location_result<Arrangement>;
     const Vertex_handle known = book_->identical(p);
     if (known != Vertex_handle()) return R::make_result(Vertex_const_handle(known));
+    ++points;
     std::vector<Face_handle> queue;
     std::unordered_set<const void*> seen;
     auto push = [&](Face_handle f) {
       if (!f->is_unbounded() && seen.insert(&*f).second) queue.push_back(f);
+    };
+    auto locate_in_ccb = [&](Ccb_halfedge_circulator c, const ExactPoint2& q) {
+      return faisceau::locate_in_ccb(c, q, edges_tested);
     };
     for (const Vertex_handle start : {hint, corner(p)}) {
       if (start == Vertex_handle() || start->is_isolated()) continue;
@@ -154,6 +163,7 @@ class GridLocator {
     }
     for (std::size_t i = 0; i < queue.size(); ++i) {
       const Face_handle f = queue[i];
+      ++faces_visited;
       const RingHit outer = locate_in_ccb(f->outer_ccb(), p);
       if (outer.on_vertex != Vertex_handle()) return R::make_result(Vertex_const_handle(outer.on_vertex));
       if (outer.on_edge != Halfedge_handle()) return R::make_result(Halfedge_const_handle(outer.on_edge));
@@ -660,6 +670,14 @@ ImageMap::ImageMap(int width, int height)
 }
 
 const ConstructionGrid& ImageMap::grid() const { return impl_->grid; }
+
+ImageMap::Counters ImageMap::counters() const {
+  Counters c = counters_;
+  c.located_points = impl_->locator.points;
+  c.located_faces_visited = impl_->locator.faces_visited;
+  c.located_edges_tested = impl_->locator.edges_tested;
+  return c;
+}
 
 void ImageMap::set_grid(ConstructionGrid grid) {
   CGAL_precondition(counters_.paints == 0);

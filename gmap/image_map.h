@@ -121,8 +121,12 @@ class ImageMap {
     std::size_t depth_splits = 0;    // crossing lines inserted
     std::size_t faces_relabelled = 0;
     std::size_t edges_removed = 0;   // merged after painting
+    // Point location (points not found by identity: where a segment starts
+    // in no known vertex): points searched for, faces they visited, ring
+    // edges tested. Per point they follow the map's local density.
+    std::size_t located_points = 0, located_faces_visited = 0, located_edges_tested = 0;
   };
-  const Counters& counters() const { return counters_; }
+  Counters counters() const;
   // Pairs of labels (new, existing) split along their line of equal depth:
   // where two faces interpenetrate or overlap cyclically.
   const std::set<std::pair<int, int>>& crossings() const { return crossings_; }

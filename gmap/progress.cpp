@@ -29,6 +29,7 @@ Progress::Progress(std::string what, std::string unit, std::size_t total, bool q
 Progress::~Progress() { finish(); }
 
 void Progress::advance(std::size_t units) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   done_ = std::min(total_, done_ + units);
   if (quiet_ || finished_) return;
   const Clock::time_point now = Clock::now();

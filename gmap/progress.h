@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
+#include <mutex>
 #include <string>
 
 namespace faisceau {
@@ -20,7 +21,7 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  void advance(std::size_t units = 1);
+  void advance(std::size_t units = 1);  // from any thread
   // The last line (only if something was shown); later calls do nothing.
   void finish();
 
@@ -35,6 +36,7 @@ class Progress {
   std::chrono::milliseconds silent_start_;
   Clock::time_point start_, last_draw_;
   std::size_t next_tenth_ = 1;  // plain lines: the next tenth of the work to report
+  std::mutex mutex_;            // advance() may come from several threads
 };
 
 }  // namespace faisceau

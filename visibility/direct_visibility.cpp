@@ -9,13 +9,16 @@
 #include "beams/beam.h"
 #include "beams/camera_frame.h"
 #include "gmap/image_gmap.h"
+#include "gmap/parallel.h"
 #include "gmap/point_key.h"
 #include "gmap/progress.h"
 #include "gmap/snap_rounding.h"
 #include "visibility/constructions.h"
 #include "visibility/visible_edges.h"
+#include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <unordered_map>
@@ -87,7 +90,10 @@ struct View {
   // exact evaluation, not one per use.
   std::shared_ptr<std::unordered_map<PointKey, ExactPoint2, PointKeyHash>> projections =
       std::make_shared<std::unordered_map<PointKey, ExactPoint2, PointKeyHash>>();
+  // (The shadow pass asks from several threads.)
+  std::shared_ptr<std::mutex> projections_mutex = std::make_shared<std::mutex>();
   const ExactPoint2& projected(const Vec3& p) const {
+    const std::lock_guard<std::mutex> lock(*projections_mutex);
     auto it = projections->find(PointKey(p));
     if (it == projections->end())
       it = projections->emplace(PointKey(p), constructions.point(camera.project(exact(p)))).first;
@@ -792,8 +798,13 @@ const Material& material_of(const Scene& scene, int face) {
 // refracting face that shows, up to the depth limit; then the shadows.
 class Effects {
  public:
-  Effects(const SceneMap& scene_map, int width, int height, DirectVisibility& out, bool quiet)
-      : scene_map_(scene_map), scene_(scene_map.scene()), out_(out), lights_(scene_.lights.size()), quiet_(quiet) {
+  Effects(const SceneMap& scene_map, int width, int height, DirectVisibility& out, bool quiet, int threads)
+      : scene_map_(scene_map),
+        scene_(scene_map.scene()),
+        out_(out),
+        lights_(scene_.lights.size()),
+        quiet_(quiet),
+        threads_(threads) {
     const Scene& scene = scene_;
     View eye{CameraFrame(scene.camera, width, height), Constructions(out.kernel, width, height)};
     views_.emplace(-1, eye);
@@ -813,7 +824,7 @@ class Effects {
       }
     }
     const auto t = Clock::now();
-    if (lights_ > 0) shadows();
+    if (lights_ > 0 && out_.shadows) shadows();
     out_.stats.seconds_shadows = since(t);
   }
 
@@ -858,45 +869,48 @@ class Effects {
     // geometry, done for all at once; the other shadows are painted.
     std::map<int, std::vector<std::size_t>> behind;
     std::vector<std::pair<int, std::size_t>> cast;
-    std::map<std::pair<int, std::size_t>, FaceShadow> cache;  // per face and light, whatever the view
-    const SceneGrid grid(scene_);
-    // Per light: faces of closed solids turned away from it block nothing
-    // that their solid's other faces do not (SceneMap::solid_around).
-    std::vector<std::function<bool(int)>> redundant;
-    std::vector<std::vector<signed char>> turned(lights_);
-    std::vector<EdgeCuts> edge_cuts(lights_);
-    for (std::size_t i = 0; i < lights_; ++i)
-      redundant.push_back([&, i](int g) {
-        if (turned[i].empty()) turned[i].assign(scene_.faces.size(), -1);
-        signed char& t = turned[i][std::size_t(g)];
-        if (t < 0) {
-          const Vec3& light = scene_.lights[i].position;
-          t = side_of(scene_, scene_.faces[std::size_t(g)], light) <= 0 && scene_map_.solid_around(g, light);
-        }
-        return t == 1;
-      });
-    Progress occluders("shadows: occluders", "faces seen", bases.size(), quiet_);
+    std::vector<std::pair<int, std::size_t>> lit_from;  // (face label, light) with the light on the viewed side
     for (const int b : bases) {
-      occluders.advance();
-      const Label& info = labels[b];
-      const Face& face = scene_.faces[info.face];
-      const Apex apex = views_.at(info.parent).camera.apex();
+      const Face& face = scene_.faces[labels[b].face];
+      const Apex apex = views_.at(labels[b].parent).camera.apex();
       const int viewed = apex.orthographic ? plane_side_toward(scene_, face, -apex.direction)
                                            : plane_side(scene_, face, apex.point);
-      for (std::size_t i = 0; i < lights_; ++i) {
+      for (std::size_t i = 0; i < lights_; ++i)
+        if (plane_side(scene_, face, exact(scene_.lights[i].position)) != viewed) behind[b].push_back(i);
+        else lit_from.emplace_back(b, i);
+    }
+    // Per light: faces of closed solids turned away from it block nothing
+    // that their solid's other faces do not (SceneMap::solid_around).
+    std::vector<std::vector<char>> turned(lights_, std::vector<char>(scene_.faces.size()));
+    for (std::size_t i = 0; i < lights_; ++i)
+      for (std::size_t g = 0; g < scene_.faces.size(); ++g) {
         const Vec3& light = scene_.lights[i].position;
-        if (plane_side(scene_, face, exact(light)) != viewed) {
-          behind[b].push_back(i);
-          continue;
-        }
-        auto it = cache.find({info.face, i});
-        if (it == cache.end())
-          it = cache.emplace(std::make_pair(info.face, i),
-                             shadow_of(grid, info.face, light, out_.shadow, redundant[i], edge_cuts[i]))
-                   .first;
-        if (it->second.covered) behind[b].push_back(i);
-        else if (!it->second.polygons.empty()) cast.push_back({b, i});
+        turned[i][g] = side_of(scene_, scene_.faces[g], light) <= 0 && scene_map_.solid_around(int(g), light);
       }
+    // Each face's shadow from each light (once, whatever the views that
+    // show it), on every thread: a face's work reads the scene only.
+    std::map<std::pair<int, std::size_t>, std::size_t> job_of;  // (scene face, light) -> its job
+    std::vector<std::pair<int, std::size_t>> jobs;
+    for (const auto& [b, i] : lit_from)
+      if (job_of.emplace(std::make_pair(labels[b].face, i), jobs.size()).second) jobs.emplace_back(labels[b].face, i);
+    const SceneGrid grid(scene_);
+    std::vector<EdgeCuts> edge_cuts(lights_);
+    std::vector<FaceShadow> shadow(jobs.size());
+    std::vector<ShadowStats> stats(jobs.size());
+    {
+      Progress occluders("shadows: occluders", "faces and lights", jobs.size(), quiet_);
+      parallel_for(jobs.size(), threads_, [&](std::size_t j) {
+        const auto [f, i] = jobs[j];
+        shadow[j] = shadow_of(grid, f, scene_.lights[i].position, stats[j],
+                              [&, i = i](int g) { return turned[i][std::size_t(g)] != 0; }, edge_cuts[i]);
+        occluders.advance();
+      });
+    }
+    for (const ShadowStats& s : stats) out_.shadow += s;
+    for (const auto& [b, i] : lit_from) {
+      const FaceShadow& s = shadow[job_of.at({labels[b].face, i})];
+      if (s.covered) behind[b].push_back(i);
+      else if (!s.polygons.empty()) cast.emplace_back(b, i);
     }
     if (!behind.empty())
       out_.map.relabel([&](int l) {
@@ -918,57 +932,68 @@ class Effects {
       for (const auto& box : out_.map.label_boxes())
         if (box.label >= 0)
           for (const int a : labels.chain(box.label)) shows[labels.base(a)].push_back(box);
-    occluders.finish();
+    for (const auto& [b, i] : cast) shows[b];  // every entry made before the threads read them
     // Shadow polygons of one face and light overlap (one per occluder): they
-    // are joined first, in a map of their own (one batch, its faces merged),
-    // into disjoint regions, which are painted with every other face's in
-    // one batch: turning one light off over one face's labels commutes
-    // with every other such paint.
-    Progress painted("shadows: joining", "faces and lights", cast.size(), quiet_);
-    std::vector<std::vector<ImageMap::Ring>> shapes;
-    std::vector<std::pair<int, std::size_t>> shape_of;  // (face label, light) per shape
+    // are joined first, each face and light in a map of their own (on
+    // every thread), into disjoint regions, which are painted with every
+    // other face's in one batch: turning one light off over one face's
+    // labels commutes with every other such paint.
+    std::vector<std::vector<ImageMap::Ring>> shapes(cast.size());
     // Cut points' projections per view, by the 3D point's identity: shadows
     // on neighbouring faces share the points where they cross their edge.
     std::map<int, CutPoints> cut_projections;
-    for (const auto& [b, i] : cast) {
-      painted.advance();
-      const View& view = views_.at(labels[b].parent);
-      const std::vector<ImageMap::LabelBox>& where = shows[b];
-      ShadowPoints shared;
-      CutPoints& shared_cuts = cut_projections[labels[b].parent];
-      std::vector<std::vector<ExactPoint2>> screens;
-      for (const auto& polygon : cache.at({labels[b].face, i}).polygons) {
-        std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts);
-        if (screen.empty()) continue;
-        double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-        for (const auto& p : screen) {
-          const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
-          x0 = std::min(x0, ix.first), x1 = std::max(x1, ix.second);
-          y0 = std::min(y0, iy.first), y1 = std::max(y1, iy.second);
+    for (const auto& [b, i] : cast) cut_projections[labels[b].parent];
+    std::atomic<std::size_t> culled{0}, unions{0};
+    {
+      Progress joining("shadows: joining", "faces and lights", cast.size(), quiet_);
+      parallel_for(cast.size(), threads_, [&](std::size_t k) {
+        const auto [b, i] = cast[k];
+        const View& view = views_.at(labels[b].parent);
+        const std::vector<ImageMap::LabelBox>& where = shows.at(b);
+        ShadowPoints shared;
+        CutPoints& shared_cuts = cut_projections.at(labels[b].parent);
+        std::vector<std::vector<ExactPoint2>> screens;
+        for (const auto& polygon : shadow[job_of.at({labels[b].face, i})].polygons) {
+          std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts);
+          if (screen.empty()) continue;
+          double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+          for (const auto& p : screen) {
+            const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
+            x0 = std::min(x0, ix.first), x1 = std::max(x1, ix.second);
+            y0 = std::min(y0, iy.first), y1 = std::max(y1, iy.second);
+          }
+          const bool near_face = std::any_of(where.begin(), where.end(), [&](const ImageMap::LabelBox& w) {
+            return w.x0 <= x1 && x0 <= w.x1 && w.y0 <= y1 && y0 <= w.y1;
+          });
+          if (!near_face) {
+            ++culled;
+            continue;
+          }
+          screens.push_back(std::move(screen));
         }
-        const bool near_face = std::any_of(where.begin(), where.end(), [&](const ImageMap::LabelBox& w) {
-          return w.x0 <= x1 && x0 <= w.x1 && w.y0 <= y1 && y0 <= w.y1;
-        });
-        if (!near_face) {
-          ++out_.shadow.culled;
-          continue;
+        if (screens.size() == 1) {
+          std::vector<ExactPoint2>& p = screens[0];
+          if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::reverse(p.begin(), p.end());
+          shapes[k] = {std::move(p)};
+        } else if (screens.size() > 1) {
+          ++unions;
+          shapes[k] = ImageMap::union_of(screens, view.camera.width(), view.camera.height());
         }
-        screens.push_back(std::move(screen));
-      }
-      if (screens.empty()) continue;
-      if (screens.size() == 1) {
-        std::vector<ExactPoint2>& p = screens[0];
-        if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::reverse(p.begin(), p.end());
-        shapes.push_back({std::move(p)});
-      } else {
-        ++out_.shadow.unions;
-        shapes.push_back(ImageMap::union_of(screens, view.camera.width(), view.camera.height()));
-      }
-      shape_of.emplace_back(b, i);
+        joining.advance();
+      });
     }
-    out_.map.paint_shapes(shapes, [&](std::size_t k, int existing) {
+    out_.shadow.culled += culled;
+    out_.shadow.unions += unions;
+    std::vector<std::vector<ImageMap::Ring>> painted;
+    std::vector<std::pair<int, std::size_t>> painted_of;  // (face label, light) per shape
+    for (std::size_t k = 0; k < cast.size(); ++k)
+      if (!shapes[k].empty()) {
+        painted.push_back(std::move(shapes[k]));
+        painted_of.push_back(cast[k]);
+      }
+    out_.map.paint_shapes(painted, [&](std::size_t k, int existing) {
       ImageMap::Comparison c;
-      const auto [b, i] = shape_of[k];
+      const auto [b, i] = painted_of[k];
       const int nl = existing < 0 ? -1 : labels.with_light_off(existing, b, i, lights_);
       c.label = nl < 0 ? existing : nl;
       if (nl < 0) c.kind = ImageMap::Comparison::farther;
@@ -982,7 +1007,11 @@ class Effects {
   // shows them: computed once, so that the polygons of neighbouring
   // occluders share their corners' exact values (see View::projected).
   using ShadowPoints = std::unordered_map<PointKey, ExactPoint2, PointKeyHash>;
-  using CutPoints = std::unordered_map<std::ptrdiff_t, ExactPoint2>;  // by the 3D point's identity
+  // By the 3D point's identity; read and written by every thread.
+  struct CutPoints {
+    std::mutex mutex;
+    std::unordered_map<std::ptrdiff_t, ExactPoint2> points;
+  };
 
   std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon, const Vec3& light,
                                    ShadowPoints& shared, CutPoints& shared_cuts) const {
@@ -1028,9 +1057,11 @@ class Effects {
                    .first;
         screen.push_back(it->second);
       } else if (h.corner) {  // a cut point, one object for every polygon it is a corner of
-        auto it = shared_cuts.find(h.corner->point.rep().id());
-        if (it == shared_cuts.end())
-          it = shared_cuts.emplace(h.corner->point.rep().id(), view.constructions.point(view.camera.project(h.n, h.d)))
+        const std::lock_guard<std::mutex> lock(shared_cuts.mutex);
+        auto it = shared_cuts.points.find(h.corner->point.rep().id());
+        if (it == shared_cuts.points.end())
+          it = shared_cuts.points
+                   .emplace(h.corner->point.rep().id(), view.constructions.point(view.camera.project(h.n, h.d)))
                    .first;
         screen.push_back(it->second);
       } else {
@@ -1045,6 +1076,7 @@ class Effects {
   DirectVisibility& out_;
   std::size_t lights_;
   bool quiet_;
+  int threads_;
   std::map<int, View> views_;  // by the label they are seen through
   std::vector<View> queue_;
 };
@@ -1060,10 +1092,12 @@ std::vector<PathElement> path_of(const Scene& scene, DirectVisibility& vis, int 
     e.face = face.source;
     e.object = scene.objects[face.object].name;
     e.event = info.event;
-    std::vector<double> lit(scene.lights.size(), 1.0);
-    for (std::size_t i = 0; i < info.unlit.size() && i < lit.size(); ++i)
-      if (info.unlit[i]) lit[i] = 0.0;
-    e.lit = std::move(lit);
+    if (vis.shadows) {
+      std::vector<double> lit(scene.lights.size(), 1.0);
+      for (std::size_t i = 0; i < info.unlit.size() && i < lit.size(); ++i)
+        if (info.unlit[i]) lit[i] = 0.0;
+      e.lit = std::move(lit);
+    }
     path.push_back(std::move(e));
   }
   // Sight lines not followed: the last face's (the depth limit), and the
@@ -1097,6 +1131,10 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"depth_splits", double(map.depth_splits)},
           {"faces_relabelled", double(map.faces_relabelled)},
           {"edges_removed", double(map.edges_removed)},
+          {"paint_batches", double(map.batches)},
+          {"located_points", double(map.located_points)},
+          {"located_faces_visited", double(map.located_faces_visited)},
+          {"located_edges_tested", double(map.located_edges_tested)},
           {"seconds_prepare", seconds_prepare},
           {"seconds_order", seconds_order},
           {"views", double(views)},
@@ -1105,11 +1143,12 @@ std::vector<std::pair<std::string, double>> VisibilityStats::as_list(const Image
           {"seconds_output", seconds_output}};
 }
 
-DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height, Kernel kernel,
-                                           bool quiet) {
+DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height,
+                                           const VisibilityOptions& options) {
   DirectVisibility out(ImageMap(width, height), LabelTable(scene.scene().faces.size()));
-  out.kernel = kernel;
-  Effects(scene, width, height, out, quiet).run();
+  out.kernel = options.kernel;
+  out.shadows = options.shadows;
+  Effects(scene, width, height, out, options.quiet, options.threads).run();
   return out;
 }
 
@@ -1128,7 +1167,8 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     std::string text;
     for (const auto& e : path_of(scene, visibility, label)) {
       text += std::to_string(e.face) + ':' + std::to_string(int(e.event)) + ':' + (e.truncated ? 't' : 'f');
-      for (double v : *e.lit) text += v > 0 ? '1' : '0';
+      if (e.lit)
+        for (double v : *e.lit) text += v > 0 ? '1' : '0';
       text += ';';
     }
     const long id = path_ids.emplace(text, long(path_ids.size())).first->second;
@@ -1250,6 +1290,9 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   out.stats.push_back({"shadow_occluders_redundant", double(visibility.shadow.redundant)});
   out.flags.push_back({"valid", map.is_valid() && gmap.is_valid()});
   out.flags.push_back({"exact_kernel", visibility.kernel == Kernel::exact});
+  // Whether shadows were computed (paths then carry `lit`); a scene without
+  // lights has none to compute.
+  out.flags.push_back({"shadows", visibility.shadows && !scene.lights.empty()});
   return out;
 }
 

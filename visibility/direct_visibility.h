@@ -63,13 +63,20 @@ struct DirectVisibility {
   std::set<int> followed;       // labels whose secondary view was computed
   std::set<int> untransmitted;  // labels that reflect and transmit: the transmitted branch is not followed
   Kernel kernel = Kernel::exact;  // the constructions' (visibility/kernel.h)
+  bool shadows = true;            // computed: paths carry `lit`
 };
 
-// `kernel`: fast is outside the contract (visibility/kernel.h). Unless
-// `quiet`, long runs show progress on stderr (gmap/progress.h): the pieces
-// of each view, then the shadows.
+// What to compute, and how.
+struct VisibilityOptions {
+  VisibilityOptions(Kernel k = Kernel::exact) : kernel(k) {}  // implicit: a kernel alone is options
+  Kernel kernel;        // fast is outside the contract (visibility/kernel.h)
+  bool quiet = true;    // else long runs show progress on stderr (gmap/progress.h): each view's pieces, then shadows
+  bool shadows = true;  // false: no shadow is computed, and paths have no `lit` (CONTRACT.md section 5)
+  int threads = 1;      // the map does not depend on it
+};
+
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height,
-                                           Kernel kernel = Kernel::exact, bool quiet = true);
+                                           const VisibilityOptions& options = {});
 
 // The map file's content: the exact map's regions merged by path, snap
 // rounded to doubles (a grid of 2^-32 px, so that the written map is valid

@@ -43,6 +43,17 @@ bool hides(const std::vector<Vec3>& occluder, const Vec3& light, const std::vect
 
 }  // namespace
 
+ShadowStats& ShadowStats::operator+=(const ShadowStats& o) {
+  beams += o.beams;
+  candidates += o.candidates;
+  polygons += o.polygons;
+  covered += o.covered;
+  culled += o.culled;
+  redundant += o.redundant;
+  unions += o.unions;
+  return *this;
+}
+
 bool convex(const std::vector<Vec3>& corners, const Vec3& normal) {
   const std::size_t n = corners.size();
   for (std::size_t k = 0; k < n; ++k) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -25,6 +26,7 @@ struct ShadowStats {
   std::size_t culled = 0;      // shadow polygons far from where their face shows
   std::size_t redundant = 0;   // occluders skipped: faces of a closed solid turned away from the light
   std::size_t unions = 0;      // faces and lights whose shadow polygons were joined into disjoint regions
+  ShadowStats& operator+=(const ShadowStats& o);
 };
 
 // A corner of a shadow polygon, given by the point of the occluder that
@@ -45,10 +47,11 @@ struct ShadowCorner {
 // neighbouring faces meet at the very same point object. Per light.
 class EdgeCuts {
  public:
-  // The point, made by `make` the first time.
+  // The point, made by `make` the first time (by any thread).
   template <class Make>
   const ExactPoint3& get(const Vec3& r0, const Vec3& r1, const Vec3& o0, const Vec3& o1, const Make& make) {
     Key key{ordered(r0, r1), ordered(o0, o1)};
+    const std::lock_guard<std::mutex> lock(mutex_);
     auto it = points_.find(key);
     if (it == points_.end()) it = points_.emplace(key, make()).first;
     return it->second;
@@ -71,6 +74,7 @@ class EdgeCuts {
              (h(PointKey(k.occluder.first)) * 5) ^ (h(PointKey(k.occluder.second)) * 7);
     }
   };
+  std::mutex mutex_;
   std::unordered_map<Key, ExactPoint3, KeyHash> points_;
 };
 
