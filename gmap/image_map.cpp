@@ -307,7 +307,9 @@ struct ImageMap::Impl {
   using Ring = ImageMap::Ring;
   using Shape = std::vector<Ring>;  // rings with the shape on their left
   Impl(int width, int height) : grid(width, height) {}
-  Arrangement arr;
+  LineFacts facts;  // points known on lines (SegmentTraits reads them)
+  SegmentTraits traits{&facts};
+  Arrangement arr{&traits};
   Bookkeeper book{arr};
   GridLocator locator{arr, book};
   ConstructionGrid grid;
@@ -321,13 +323,21 @@ struct ImageMap::Impl {
   std::unordered_map<SegmentKey, Exact::Line_2, SegmentKeyHash> lines;
   std::vector<ExactPoint2> anchors;
 
-  // Segment a-b on its shared line (made, and the line computed, once).
-  Segment segment(const ExactPoint2& a, const ExactPoint2& b) {
+  // Segment a-b on its shared line (made, and the line computed, once), or
+  // on `known`, a line the caller knows it lies on: its ends are then known
+  // to be on that line.
+  Segment segment(const ExactPoint2& a, const ExactPoint2& b, const std::optional<Exact::Line_2>& known = {}) {
     const SegmentKey key = segment_key(a, b);
     const auto it = lines.find(key);
     if (it != lines.end()) return on(it->second, a, b);
     anchors.push_back(a);
     anchors.push_back(b);
+    if (known) {
+      lines.emplace(key, *known);
+      facts.add(a, *known);
+      facts.add(b, *known);
+      return on(*known, a, b);
+    }
     Segment s(a, b);
     lines.emplace(key, s.line());
     return s;
@@ -386,11 +396,11 @@ struct ImageMap::Impl {
     std::unordered_set<SegmentKey, SegmentKeyHash> seen;
     for (const Shape& shape : shapes)
       for (const Ring& ring : shape)
-        for (std::size_t k = 0; k < ring.size(); ++k) {
-          const ExactPoint2& a = ring[k];
-          const ExactPoint2& b = ring[(k + 1) % ring.size()];
+        for (std::size_t k = 0; k < ring.points.size(); ++k) {
+          const ExactPoint2& a = ring.points[k];
+          const ExactPoint2& b = ring.points[(k + 1) % ring.points.size()];
           if (!seen.insert(segment_key(a, b)).second || present(a, b)) continue;
-          segments.push_back(segment(a, b));
+          segments.push_back(segment(a, b, ring.lines.empty() ? std::nullopt : ring.lines[k]));
         }
     if (!segments.empty()) CGAL::insert(arr, segments.begin(), segments.end());
     return segments.size();
@@ -403,13 +413,19 @@ struct ImageMap::Impl {
     if (v->is_isolated()) return Halfedge_handle();
     const Halfedge_handle direct = edge_to(v, b);
     if (direct != Halfedge_handle()) return direct;
-    // An edge created by inserting a-b itself lies on it: no test needed.
+    // An edge on a-b's line object lies on its line: no collinearity test,
+    // only which way it goes (segments built on a known line share it, so
+    // both ways may be there).
     if (const Exact::Line_2* line = line_of(a, b)) {
+      const SegmentTraits::Compare_xy_2 compare_xy;
+      const CGAL::Comparison_result toward = compare_xy(v->point(), b);
       auto around = v->incident_halfedges();
       const auto first = around;
       do {
         const Halfedge_handle out = around->twin();
-        if (on_line(out, *line) && out->target() != previous) return out;
+        if (on_line(out, *line) && out->target() != previous &&
+            compare_xy(v->point(), out->target()->point()) == toward)
+          return out;
       } while (++around != first);
     }
     // Candidates: outgoing edges that intervals cannot show off the line.
@@ -438,10 +454,10 @@ struct ImageMap::Impl {
     return out;
   }
   void boundary(const Ring& ring, std::vector<Halfedge_handle>& out) {
-    const std::size_t n = ring.size();
+    const std::size_t n = ring.points.size();
     for (std::size_t k = 0; k < n; ++k) {
-      const ExactPoint2& a = ring[k];
-      const ExactPoint2& b = ring[(k + 1) % n];
+      const ExactPoint2& a = ring.points[k];
+      const ExactPoint2& b = ring.points[(k + 1) % n];
       Vertex_handle v = vertex_at(a), previous;
       for (;;) {
         const Halfedge_handle h = next_along(v, previous, a, b);
@@ -616,7 +632,7 @@ struct ImageMap::Impl {
         const Comparison& c = verdict(key.first, key.second);
         ExactPoint2 p, q;
         CGAL_assertion(polygons[key.first].size() == 1);  // verdicts cross only over convex polygons
-        if (clip_line(clip_to_faces(polygons[key.first][0], where), c.nearer_where, p, q)) {
+        if (clip_line(clip_to_faces(polygons[key.first][0].points, where), c.nearer_where, p, q)) {
           splits.push_back({p, q, where.front()->outer_ccb()->target()});
           crossings.insert({c.label, key.second});
         }
@@ -710,10 +726,24 @@ namespace {
 // Convex with no three consecutive vertices collinear: any three tell the
 // orientation (CGAL's polygon orientation starts from the leftmost vertex,
 // an exact evaluation whenever an edge is vertical).
-std::vector<ExactPoint2> counter_clockwise(std::vector<ExactPoint2> polygon) {
+ImageMap::Ring counter_clockwise(const std::vector<ExactPoint2>& polygon) {
+  ImageMap::Ring ring{polygon, {}};
   if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
-    std::reverse(polygon.begin(), polygon.end());
-  return polygon;
+    std::reverse(ring.points.begin(), ring.points.end());
+  return ring;
+}
+// The same for a ring with lines: reversed, edge k is edge n - 2 - k was.
+ImageMap::Ring counter_clockwise(ImageMap::Ring ring) {
+  const std::vector<ExactPoint2>& p = ring.points;
+  if (CGAL::orientation(p[0], p[1], p[2]) != CGAL::CLOCKWISE) return ring;
+  const std::size_t n = p.size();
+  std::reverse(ring.points.begin(), ring.points.end());
+  if (!ring.lines.empty()) {
+    std::vector<std::optional<ImageMap::Line>> lines(n);
+    for (std::size_t k = 0; k < n; ++k) lines[k] = ring.lines[(2 * n - 2 - k) % n];
+    ring.lines = std::move(lines);
+  }
+  return ring;
 }
 }  // namespace
 
@@ -722,7 +752,7 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compa
   Impl& m = *impl_;
   ++counters_.paints;
   const std::vector<Impl::Shape> polygons{{counter_clockwise(input)}};
-  const std::vector<ExactPoint2>& polygon = polygons[0][0];
+  const std::vector<ExactPoint2>& polygon = polygons[0][0].points;
   const std::size_t n = polygon.size();
   for (std::size_t k = 0; k < n; ++k) m.insert(polygon[k], polygon[(k + 1) % n]);
   counters_.cut_segments += n;
@@ -758,17 +788,22 @@ bool ImageMap::paint_shapes(const std::vector<std::vector<Ring>>& shapes, const 
   }, counters_, crossings_);
 }
 
-std::vector<ImageMap::Ring> ImageMap::union_of(const std::vector<std::vector<ExactPoint2>>& polygons, int width,
-                                               int height) {
+std::optional<ImageMap::Line> ImageMap::line_of(const ExactPoint2& a, const ExactPoint2& b) const {
+  const Exact::Line_2* line = impl_->line_of(a, b);
+  return line ? std::optional<Line>(*line) : std::nullopt;
+}
+
+std::vector<ImageMap::Ring> ImageMap::union_of(const std::vector<Ring>& polygons, int width, int height) {
+  if (polygons.size() == 1) return {counter_clockwise(polygons[0])};
   constexpr int kIn = 0;
   ImageMap map(width, height);
   std::vector<glm::dvec2> corners;
   for (const auto& p : polygons)
-    for (const auto& v : p) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
+    for (const auto& v : p.points) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
   map.set_grid(ConstructionGrid(width, height, std::move(corners), 64, 0));
   std::vector<Impl::Shape> shapes;
   shapes.reserve(polygons.size());
-  for (const auto& p : polygons) shapes.push_back({counter_clockwise(p)});
+  for (const Ring& p : polygons) shapes.push_back({counter_clockwise(p)});
   Impl& m = *map.impl_;
   m.insert_by_sweep(shapes);
   const Comparison in{Comparison::nearer, {}, kIn};
@@ -788,17 +823,30 @@ std::vector<ImageMap::Ring> ImageMap::boundary_of(const std::function<bool(int)>
   for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) {
     const Halfedge_handle first = e;
     if (!on_boundary(first) || done.count(&*first)) continue;
+    // Start at a corner: where the halfedge before it lies on another line.
+    Halfedge_handle start = first;
+    for (;;) {
+      Halfedge_handle before = start->prev();
+      while (!on_boundary(before)) before = before->twin()->prev();
+      if (!on_line(before, start->curve().line()) || before == first) break;
+      start = before;
+    }
     Ring ring;
-    Halfedge_handle h = first;
+    Halfedge_handle h = start;
+    ring.points.push_back(h->source()->point());
+    ring.lines.emplace_back(h->curve().line());
     do {
       done.insert(&*h);
       Halfedge_handle next = h->next();
       while (!on_boundary(next)) next = next->twin()->next();
       // A vertex between two pieces of one inserted segment is no corner.
-      if (!on_line(next, h->curve().line())) ring.push_back(h->target()->point());
+      if (next != start && !on_line(next, h->curve().line())) {
+        ring.points.push_back(h->target()->point());
+        ring.lines.emplace_back(next->curve().line());
+      }
       h = next;
-    } while (h != first);
-    if (ring.size() >= 3) rings.push_back(std::move(ring));
+    } while (h != start);
+    if (ring.points.size() >= 3) rings.push_back(std::move(ring));
   }
   return rings;
 }

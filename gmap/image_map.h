@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -65,21 +66,35 @@ class ImageMap {
   using BatchCompare = std::function<Comparison(std::size_t polygon, int existing_label)>;
   bool paint_batch(const std::vector<std::vector<ExactPoint2>>& polygons, const BatchCompare& compare);
 
+  // A segment's supporting line as a map keeps it. Segments built on one
+  // line object are collinear with no exact test, and their ends are known
+  // to lie on it (a shadow's edge along the edge of the face it falls on).
+  using Line = Exact::Line_2;
+  // A ring with, for each edge k (point k to k + 1), the line it lies on
+  // when the caller knows one (a line some map keeps), or none.
+  struct Ring {
+    std::vector<ExactPoint2> points;
+    std::vector<std::optional<Line>> lines;  // empty, or one per edge
+  };
+  // The line of the segment a-b when the map has one between these very
+  // point objects (read-only: safe beside other readers).
+  std::optional<Line> line_of(const ExactPoint2& a, const ExactPoint2& b) const;
+
   // The same for shapes of any form: each a set of rings with the shape on
   // their left (outer rings counter-clockwise, holes clockwise; simple, and
   // disjoint but for shared points). Their verdicts never cross (no line
   // of equal depth is looked for).
-  using Ring = std::vector<ExactPoint2>;
   bool paint_shapes(const std::vector<std::vector<Ring>>& shapes, const BatchCompare& compare);
 
   // The boundary of the union of the faces whose labels `inside` holds for:
-  // rings with the union on their left (as paint_shapes takes them), with
-  // no vertex between two pieces of one segment painted.
+  // rings with the union on their left (as paint_shapes takes them), each
+  // edge with its line, with no vertex between two pieces of one segment.
   std::vector<Ring> boundary_of(const std::function<bool(int)>& inside) const;
 
-  // The union of convex polygons inside the screen [0, width] x [0, height],
-  // as boundary_of gives it: painted in one batch into a map of its own.
-  static std::vector<Ring> union_of(const std::vector<std::vector<ExactPoint2>>& polygons, int width, int height);
+  // The union of convex polygons (either orientation) inside the screen
+  // [0, width] x [0, height], as boundary_of gives it: painted in one batch
+  // into a map of its own.
+  static std::vector<Ring> union_of(const std::vector<Ring>& polygons, int width, int height);
 
   // Called at the start of every paint(), on every ImageMap, while set
   // (bench/gmap_clip_* replays the calls): the polygon as passed (its

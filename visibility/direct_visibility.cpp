@@ -952,12 +952,12 @@ class Effects {
         const std::vector<ImageMap::LabelBox>& where = shows.at(b);
         ShadowPoints shared;
         CutPoints& shared_cuts = cut_projections.at(labels[b].parent);
-        std::vector<std::vector<ExactPoint2>> screens;
+        std::vector<ImageMap::Ring> screens;
         for (const auto& polygon : shadow[job_of.at({labels[b].face, i})].polygons) {
-          std::vector<ExactPoint2> screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts);
-          if (screen.empty()) continue;
+          ImageMap::Ring screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts);
+          if (screen.points.empty()) continue;
           double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-          for (const auto& p : screen) {
+          for (const auto& p : screen.points) {
             const auto ix = CGAL::to_interval(p.x()), iy = CGAL::to_interval(p.y());
             x0 = std::min(x0, ix.first), x1 = std::max(x1, ix.second);
             y0 = std::min(y0, iy.first), y1 = std::max(y1, iy.second);
@@ -971,14 +971,8 @@ class Effects {
           }
           screens.push_back(std::move(screen));
         }
-        if (screens.size() == 1) {
-          std::vector<ExactPoint2>& p = screens[0];
-          if (CGAL::orientation(p[0], p[1], p[2]) == CGAL::CLOCKWISE) std::reverse(p.begin(), p.end());
-          shapes[k] = {std::move(p)};
-        } else if (screens.size() > 1) {
-          ++unions;
-          shapes[k] = ImageMap::union_of(screens, view.camera.width(), view.camera.height());
-        }
+        if (!screens.empty()) shapes[k] = ImageMap::union_of(screens, view.camera.width(), view.camera.height());
+        unions += screens.size() > 1;
         joining.advance();
       });
     }
@@ -1013,8 +1007,12 @@ class Effects {
     std::unordered_map<std::ptrdiff_t, ExactPoint2> points;
   };
 
-  std::vector<ExactPoint2> project(const View& view, const ShadowPolygon& polygon, const Vec3& light,
-                                   ShadowPoints& shared, CutPoints& shared_cuts) const {
+  // Each edge that lies along an edge of the receiving piece (its two ends
+  // on that edge's side plane) gets the line of that edge's segment in the
+  // map (when the map has one), so that it and the edge meet with no exact
+  // evaluation; other edges get none.
+  ImageMap::Ring project(const View& view, const ShadowPolygon& polygon, const Vec3& light, ShadowPoints& shared,
+                         CutPoints& shared_cuts) const {
     // Homogeneous corners (n, d > 0): the cut is linear in them.
     struct H {
       ExactVector3 n;
@@ -1047,6 +1045,7 @@ class Effects {
     }
     if (cut.size() < 3) return {};
     std::vector<ExactPoint2> screen;
+    screen.reserve(cut.size());
     for (const H& h : cut)
       if (h.corner && h.corner->on_plane) {
         screen.push_back(view.projected(h.corner->original));
@@ -1067,8 +1066,31 @@ class Effects {
       } else {
         screen.push_back(view.constructions.point(view.camera.project(h.n, h.d)));
       }
-    screen = clip_to_box(std::move(screen), 0, 0, view.camera.width(), view.camera.height());
-    return view.constructions.polygon(clean(std::move(screen)));
+    // The lines of the edges along the piece's edges, by their ends' identities.
+    // (With the fast kernel's rounded points, nothing is known to be on a line.)
+    std::map<std::pair<std::ptrdiff_t, std::ptrdiff_t>, ImageMap::Line> along;
+    const std::size_t n = polygon.piece.size();
+    for (std::size_t k = 0; k < cut.size() && !view.constructions.fast(); ++k) {
+      const H &a = cut[k], &b = cut[(k + 1) % cut.size()];
+      if (!a.corner || !b.corner) continue;
+      const std::uint32_t common = a.corner->planes & b.corner->planes & ~1u;
+      for (std::size_t e = 0; e < n; ++e)
+        if ((common & (1u << (1 + e))) && (polygon.piece_on_plane >> e & 1u) &&
+            (polygon.piece_on_plane >> ((e + 1) % n) & 1u)) {
+          const auto line = out_.map.line_of(view.projected(polygon.piece[e]), view.projected(polygon.piece[(e + 1) % n]));
+          if (line) along.emplace(std::make_pair(screen[k].rep().id(), screen[(k + 1) % cut.size()].rep().id()), *line);
+          break;
+        }
+    }
+    screen = view.constructions.polygon(clean(clip_to_box(std::move(screen), 0, 0, view.camera.width(),
+                                                          view.camera.height())));
+    ImageMap::Ring ring{std::move(screen), {}};
+    if (along.empty() || ring.points.empty()) return ring;
+    for (std::size_t k = 0; k < ring.points.size(); ++k) {
+      const auto it = along.find({ring.points[k].rep().id(), ring.points[(k + 1) % ring.points.size()].rep().id()});
+      ring.lines.push_back(it == along.end() ? std::nullopt : std::optional<ImageMap::Line>(it->second));
+    }
+    return ring;
   }
 
   const SceneMap& scene_map_;

@@ -147,6 +147,9 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
     make_cut(piece[0], piece[1], piece[2], light);
     for (std::size_t k = 0; k < n; ++k) make_cut(light, piece[k], piece[(k + 1) % n], piece[(k + 2) % n]);
     if (cuts.front().sign == 0) continue;
+    std::uint32_t corners_on_plane = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (k < 3 || orientation(piece[0], piece[1], piece[2], piece[k]) == 0) corners_on_plane |= 1u << k;
     const ExactVector3 normal = cuts.front().normal;
     const ExactPoint3 on_plane = exact(piece[0]);
     // One exact object per point, whichever occluders share it (a scene
@@ -236,12 +239,12 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
         // A scene point already on the piece's plane is its own shadow; so
         // is the piece's corner k for a point on the side planes of its
         // edges k - 1 and k (on the line from the light through it).
-        ShadowPolygon shadow{std::move(poly), normal, on_plane};
+        ShadowPolygon shadow{std::move(poly), normal, on_plane, piece, corners_on_plane};
         for (auto& x : shadow.corners) {
           x.on_plane = x.scene_point && (x.planes & 1u);
           for (std::size_t k = 0; k < n && !x.on_plane; ++k) {
             const std::uint32_t both = (1u << (1 + (k + n - 1) % n)) | (1u << (1 + k));
-            if ((x.planes & both) == both) {
+            if ((x.planes & both) == both && (corners_on_plane & (1u << k))) {
               x.on_plane = true;
               x.original = piece[k];
             }
@@ -255,7 +258,7 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
       // The whole piece is in shadow: where the face has other pieces (a
       // concave face), the piece itself is this one's shadow polygon.
       cast.clear();
-      ShadowPolygon whole{{}, normal, on_plane};
+      ShadowPolygon whole{{}, normal, on_plane, piece, corners_on_plane};
       for (const Vec3& v : piece) {
         ShadowCorner c{point_of(v), true, v};
         c.on_plane = true;

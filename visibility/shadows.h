@@ -84,6 +84,8 @@ struct ShadowPolygon {
   std::vector<ShadowCorner> corners;
   ExactVector3 normal;
   ExactPoint3 on_plane;
+  std::vector<Vec3> piece;  // the receiving piece's corners: cut plane 1 + k is through its edge k
+  std::uint32_t piece_on_plane = 0;  // bit k: corner k exactly on the plane (a face planar only within tolerance may have corners off it)
   // Corner k's shadow, homogeneously as n / d with d > 0: one division
   // per screen coordinate once projected, instead of a chain of them.
   void shadow(std::size_t k, const ExactPoint3& light, ExactVector3& n, ExactFT& d) const;

@@ -16,9 +16,10 @@ namespace fs = std::filesystem;
 
 std::string cornell() { return "'" + test::data_path("scenes/cornell-box.json") + "'"; }
 
-// The map file without its timings (the contract allows them to differ).
+// The map file without its timings and peak memory (the contract allows
+// stats to differ).
 std::string without_timings(std::string text) {
-  return std::regex_replace(text, std::regex("\"seconds[a-z_]*\": [-0-9.e+]+"), "");
+  return std::regex_replace(text, std::regex("\"(seconds[a-z_]*|peak_memory_bytes)\": [-0-9.e+]+"), "");
 }
 
 TEST(CliMap, MapIsValidAndDeterministic) {
