@@ -170,3 +170,57 @@ TEST(ImageMap, MergedMapHasNoVertexInTheMiddleOfAStraightEdge) {
 
 }  // namespace
 }  // namespace faisceau
+
+namespace faisceau {
+namespace {
+
+// Point location follows the picture's local density, not the pixels: a
+// dense cluster of small triangles painted one by one, in a map whose grid
+// follows their corners, visits a bounded number of faces per located
+// point; the same work under a uniform grid of cells 32 px wide (the grid
+// this map once had) visits many more, and more at a smaller image size.
+TEST(ImageMap, PointLocationCostFollowsTheDensityNotThePixels) {
+  auto faces_per_point = [](double scale, bool adaptive) {
+    const int width = int(64 * scale), height = int(48 * scale);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<std::vector<ExactPoint2>> triangles;
+    std::vector<glm::dvec2> corners;
+    for (int k = 0; k < 1500; ++k) {
+      // A cluster in one corner: 1500 triangles of about 0.3 x 0.3 (scaled).
+      const double x = 2 + 12 * u(rng), y = 2 + 12 * u(rng);
+      std::vector<ExactPoint2> t;
+      for (const auto& [dx, dy] : {std::pair{0.0, 0.0}, {0.3, 0.05}, {0.1, 0.3}}) {
+        const double px = std::round((x + dx) * scale * 1024) / 1024, py = std::round((y + dy) * scale * 1024) / 1024;
+        t.emplace_back(px, py);
+        corners.emplace_back(px, py);
+      }
+      triangles.push_back(t);
+    }
+    ImageMap map(width, height);
+    // Adaptive: the product's rule. Uniform: cells of 32 px (min depth until then, no split on density).
+    const int uniform_depth = int(std::ceil(std::log2(std::max(width, height) / 32.0)));
+    map.set_grid(adaptive ? ConstructionGrid(width, height, corners, 64, 0, 14)
+                          : ConstructionGrid(width, height, corners, std::size_t(1) << 40, uniform_depth, uniform_depth));
+    int label = 0;
+    for (const auto& t : triangles)
+      map.paint(t, [&](int existing) {
+        ImageMap::Comparison c;
+        c.label = ++label;
+        if (existing != ImageMap::kBackground) c.kind = ImageMap::Comparison::farther;
+        return c;
+      });
+    const ImageMap::Counters c = map.counters();
+    EXPECT_GT(c.located_points, 1000u);
+    return double(c.located_faces_visited) / double(c.located_points);
+  };
+  const double small_adaptive = faces_per_point(4, true), large_adaptive = faces_per_point(32, true);
+  const double small_uniform = faces_per_point(4, false);
+  EXPECT_LT(small_adaptive, 12);
+  EXPECT_LT(large_adaptive, 12);
+  EXPECT_LT(std::max(small_adaptive, large_adaptive), 1.5 * std::min(small_adaptive, large_adaptive));
+  EXPECT_GT(small_uniform, 5 * small_adaptive);
+}
+
+}  // namespace
+}  // namespace faisceau
