@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-          libglm-dev nlohmann-json3-dev libcairo2-dev libembree-dev)
+          libglm-dev nlohmann-json3-dev libcairo2-dev libembree-dev libjemalloc-dev)
 if [ "${1:-}" = "--tests" ]; then
   packages+=(libgtest-dev googletest librsvg2-bin poppler-utils chromium chromium-driver python3)
 fi
