@@ -8,6 +8,9 @@
 // Only the kernel header: cheap next to CGAL's map and arrangement headers.
 #pragma once
 
+#include <map>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -67,21 +70,47 @@ std::vector<P> clip_polygon(const std::vector<P>& polygon, const Value& value, c
 
 inline ExactPoint2 lerp2(const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return a + (b - a) * t; }
 
+// Where convex polygons sharing edges are cut by one box, one point object
+// for each cut, whichever polygon (and in whichever direction) cuts it
+// first: a cut is keyed by the box side and the identities of the edge's
+// ends, which the cache keeps alive so that no identity is reused.
+class BoxCuts {
+ public:
+  template <class Make>
+  const ExactPoint2& get(int side, const ExactPoint2& a, const ExactPoint2& b, const Make& make) {
+    std::ptrdiff_t i = a.rep().id(), j = b.rep().id();
+    if (i > j) std::swap(i, j);
+    auto it = cuts_.find({side, i, j});
+    if (it == cuts_.end()) it = cuts_.emplace(std::make_tuple(side, i, j), Cut{a, b, make()}).first;
+    return it->second.point;
+  }
+
+ private:
+  struct Cut {
+    ExactPoint2 a, b, point;
+  };
+  std::map<std::tuple<int, std::ptrdiff_t, std::ptrdiff_t>, Cut> cuts_;
+};
+
 // The part of a convex polygon inside the box [x0, x1] x [y0, y1] (doubles).
 // A cut point gets the box side's coordinate itself, exact and a double, so
-// that points on one side of the box compare without exact evaluation.
+// that points on one side of the box compare without exact evaluation;
+// with `cuts`, polygons sharing an edge share its cut points.
 inline std::vector<ExactPoint2> clip_to_box(std::vector<ExactPoint2> polygon, double x0, double y0, double x1,
-                                            double y1) {
-  auto onto_x = [](double x) {
-    return [x](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return ExactPoint2(x, lerp2(a, b, t).y()); };
+                                            double y1, BoxCuts* cuts = nullptr) {
+  auto onto = [&](int side, double v) {
+    return [cuts, side, v](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) {
+      auto make = [&] {
+        const ExactPoint2 p = lerp2(a, b, t);
+        return side < 2 ? ExactPoint2(v, p.y()) : ExactPoint2(p.x(), v);
+      };
+      return cuts ? cuts->get(side, a, b, make) : make();
+    };
   };
-  auto onto_y = [](double y) {
-    return [y](const ExactPoint2& a, const ExactPoint2& b, const ExactFT& t) { return ExactPoint2(lerp2(a, b, t).x(), y); };
-  };
-  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return p.x() - x0; }, onto_x(x0));
-  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return x1 - p.x(); }, onto_x(x1));
-  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return p.y() - y0; }, onto_y(y0));
-  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return y1 - p.y(); }, onto_y(y1));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return p.x() - x0; }, onto(0, x0));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return x1 - p.x(); }, onto(1, x1));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return p.y() - y0; }, onto(2, y0));
+  polygon = clip_polygon(polygon, [&](const ExactPoint2& p) { return y1 - p.y(); }, onto(3, y1));
   return polygon;
 }
 

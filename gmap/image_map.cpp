@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <unordered_map>
+#include <deque>
 #include <unordered_set>
 
 #include <CGAL/Arr_observer.h>
@@ -795,21 +796,194 @@ std::optional<ImageMap::Line> ImageMap::line_of(const ExactPoint2& a, const Exac
 
 std::vector<ImageMap::Ring> ImageMap::union_of(const std::vector<Ring>& polygons, int width, int height) {
   if (polygons.size() == 1) return {counter_clockwise(polygons[0])};
+  // By winding numbers. Counter-clockwise, each polygon winds once around
+  // its inside; the union is where the sum of their windings is positive.
+  // An edge two polygons share by its very points, traversed both ways,
+  // adds nothing to that sum: only what is left (for the shadow of a mesh
+  // patch, its outline) goes into the map, each edge with its net count,
+  // and a face's winding number follows from its neighbour's across an
+  // edge by that count.
+  std::vector<Ring> rings;
+  rings.reserve(polygons.size());
+  for (const Ring& p : polygons) rings.push_back(counter_clockwise(p));
+  struct Net {
+    ExactPoint2 a, b;  // a: the end with the lower identity
+    std::optional<Line> line;
+    int count = 0;     // times traversed a -> b, less times b -> a
+  };
+  std::unordered_map<SegmentKey, Net, SegmentKeyHash> nets;
+  for (const Ring& r : rings)
+    for (std::size_t k = 0; k < r.points.size(); ++k) {
+      const ExactPoint2& p = r.points[k];
+      const ExactPoint2& q = r.points[(k + 1) % r.points.size()];
+      const bool forward = identity(p) < identity(q);
+      auto [it, added] = nets.emplace(segment_key(p, q), Net{forward ? p : q, forward ? q : p, {}, 0});
+      if (added && !r.lines.empty()) it->second.line = r.lines[k];
+      it->second.count += forward ? 1 : -1;
+    }
+  std::vector<const Net*> left;
+  for (const auto& [key, net] : nets)
+    if (net.count != 0) left.push_back(&net);
+  if (left.empty()) return painted_union(rings, width, height);
+  // Segments known to share a line (one line object, or one line x = c or
+  // y = c with c a double: a face's edge that several shadows run along,
+  // the screen border) may overlap: each such group is cut at all their
+  // ends into pieces with summed counts, so that the sweep meets no
+  // overlap (its handling of chains of overlaps is what we spare).
+  std::deque<Net> pieces;  // stable addresses for `left`
+  {
+    auto double_line = [](const Net& n, int axis, double& v) {
+      const auto a = CGAL::to_interval(axis == 0 ? n.a.x() : n.a.y()), b = CGAL::to_interval(axis == 0 ? n.b.x() : n.b.y());
+      if (a.first != a.second || b.first != b.second || a.first != b.first) return false;
+      v = a.first;
+      return true;
+    };
+    std::map<std::tuple<int, std::ptrdiff_t, double>, std::vector<const Net*>> groups;
+    for (const Net* n : left) {
+      double v;
+      if (double_line(*n, 0, v)) groups[{0, 0, v}].push_back(n);
+      else if (double_line(*n, 1, v)) groups[{1, 0, v}].push_back(n);
+      else if (n->line) groups[{2, n->line->rep().id(), 0.0}].push_back(n);
+    }
+    const SegmentTraits::Compare_xy_2 compare_xy;
+    std::unordered_set<const Net*> merged;
+    for (auto& [key, group] : groups) {
+      if (group.size() < 2) continue;
+      // Each segment's count along the group's direction (lexicographic xy).
+      std::vector<ExactPoint2> ends;
+      for (const Net* n : group) {
+        ends.push_back(n->a);
+        ends.push_back(n->b);
+        merged.insert(n);
+      }
+      std::sort(ends.begin(), ends.end(),
+                [&](const ExactPoint2& p, const ExactPoint2& q) { return compare_xy(p, q) == CGAL::SMALLER; });
+      ends.erase(std::unique(ends.begin(), ends.end(),
+                             [&](const ExactPoint2& p, const ExactPoint2& q) { return compare_xy(p, q) == CGAL::EQUAL; }),
+                 ends.end());
+      for (std::size_t k = 0; k + 1 < ends.size(); ++k) {
+        int count = 0;
+        for (const Net* n : group) {
+          const bool up = compare_xy(n->a, n->b) == CGAL::SMALLER;
+          const ExactPoint2 &lo = up ? n->a : n->b, &hi = up ? n->b : n->a;
+          if (compare_xy(lo, ends[k]) != CGAL::LARGER && compare_xy(ends[k + 1], hi) != CGAL::LARGER)
+            count += up ? n->count : -n->count;
+        }
+        if (count == 0) continue;
+        pieces.push_back(Net{ends[k], ends[k + 1], group.front()->line, count});
+      }
+    }
+    if (!merged.empty()) {
+      left.erase(std::remove_if(left.begin(), left.end(), [&](const Net* n) { return merged.count(n) > 0; }),
+                 left.end());
+      for (const Net& n : pieces) left.push_back(&n);
+      if (left.empty()) return painted_union(rings, width, height);
+    }
+  }
+  // The same order on every run (the map does not depend on hashing).
+  std::sort(left.begin(), left.end(), [](const Net* x, const Net* y) {
+    return identity(x->a) < identity(y->a) || (identity(x->a) == identity(y->a) && identity(x->b) < identity(y->b));
+  });
+  ImageMap map(width, height);
+  Impl& m = *map.impl_;
+  std::vector<Segment> segments;
+  for (const Net* n : left) segments.push_back(m.segment(n->a, n->b, n->line));
+  CGAL::insert(m.arr, segments.begin(), segments.end());
+  // Each halfedge's net count, from the segments on its line that hold it:
+  // the segments on its line object, or, on a line x = c or y = c for a
+  // double c (the screen border, where shadows are cut), the segments on
+  // that line, whatever the line object the map kept there.
+  std::unordered_map<std::ptrdiff_t, std::vector<const Net*>> on_line;
+  std::map<std::pair<int, double>, std::vector<const Net*>> on_double_line;
+  auto double_line = [](const ExactPoint2& p, const ExactPoint2& q, int axis, double& v) {
+    const auto a = CGAL::to_interval(axis == 0 ? p.x() : p.y()), b = CGAL::to_interval(axis == 0 ? q.x() : q.y());
+    if (a.first != a.second || b.first != b.second || a.first != b.first) return false;
+    v = a.first;
+    return true;
+  };
+  for (const Net* n : left) {
+    on_line[m.lines.at(segment_key(n->a, n->b)).rep().id()].push_back(n);
+    double v;
+    for (int axis = 0; axis < 2; ++axis)
+      if (double_line(n->a, n->b, axis, v)) on_double_line[{axis, v}].push_back(n);
+  }
+  const SegmentTraits::Compare_xy_2 compare_xy;
+  auto count = [&](Halfedge_handle h) {
+    const ExactPoint2 &s = h->source()->point(), &t = h->target()->point();
+    const std::vector<const Net*>* candidates = nullptr;
+    double v;
+    for (int axis = 0; axis < 2 && !candidates; ++axis)
+      if (double_line(s, t, axis, v)) {
+        const auto it = on_double_line.find({axis, v});
+        if (it != on_double_line.end()) candidates = &it->second;
+      }
+    if (!candidates) {
+      const auto it = on_line.find(h->curve().line().rep().id());
+      if (it == on_line.end()) return 0;
+      candidates = &it->second;
+    }
+    const CGAL::Comparison_result way = compare_xy(s, t);
+    int c = 0;
+    for (const Net* n : *candidates) {
+      const bool up = compare_xy(n->a, n->b) == CGAL::SMALLER;
+      const ExactPoint2 &lo = up ? n->a : n->b, &hi = up ? n->b : n->a;
+      const ExactPoint2 &first = way == CGAL::SMALLER ? s : t, &last = way == CGAL::SMALLER ? t : s;
+      if (compare_xy(lo, first) == CGAL::LARGER || compare_xy(last, hi) == CGAL::LARGER) continue;
+      c += (compare_xy(n->a, n->b) == way) ? n->count : -n->count;
+    }
+    return c;
+  };
+  std::unordered_map<const void*, int> counts;
+  for (auto h = m.arr.halfedges_begin(); h != m.arr.halfedges_end(); ++h) counts[&*h] = count(h);
+  // Closed polygons balance at every vertex; a count lost where segments
+  // on different line objects overlap would not: then paint instead.
+  for (auto v = m.arr.vertices_begin(); v != m.arr.vertices_end(); ++v) {
+    if (v->is_isolated()) continue;
+    int balance = 0;
+    auto around = v->incident_halfedges();
+    const auto first = around;
+    do balance += counts.at(&*around);
+    while (++around != first);
+    if (balance != 0) return painted_union(rings, width, height);
+  }
+  // Winding numbers from the outside (0) across every edge.
+  constexpr int kIn = 0, kOut = 1;
+  std::unordered_map<const void*, int> winding{{&*m.arr.unbounded_face(), 0}};
+  std::vector<Face_handle> queue{m.arr.unbounded_face()};
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    const Face_handle f = queue[i];
+    const int w = winding.at(&*f);
+    if (!f->is_unbounded()) f->set_data(w > 0 ? kIn : kOut);
+    auto visit = [&](Ccb_halfedge_circulator c) {
+      const auto c0 = c;
+      do {
+        const Face_handle g = c->twin()->face();
+        if (winding.emplace(&*g, w - counts.at(&*c)).second) queue.push_back(g);
+      } while (++c != c0);
+    };
+    if (!f->is_unbounded()) visit(f->outer_ccb());
+    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) visit(*hole);
+  }
+  return map.boundary_of([](int label) { return label == kIn; });
+}
+
+std::vector<ImageMap::Ring> ImageMap::painted_union(const std::vector<Ring>& rings, int width, int height) {
   constexpr int kIn = 0;
   ImageMap map(width, height);
   std::vector<glm::dvec2> corners;
-  for (const auto& p : polygons)
+  for (const auto& p : rings)
     for (const auto& v : p.points) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
   map.set_grid(ConstructionGrid(width, height, std::move(corners), 64, 0));
   std::vector<Impl::Shape> shapes;
-  shapes.reserve(polygons.size());
-  for (const Ring& p : polygons) shapes.push_back({counter_clockwise(p)});
+  shapes.reserve(rings.size());
+  for (const Ring& p : rings) shapes.push_back({p});
   Impl& m = *map.impl_;
   m.insert_by_sweep(shapes);
   const Comparison in{Comparison::nearer, {}, kIn};
   // The faces inside are labelled, not merged: the boundary walk goes
   // round the edges between them.
   m.resolve(shapes, [&](std::size_t, int) -> const Comparison& { return in; }, map.counters_, map.crossings_, false);
+  ++map.counters_.paints;
   return map.boundary_of([](int label) { return label == kIn; });
 }
 

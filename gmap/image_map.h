@@ -95,6 +95,10 @@ class ImageMap {
   // [0, width] x [0, height], as boundary_of gives it: painted in one batch
   // into a map of its own.
   static std::vector<Ring> union_of(const std::vector<Ring>& polygons, int width, int height);
+  // The same by painting every polygon (counter-clockwise) into the map:
+  // what union_of falls back on where its count of windings cannot be
+  // trusted (segments on different line objects overlapping).
+  static std::vector<Ring> painted_union(const std::vector<Ring>& polygons, int width, int height);
 
   // Called at the start of every paint(), on every ImageMap, while set
   // (bench/gmap_clip_* replays the calls): the polygon as passed (its

@@ -2,11 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Built once, shared by several programs: the exact reference the
-# visibility and stability tests compare against (ray cast, map checks),
-# and the stability suite's generator and per-seed check (tests/hard/,
-# also used by the fuzz loop). Both call test::data_path, which each
-# program's support/test_support.cpp provides.
-add_library(test_reference STATIC support/reference_ray_cast.cpp support/reference_map_checks.cpp)
+# visibility and stability tests compare against (ray cast, map checks,
+# shadow and mirror tracer), and the stability suite's generator and
+# per-seed check (tests/hard/, also used by the fuzz loop). Both call
+# test::data_path, which each program's support/test_support.cpp provides.
+add_library(test_reference STATIC support/reference_ray_cast.cpp support/reference_map_checks.cpp
+  support/exact_tracer.cpp)
 target_include_directories(test_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_reference PUBLIC faisceau_visibility faisceau_gmap CGAL::CGAL)
 set(hard_dir ${CMAKE_CURRENT_SOURCE_DIR}/hard)

@@ -99,6 +99,12 @@ struct View {
       it = projections->emplace(PointKey(p), constructions.point(camera.project(exact(p)))).first;
     return it->second;
   }
+  // The projection of p if the view has made it, else null.
+  const ExactPoint2* projected_if_made(const Vec3& p) const {
+    const std::lock_guard<std::mutex> lock(*projections_mutex);
+    const auto it = projections->find(PointKey(p));
+    return it == projections->end() ? nullptr : &it->second;
+  }
   int target() const { return parent < 0 ? ImageMap::kBackground : parent; }
 };
 
@@ -400,7 +406,7 @@ class Pipeline {
   // The screen cut (and the window's, in a secondary view); empty if
   // nothing is left.
   std::vector<ExactPoint2> screen_cut(std::vector<ExactPoint2> screen) const {
-    screen = clip_to_box(std::move(screen), 0, 0, camera_.width(), camera_.height());
+    screen = clip_to_box(std::move(screen), 0, 0, camera_.width(), camera_.height(), &screen_cuts_);
     if (!view_.window.empty() && screen.size() >= 3) screen = clip_to_convex(std::move(screen), view_.window);
     return view_.constructions.polygon(clean(std::move(screen)));
   }
@@ -784,6 +790,7 @@ class Pipeline {
   std::vector<int> mailbox_;
   int stamp_ = 0;
   std::vector<int> batch_;  // pieces painted, not yet in the map
+  mutable BoxCuts screen_cuts_;  // neighbouring pieces cut by the screen share their cut points
   // Per construction-grid cell: the farthest depth painted there (plus its
   // margin), and whether one painted piece holds the whole cell.
   std::vector<double> cell_farthest_;
@@ -951,10 +958,11 @@ class Effects {
         const View& view = views_.at(labels[b].parent);
         const std::vector<ImageMap::LabelBox>& where = shows.at(b);
         ShadowPoints shared;
+        BoxCuts screen_cuts;
         CutPoints& shared_cuts = cut_projections.at(labels[b].parent);
         std::vector<ImageMap::Ring> screens;
         for (const auto& polygon : shadow[job_of.at({labels[b].face, i})].polygons) {
-          ImageMap::Ring screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts);
+          ImageMap::Ring screen = project(view, polygon, scene_.lights[i].position, shared, shared_cuts, screen_cuts);
           if (screen.points.empty()) continue;
           double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
           for (const auto& p : screen.points) {
@@ -1012,7 +1020,7 @@ class Effects {
   // map (when the map has one), so that it and the edge meet with no exact
   // evaluation; other edges get none.
   ImageMap::Ring project(const View& view, const ShadowPolygon& polygon, const Vec3& light, ShadowPoints& shared,
-                         CutPoints& shared_cuts) const {
+                         CutPoints& shared_cuts, BoxCuts& screen_cuts) const {
     // Homogeneous corners (n, d > 0): the cut is linear in them.
     struct H {
       ExactVector3 n;
@@ -1077,13 +1085,19 @@ class Effects {
       for (std::size_t e = 0; e < n; ++e)
         if ((common & (1u << (1 + e))) && (polygon.piece_on_plane >> e & 1u) &&
             (polygon.piece_on_plane >> ((e + 1) % n) & 1u)) {
-          const auto line = out_.map.line_of(view.projected(polygon.piece[e]), view.projected(polygon.piece[(e + 1) % n]));
+          // Only projections the view made (a corner behind the eye has none).
+          const ExactPoint2 *pa = view.projected_if_made(polygon.piece[e]),
+                            *pb = view.projected_if_made(polygon.piece[(e + 1) % n]);
+          const auto line = pa && pb ? out_.map.line_of(*pa, *pb) : std::nullopt;
           if (line) along.emplace(std::make_pair(screen[k].rep().id(), screen[(k + 1) % cut.size()].rep().id()), *line);
           break;
         }
     }
+    // `along` is keyed by identities: the points it names stay alive (in
+    // `before`) while it is read, so that no new point takes one over.
+    const std::vector<ExactPoint2> before = screen;
     screen = view.constructions.polygon(clean(clip_to_box(std::move(screen), 0, 0, view.camera.width(),
-                                                          view.camera.height())));
+                                                          view.camera.height(), &screen_cuts)));
     ImageMap::Ring ring{std::move(screen), {}};
     if (along.empty() || ring.points.empty()) return ring;
     for (std::size_t k = 0; k < ring.points.size(); ++k) {

@@ -25,17 +25,25 @@ int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 ExactPoint3 lerp3(const ExactPoint3& a, const ExactPoint3& b, const ExactFT& t) { return a + (b - a) * t; }
 
-// Does the convex polygon `occluder` meet every segment from the light to a
-// corner of the piece (exactly: Epick predicates on the scene's doubles)?
+// Does the convex polygon `occluder` meet every open segment from the
+// light to a corner of the piece (exactly: Epick predicates on the scene's
+// doubles)? A fan triangle meets the open segment where the light and the
+// corner lie strictly on both sides of its plane and the closed segment
+// meets it; a corner on its plane (the occluder touching the piece there)
+// is not hidden by it.
 bool hides(const std::vector<Vec3>& occluder, const Vec3& light, const std::vector<Vec3>& piece) {
   using K = CGAL::Epick;
   const K::Point_3 l(light.x, light.y, light.z);
   auto point = [](const Vec3& v) { return K::Point_3(v.x, v.y, v.z); };
   for (const Vec3& corner : piece) {
-    const K::Segment_3 segment(l, point(corner));
+    const K::Point_3 c = point(corner);
+    const K::Segment_3 segment(l, c);
     bool met = false;
-    for (std::size_t k = 1; k + 1 < occluder.size() && !met; ++k)
-      met = CGAL::do_intersect(segment, K::Triangle_3(point(occluder[0]), point(occluder[k]), point(occluder[k + 1])));
+    for (std::size_t k = 1; k + 1 < occluder.size() && !met; ++k) {
+      const K::Point_3 a = point(occluder[0]), b = point(occluder[k]), d = point(occluder[k + 1]);
+      const CGAL::Orientation sl = CGAL::orientation(a, b, d, l), sc = CGAL::orientation(a, b, d, c);
+      met = sl != CGAL::COPLANAR && sc != CGAL::COPLANAR && sl != sc && CGAL::do_intersect(segment, K::Triangle_3(a, b, d));
+    }
     if (!met) return false;
   }
   return true;
@@ -166,7 +174,12 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
     // On c, and on every plane both ends are on. Where an occluder's own
     // edge meets a side plane, the neighbouring receiver across that edge
     // makes the same point: it is shared through `edge_cuts`.
-    std::map<std::tuple<std::size_t, std::ptrdiff_t, std::ptrdiff_t>, ExactPoint3> cut_points;
+    // (By identities of points the cut keeps alive: a point that died could
+    // pass its identity to another.)
+    struct Cut3 {
+      ExactPoint3 a, b, point;
+    };
+    std::map<std::tuple<std::size_t, std::ptrdiff_t, std::ptrdiff_t>, Cut3> cut_points;
     auto cut_corner = [&](std::size_t c, const ShadowCorner& a, const ShadowCorner& b) {
       ShadowCorner x;
       x.planes = (a.planes & b.planes) | (1u << c);
@@ -182,8 +195,8 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
       const std::ptrdiff_t ia = a.point.rep().id(), ib = b.point.rep().id();
       const auto key = std::make_tuple(c, std::min(ia, ib), std::max(ia, ib));
       auto it = cut_points.find(key);
-      if (it == cut_points.end()) it = cut_points.emplace(key, make()).first;
-      x.point = it->second;
+      if (it == cut_points.end()) it = cut_points.emplace(key, Cut3{a.point, b.point, make()}).first;
+      x.point = it->second.point;
       return x;
     };
     bool hidden = false;
@@ -197,6 +210,10 @@ FaceShadow shadow_of(const SceneGrid& grid, int face_index, const Vec3& light, S
       // and the test that one occluder hides the whole piece hold for
       // convex polygons only.
       for (const auto& corners : convex_pieces(scene, scene.faces[g])) {
+        // An occluder whose plane holds the light is seen edge-on from it:
+        // the open segments from the light meet it nowhere (and its corners
+        // would project from the light itself).
+        if (orientation(corners[0], corners[1], corners[2], light) == 0) continue;
         ++stats.candidates;
         const BeamClass c = beam.classify(corners.data(), std::uint32_t(corners.size()));
         // Only what lies strictly between the light and the piece's plane blocks.

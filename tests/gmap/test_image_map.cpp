@@ -224,3 +224,64 @@ TEST(ImageMap, PointLocationCostFollowsTheDensityNotThePixels) {
 
 }  // namespace
 }  // namespace faisceau
+
+namespace faisceau {
+namespace {
+
+ExactFT rings_area(const std::vector<ImageMap::Ring>& rings) {
+  ExactFT twice = 0;
+  for (const auto& r : rings)
+    for (std::size_t k = 0; k < r.points.size(); ++k) {
+      const ExactPoint2 &a = r.points[k], &b = r.points[(k + 1) % r.points.size()];
+      twice += a.x() * b.y() - b.x() * a.y();
+    }
+  return twice / 2;
+}
+
+// The union by winding numbers (edges two polygons share cancel out) is
+// the union by painting: a fan of triangles sharing their edges by their
+// very points (a mesh patch's shadow), others overlapping it, some cut by
+// the screen's border, some sharing an edge's line but not its points.
+TEST(ImageMap, UnionByWindingIsTheUnionByPainting) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto at = [](double x, double y) { return ExactPoint2(std::round(x * 256) / 256, std::round(y * 256) / 256); };
+  std::vector<ImageMap::Ring> polygons;
+  // A fan: its spokes are shared objects, so its inner edges cancel.
+  const ExactPoint2 centre = at(30, 20);
+  std::vector<ExactPoint2> rim;
+  for (int k = 0; k < 12; ++k) rim.push_back(at(30 + 10 * std::cos(k * 0.5236), 20 + 8 * std::sin(k * 0.5236)));
+  for (int k = 0; k < 12; ++k) polygons.push_back({{centre, rim[k], rim[(k + 1) % 12]}, {}});
+  // Overlapping triangles, some reaching the border x = 0 (clipped there).
+  for (int k = 0; k < 20; ++k) {
+    const double x = 60 * u(rng), y = 40 * u(rng);
+    polygons.push_back({{at(x, y), at(x + 8 * u(rng) + 1, y + 2 * u(rng)), at(x + 3 * u(rng), y + 7 * u(rng) + 1)}, {}});
+  }
+  for (auto& p : polygons)
+    p.points = clip_to_box(p.points, 0, 0, 64, 48);
+  polygons.erase(std::remove_if(polygons.begin(), polygons.end(), [](const ImageMap::Ring& r) { return r.points.size() < 3; }),
+                 polygons.end());
+  // Two squares with collinear edges on the line y = 30 made of different points.
+  polygons.push_back({{at(5, 30), at(15, 30), at(15, 40), at(5, 40)}, {}});
+  polygons.push_back({{at(10, 30), at(20, 30), at(20, 35), at(10, 35)}, {}});
+  std::vector<ImageMap::Ring> ccw;
+  for (const auto& p : polygons) {
+    ImageMap::Ring r = p;
+    if (CGAL::orientation(r.points[0], r.points[1], r.points[2]) == CGAL::CLOCKWISE)
+      std::reverse(r.points.begin(), r.points.end());
+    ccw.push_back(r);
+  }
+  const ExactFT by_winding = rings_area(ImageMap::union_of(polygons, 64, 48));
+  const ExactFT by_painting = rings_area(ImageMap::painted_union(ccw, 64, 48));
+  EXPECT_TRUE(by_winding == by_painting) << CGAL::to_double(by_winding) << " " << CGAL::to_double(by_painting);
+  EXPECT_GT(CGAL::to_double(by_winding), 300);
+  // The fan alone: its outline, the 12-gon.
+  const std::vector<ImageMap::Ring> fan(polygons.begin(), polygons.begin() + 12);
+  const auto outline = ImageMap::union_of(fan, 64, 48);
+  ASSERT_EQ(outline.size(), 1u);
+  EXPECT_EQ(outline[0].points.size(), 12u);
+  EXPECT_TRUE(rings_area(outline) == rings_area(ImageMap::painted_union(std::vector<ImageMap::Ring>(ccw.begin(), ccw.begin() + 12), 64, 48)));
+}
+
+}  // namespace
+}  // namespace faisceau

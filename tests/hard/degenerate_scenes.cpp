@@ -377,6 +377,106 @@ void cyclic(Builder& b, int budget) {
                    {at(0, 0, 0.875), at(1, 0, 0.875), at(7, 7, 0), at(6, 7, 0)}});
 }
 
+// Concave faces, exactly planar at exact binary coordinates: arrowheads
+// (quads with one reflex corner, the notch) and L-shaped hexagons, turned
+// by quarter turns, stacked at heights w over one another (some at the
+// same height, some a mirror image of the previous one across its edge,
+// sharing it), maybe over a receiving rectangle: lit from the +w side,
+// each shadows the ones under it, and they shadow and are shadowed by the
+// other configurations.
+void concave(Builder& b, int budget) {
+  using Shape = std::vector<std::pair<double, double>>;  // (u, v) corners
+  const int n = b.rng.between(2, std::max(2, std::min(5, budget - 1)));
+  const double cu = b.rng.binary(-8, 8, 2), cv = b.rng.binary(-8, 8, 2);
+  std::vector<Polygon> polygons;
+  Shape previous;
+  double w = 0;
+  for (int k = 0; k < n; ++k) {
+    Shape shape;
+    if (k > 0 && b.rng.percent(25)) {  // the previous shape mirrored across its largest u: an edge or a tip shared
+      double top = -HUGE_VAL;
+      for (const auto& [u, v] : previous) top = std::max(top, u);
+      for (auto it = previous.rbegin(); it != previous.rend(); ++it) shape.push_back({2 * top - it->first, it->second});
+    } else {
+      Shape local;
+      if (b.rng.percent(50)) {  // tip (s, 0), wings (-s, +-h), the notch (d - s, 0) between
+        const double s = b.rng.binary(8, 24, 3), half = b.rng.binary(4, 16, 3);
+        const double d = b.rng.binary(1, int(2 * s * 8) - 1, 3);
+        local = {{s, 0}, {-s, half}, {d - s, 0}, {-s, -half}};
+      } else {  // an L: the rectangle a x c without its corner [inner_u, a] x [inner_v, c]
+        const double a = b.rng.binary(8, 24, 3), c = b.rng.binary(8, 24, 3);
+        const double inner_u = b.rng.binary(1, int(a * 8) - 1, 3), inner_v = b.rng.binary(1, int(c * 8) - 1, 3);
+        local = {{0, 0}, {a, 0}, {a, inner_v}, {inner_u, inner_v}, {inner_u, c}, {0, c}};
+        for (auto& [u, v] : local) u -= a / 2, v -= c / 2;
+      }
+      const int turn = b.rng.between(0, 3);
+      const double ou = cu + b.rng.binary(-8, 8, 3), ov = cv + b.rng.binary(-8, 8, 3);
+      for (auto [u, v] : local) {
+        for (int t = 0; t < turn; ++t) std::tie(u, v) = std::make_pair(-v, u);
+        shape.push_back({ou + u, ov + v});
+      }
+      if (b.rng.percent(50)) std::reverse(shape.begin(), shape.end());  // the other orientation (culled objects)
+    }
+    if (k > 0 && !b.rng.percent(25)) w += b.rng.binary(1, 8, 3);  // else the same height: coplanar
+    Polygon p;
+    for (const auto& [u, v] : shape) p.push_back(b.at(u, v, w));
+    polygons.push_back(p);
+    previous = shape;
+  }
+  if (int(polygons.size()) < budget && b.rng.percent(50)) {
+    const double below = -b.rng.binary(2, 8, 3);
+    polygons.push_back(b.rect(cu - 4, cv - 4, cu + 4, cv + 4, below));
+  }
+  b.add("concave", polygons);
+}
+
+// --- Lights --------------------------------------------------------------------
+
+using IK = CGAL::Epick;  // exact predicates on double input
+IK::Point_3 point3(const Vec3& p) { return {p.x, p.y, p.z}; }
+
+// A point light for the scene so far, in final doubles: anywhere in front
+// of the construction, or on an exact degeneracy of one of its faces,
+// checked with exact predicates on the final doubles (a construction that
+// rounded is tried again, up to a few times, then the light goes anywhere):
+//  - "plane": in the plane of a face (maybe on the face itself);
+//  - "edge": on the line of an edge (beyond an end, at its midpoint, or at
+//    a corner);
+//  - "above": exactly above a corner (the same two coordinates, the third,
+//    the axis of the face's normal, moved towards the eye's side mostly).
+std::pair<Vec3, const char*> light(Builder& b, const HardScene& h) {
+  const char* const kinds[] = {"anywhere", "plane", "edge", "above"};
+  const int kind = b.rng.percent(40) ? 0 : b.rng.between(1, 3);
+  for (int attempt = 0; kind > 0 && attempt < 8; ++attempt) {
+    const HardObject& o = h.objects[b.rng.between(0, int(h.objects.size()) - 1)];
+    const Polygon& f = o.polygons[b.rng.between(0, int(o.polygons.size()) - 1)];
+    const int i = b.rng.between(0, int(f.size()) - 1);
+    const Vec3 a = f[i], c = f[(i + 1) % f.size()], d = f[(i + 2) % f.size()];
+    if (kind == 1) {
+      const double weights[] = {-1, -0.5, 0.25, 0.5, 1.5, 2};
+      const Vec3 l = a + (c - a) * weights[b.rng.between(0, 5)] + (d - a) * weights[b.rng.between(0, 5)];
+      if (!CGAL::collinear(point3(a), point3(c), point3(d)) &&
+          CGAL::orientation(point3(a), point3(c), point3(d), point3(l)) == CGAL::COPLANAR)
+        return {l, kinds[kind]};
+    } else if (kind == 2) {
+      const double along[] = {-1, -0.5, 0, 0.5, 1.5, 2};
+      const Vec3 l = a + (c - a) * along[b.rng.between(0, 5)];
+      if (a != c && CGAL::collinear(point3(a), point3(c), point3(l))) return {l, kinds[kind]};
+    } else {
+      const Vec3 n = glm::cross(c - a, d - a);
+      if (n == Vec3(0, 0, 0)) continue;
+      const int axis = std::abs(n.x) >= std::abs(n.y) && std::abs(n.x) >= std::abs(n.z) ? 0
+                       : std::abs(n.y) >= std::abs(n.z)                                 ? 1
+                                                                                        : 2;
+      const double eye_side = h.eye[axis] >= a[axis] ? 1 : -1;
+      Vec3 l = a;
+      l[axis] += (b.rng.percent(75) ? eye_side : -eye_side) * b.rng.binary(2, 16, 2) * b.scale();
+      if (l[axis] != a[axis]) return {l, kinds[kind]};
+    }
+  }
+  return {b.place({b.rng.binary(-24, 24, 2), b.rng.binary(-24, 24, 2), b.rng.binary(2, 24, 2)}), kinds[0]};
+}
+
 }  // namespace
 
 DegenerateScene degenerate_scene(std::uint64_t seed) {
@@ -444,6 +544,30 @@ DegenerateScene degenerate_scene(std::uint64_t seed) {
     build(b, budget);
     out.name += std::string(" ") + name + "(" + plane.name + ")";
   }
+
+  // The concave configuration and the lights draw from a stream of their
+  // own: the configurations above, and a seed's scene without either, are
+  // what they were before these existed.
+  Rng more(seed ^ 0x9e3779b97f4a7c15u);
+  Builder extra(more, placement, signs, h, eye, look_at);
+  if (more.percent(50)) {
+    const Plane& plane = kPlanes[more.between(0, 3)];
+    Vec3 origin(more.binary(-6, 6, 2), more.binary(-6, 6, 2), more.binary(-6, 4, 2));
+    if (std::string(plane.name) == "edge-on") origin.y = eye.y;
+    extra.set_plane(plane, origin);
+    concave(extra, kConcaveBudget);
+    out.name += std::string(" concave(") + plane.name + ")";
+  }
+  if (has_lights(seed)) {
+    const int lights = more.between(1, 2);
+    out.name += " lights(";
+    for (int k = 0; k < lights; ++k) {
+      const auto [position, kind] = light(extra, h);
+      h.lights.push_back(position);
+      out.name += std::string(k ? ", " : "") + kind;
+    }
+    out.name += ")";
+  }
   return out;
 }
 
@@ -453,6 +577,9 @@ DegeneracyCount& DegeneracyCount::operator+=(const DegeneracyCount& o) {
   edge_on += o.edge_on;
   collinear_tested += o.collinear_tested;
   coplanar_tested += o.coplanar_tested;
+  light_coplanar += o.light_coplanar;
+  light_collinear += o.light_collinear;
+  light_above += o.light_above;
   return *this;
 }
 
@@ -505,6 +632,20 @@ DegeneracyCount count_degeneracies(const Scene& scene, const reference::Referenc
     }
   }
 
+  std::set<std::pair<int, int>> all_edges;  // with ends behind the near plane too
+  for (const std::vector<int>& f : faces)
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (f[k] != f[(k + 1) % f.size()]) all_edges.insert(std::minmax(f[k], f[(k + 1) % f.size()]));
+  for (const PointLight& light : scene.lights) {
+    const IK::Point_3 l(light.position.x, light.position.y, light.position.z);
+    for (const auto& [a, c] : all_edges)
+      if (CGAL::collinear(space[a], space[c], l)) ++count.light_collinear;
+    for (const Vec3& p : points) {
+      const int same = (p.x == light.position.x) + (p.y == light.position.y) + (p.z == light.position.z);
+      if (same == 2) ++count.light_above;
+    }
+  }
+
   const reference::ContractFrame& frame = ray.frame();
   const IK::Point_3 eye(frame.eye.x, frame.eye.y, frame.eye.z);
   for (const std::vector<int>& f : faces) {
@@ -514,6 +655,10 @@ DegeneracyCount count_degeneracies(const Scene& scene, const reference::Referenc
       if (!CGAL::collinear(space[f[0]], space[f[1]], space[f[k]])) third = f[k];
     if (third < 0) continue;
     const IK::Point_3 &A = space[f[0]], &B = space[f[1]], &C = space[third];
+    for (const PointLight& light : scene.lights)
+      if (CGAL::orientation(A, B, C, IK::Point_3(light.position.x, light.position.y, light.position.z)) ==
+          CGAL::COPLANAR)
+        ++count.light_coplanar;
     for (std::size_t v = 0; v < points.size(); ++v) {
       if (std::find(f.begin(), f.end(), int(v)) != f.end()) continue;
       ++count.coplanar_tested;

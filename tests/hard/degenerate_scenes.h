@@ -15,6 +15,17 @@
 // polygon is exactly planar: those moved by ulps are triangles, or quads
 // moved as a whole along an axis they are constant in; quads whose
 // coordinates may round lie in a plane of constant x, y or z.
+//
+// Half the seeds, those whose lowest bit is set (has_lights), also get one
+// or two point lights: anywhere in front of the construction, or on an
+// exact degeneracy of a face (in its plane, on the line of an edge, at a
+// corner, exactly above a corner), made in the final doubles and checked
+// there with exact predicates. Half the seeds, lit or not, get a concave
+// configuration too (arrowhead quads and L-shaped hexagons stacked so
+// that they shadow each other and the rest, at most kConcaveBudget
+// polygons beyond the others). Both come from a random stream of their
+// own, after the other configurations: those, and the scene of a seed
+// that gets neither, are what they were before lights and concave faces.
 #pragma once
 
 #include <cstddef>
@@ -40,6 +51,11 @@ struct DegenerateScene {
 
 DegenerateScene degenerate_scene(std::uint64_t seed);
 
+// Whether seed's scene has lights (and its map shadows).
+inline bool has_lights(std::uint64_t seed) { return seed & 1; }
+// The most polygons the concave configuration adds.
+constexpr int kConcaveBudget = 6;
+
 // Exactly degenerate orientation predicates of a loaded scene (its faces
 // after the loader: dropped polygons are not there, split ones are pieces).
 // Points are the distinct corner positions (exact doubles); projections
@@ -54,12 +70,18 @@ DegenerateScene degenerate_scene(std::uint64_t seed);
 //    and CGAL::orientation(A, B, C, P) == COPLANAR, A B C the face's first
 //    three non-collinear corners (shared planes, vertices on planes);
 //  - edge_on: faces whose plane contains the eye (perspective) or the view
-//    direction f (orthographic): seen exactly edge-on.
+//    direction f (orthographic): seen exactly edge-on;
+//  - lights: pairs (light, face) with the light in the face's plane
+//    (light_coplanar), pairs (light, distinct edge) with the light on the
+//    edge's line (light_collinear, a light at a corner included), pairs
+//    (light, corner) with two of their three coordinates equal and the
+//    third not (light_above).
 struct DegeneracyCount {
   std::size_t collinear = 0, coplanar = 0, edge_on = 0;
   std::size_t collinear_tested = 0, coplanar_tested = 0;  // predicates evaluated
+  std::size_t light_coplanar = 0, light_collinear = 0, light_above = 0;
 
-  std::size_t total() const { return collinear + coplanar + edge_on; }
+  std::size_t total() const { return collinear + coplanar + edge_on + light_coplanar + light_collinear + light_above; }
   DegeneracyCount& operator+=(const DegeneracyCount& o);
 };
 

@@ -2,8 +2,8 @@
 // FIRST .. FIRST+COUNT-1 of the near-degenerate scene generator
 // (hard/seed_check.h), with progress on stderr; stops at the first failure
 // and prints its seed, what failed and the scene JSON on stdout. With
-// --minimize SEED, shrinks a failing seed's scene polygon by polygon while
-// it still fails the same way, for a bug report.
+// --minimize SEED, shrinks a failing seed's scene light by light and
+// polygon by polygon while it still fails the same way, for a bug report.
 #include <cctype>
 #include <chrono>
 #include <cinttypes>
@@ -26,12 +26,13 @@ const char kUsage[] =
     "       fuzz_hard --check SCENE.json\n"
     "Checks the stability suite's seeds FIRST .. FIRST+COUNT-1: each seed's near-degenerate\n"
     "scene goes through the direct map, which must be valid, partition the screen and agree\n"
-    "with the exact reference ray cast. Progress and totals on stderr (seeds, exactly\n"
-    "degenerate orientation predicates, failures, time). At the first failure: its seed,\n"
-    "what failed and its scene JSON on stdout, exit 1.\n"
+    "with the exact reference ray cast; where the scene has lights (odd seeds), its shadows\n"
+    "must agree with the exact tracer. Progress and totals on stderr (seeds, exactly\n"
+    "degenerate orientation predicates, seeds with lights, failures, time). At the first\n"
+    "failure: its seed, what failed and its scene JSON on stdout, exit 1.\n"
     "  --keep-going  check every seed; list the failing ones at the end (exit 1 if any)\n"
-    "  --minimize    remove the seed's polygons one at a time while the scene still fails\n"
-    "                with the same first line (numbers aside); print what is left\n"
+    "  --minimize    remove the seed's lights, then polygons, one at a time while the scene\n"
+    "                still fails with the same first line (numbers aside); print what is left\n"
     "  --scene       print the seed's scene JSON (its configuration on stderr)\n"
     "  --check       run the same checks on a scene file (e.g. a minimized one, edited); exit 1 if one fails\n"
     "  --fast-kernel compute the maps with the fast kernel (outside the contract: the suite\n"
@@ -69,10 +70,20 @@ int minimize(std::uint64_t seed) {
     return 0;
   }
   const std::string kind = failure_kind(r.failure);
-  std::fprintf(stderr, "minimizing seed %" PRIu64 " (%zu polygons), failing with: %s\n", seed,
-               scene.polygon_count(), kind.c_str());
+  std::fprintf(stderr, "minimizing seed %" PRIu64 " (%zu polygons, %zu lights), failing with: %s\n", seed,
+               scene.polygon_count(), scene.lights.size(), kind.c_str());
   for (bool shrunk = true; shrunk;) {
     shrunk = false;
+    for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+      HardScene smaller = scene;
+      smaller.lights.erase(smaller.lights.begin() + l);
+      const SeedResult s = check_scene_json(scene_json(smaller), r.name, kernel);
+      if (s.ok() || failure_kind(s.failure) != kind) continue;
+      scene = smaller;
+      r = s;
+      shrunk = true;
+      --l;
+    }
     for (std::size_t o = 0; o < scene.objects.size(); ++o)
       for (std::size_t p = 0; p < scene.objects[o].polygons.size(); ++p) {
         HardScene smaller = scene;
@@ -88,7 +99,7 @@ int minimize(std::uint64_t seed) {
       }
   }
   r.seed = seed;
-  std::fprintf(stderr, "left: %zu polygons\n", scene.polygon_count());
+  std::fprintf(stderr, "left: %zu polygons, %zu lights\n", scene.polygon_count(), scene.lights.size());
   print_failure(r);
   return 1;
 }
@@ -155,21 +166,28 @@ int main(int argc, char** argv) {
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   faisceau::hard::DegeneracyCount degenerate;
   std::vector<std::uint64_t> failed;
-  std::uint64_t done = 0, slowest = first;
+  std::uint64_t done = 0, slowest = first, lit = 0, lit_failed = 0, shadow_points = 0;
   double slowest_seconds = 0, last_report = 0;
   auto report = [&](const char* what) {
     std::fprintf(stderr,
                  "%s: %" PRIu64 " seeds from %" PRIu64 ", %zu failed, degenerate predicates: collinear %zu (of %zu), "
-                 "coplanar %zu (of %zu), edge-on faces %zu; %.1f s (%.1f ms per seed; slowest seed %" PRIu64
-                 ", %.2f s)\n",
+                 "coplanar %zu (of %zu), edge-on faces %zu, lights on a plane %zu, on an edge line %zu, above a "
+                 "corner %zu; %" PRIu64 " seeds with lights (%" PRIu64 " failed, %" PRIu64
+                 " shadow points); %.1f s (%.1f ms per seed; slowest seed %" PRIu64 ", %.2f s)\n",
                  what, done, first, failed.size(), degenerate.collinear, degenerate.collinear_tested,
-                 degenerate.coplanar, degenerate.coplanar_tested, degenerate.edge_on, elapsed(),
+                 degenerate.coplanar, degenerate.coplanar_tested, degenerate.edge_on, degenerate.light_coplanar,
+                 degenerate.light_collinear, degenerate.light_above, lit, lit_failed, shadow_points, elapsed(),
                  done ? 1000 * elapsed() / double(done) : 0.0, slowest, slowest_seconds);
   };
   for (std::uint64_t seed = first; seed < first + count; ++seed) {
     const faisceau::hard::SeedResult r = faisceau::hard::check_seed(seed, kernel);
     ++done;
     degenerate += r.degeneracies;
+    if (r.lights) {
+      ++lit;
+      lit_failed += !r.ok();
+      shadow_points += r.shadow_points;
+    }
     if (r.seconds > slowest_seconds) slowest_seconds = r.seconds, slowest = seed;
     if (!r.ok()) {
       failed.push_back(seed);

@@ -39,7 +39,14 @@ std::string scene_json(const HardScene& h) {
   // rendered map shows which object is where.
   static const char* const kPalette[] = {"0.8, 0.8, 0.8", "0.9, 0.3, 0.2", "0.2, 0.6, 0.9", "0.3, 0.8, 0.3",
                                          "0.9, 0.8, 0.2", "0.7, 0.3, 0.8", "0.2, 0.8, 0.8", "0.9, 0.5, 0.7"};
-  s << R"(}, "materials": {)";
+  if (!h.lights.empty()) {
+    s << R"(}, "lights": [)";
+    for (std::size_t i = 0; i < h.lights.size(); ++i) s << (i ? ", " : "") << R"({"position": )" << vec(h.lights[i]) << "}";
+    s << "]";
+  } else {
+    s << "}";
+  }
+  s << R"(, "materials": {)";
   for (std::size_t i = 0; i < h.objects.size(); ++i)
     s << (i ? ", " : "") << R"("m)" << i << R"(": {"color": [)" << kPalette[i % std::size(kPalette)] << "]}";
   s << R"(}, "objects": [)";

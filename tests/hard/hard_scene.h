@@ -1,6 +1,6 @@
-// A hand-made or generated test scene of plain polygons (camera, objects,
-// one grey material) and its scene-file JSON: what the hard cases and the
-// stability suite feed to the loader. No CGAL.
+// A hand-made or generated test scene of plain polygons (camera, point
+// lights, objects, one material each) and its scene-file JSON: what the
+// hard cases and the stability suite feed to the loader. No CGAL.
 #pragma once
 
 #include <string>
@@ -24,6 +24,7 @@ struct HardScene {
   double fov = 60, view_height = 4;
   int width = 256, height = 192;
   double near = 0.01;
+  std::vector<Vec3> lights;  // point lights (white, intensity 1); none: the file has no "lights"
   std::vector<HardObject> objects;
 
   std::size_t polygon_count() const;

@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "support/exact_tracer.h"
 #include "support/reference_map_checks.h"
 #include "support/reference_ray_cast.h"
 
@@ -44,7 +45,7 @@ void on_crash(int sig) {
 
 class CrashGuard {
  public:
-  explicit CrashGuard(const std::string& text) {
+  explicit CrashGuard(const std::string& text) : text_(text) {
     static const bool installed = [] {
       for (std::size_t k = 0; k < std::size(kCrashSignals); ++k) {
         struct sigaction action;
@@ -56,11 +57,23 @@ class CrashGuard {
       return true;
     }();
     (void)installed;
-    crash_text = "\n*** crashed while checking " + text;
+    set("");
+  }
+  ~CrashGuard() { crash_data = nullptr; }
+
+  // Which step runs now, for the report: e.g. "the map", "the shadow check".
+  void during(const std::string& step) { set(" (during " + step + ")"); }
+
+ private:
+  void set(const std::string& during) {
+    crash_data = nullptr;  // never half a string
+    const std::size_t name_end = std::min(text_.find('\n'), text_.size());
+    crash_text = "\n*** crashed while checking " + text_.substr(0, name_end) + during + text_.substr(name_end);
     crash_data = crash_text.data();
     crash_size = crash_text.size();
   }
-  ~CrashGuard() { crash_data = nullptr; }
+
+  std::string text_;
 };
 
 // --- Checks ---------------------------------------------------------------------
@@ -135,7 +148,11 @@ std::vector<std::string> grid_mismatches(const MapData& map, const ReferenceRayC
   return out;
 }
 
-void check(SeedResult& r, const Scene& scene, Kernel kernel) {
+// Interior points per region for the shadow check: the exact tracer costs
+// about as much as the rest of a lit seed's checks at this number.
+constexpr int kShadowPointsPerRegion = 4;
+
+void check(SeedResult& r, const Scene& scene, Kernel kernel, CrashGuard& guard) {
   std::ostringstream fail;
   fail.precision(17);
   const int width = scene.camera.width, height = scene.camera.height;
@@ -146,12 +163,25 @@ void check(SeedResult& r, const Scene& scene, Kernel kernel) {
          << " scene units off)\n";
 
   MapData map;
+  guard.during("the map");
   try {
     map = direct_map(scene, width, height, &r.map_seconds, kernel);
   } catch (const std::exception& e) {
     r.failure = fail.str() + "the map failed: " + e.what() + "\n";
+    if (!scene.lights.empty()) {  // the direct map, or its shadows?
+      Scene unlit = scene;
+      unlit.lights.clear();
+      guard.during("the map without its lights");
+      try {
+        direct_map(unlit, width, height, nullptr, kernel);
+        r.failure += "(without its lights the map is built: the shadows fail)\n";
+      } catch (const std::exception&) {
+        r.failure += "(without its lights too)\n";
+      }
+    }
     return;
   }
+  guard.during("the visibility checks");
   const LabelReport rep = check_labels(map, ray);
   r.regions = rep.regions;
   r.label_points = rep.centroid_points + rep.random_points;
@@ -195,6 +225,24 @@ void check(SeedResult& r, const Scene& scene, Kernel kernel) {
     fail << grid.size() << " label mismatches at cell centres\n";
     for (std::size_t k = 0; k < grid.size() && k < 5; ++k) fail << "  " << grid[k] << "\n";
   }
+
+  // Shadows: every region's path and each light's `lit` against the exact
+  // tracer at interior points (1e-6 px inside; no mismatch is allowed).
+  if (!scene.lights.empty()) {
+    guard.during("the shadow check (exact tracer)");
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      const Agreement a = check_effects(scene, map, kShadowPointsPerRegion);
+      r.shadow_points = a.points;
+      r.shadowed = a.shadowed;
+      if (a.mismatches)
+        fail << "shadows: the exact tracer disagrees at " << a.mismatches << " of " << a.points
+             << " interior points (path: face/lit per light)\n  " << a.first << "\n";
+    } catch (const std::exception& e) {
+      fail << "shadows: the exact tracer failed: " << e.what() << "\n";
+    }
+    r.shadow_seconds = seconds_since(start);
+  }
   r.failure += fail.str();
 }
 
@@ -205,12 +253,13 @@ SeedResult check_scene_json(const std::string& json, const std::string& name, Ke
   SeedResult r;
   r.name = name;
   r.json = json;
-  const CrashGuard guard(name + "\n" + json);
+  CrashGuard guard(name + "\n" + json);
   try {
     const Scene scene = scene_from_json(json);
     r.polygons = scene.source_count;
     r.dropped = scene.dropped.size();
-    check(r, scene, kernel);
+    r.lights = scene.lights.size();
+    check(r, scene, kernel, guard);
   } catch (const std::exception& e) {
     r.failure += std::string("exception: ") + e.what() + "\n";
   }

@@ -27,17 +27,29 @@ constexpr std::uint64_t kSeeds = 1000;  // the stability suite's seeds, 1..1000
 // The first line of a failure report.
 std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
 
+// The seed's scene without its lights, as every seed was before some had
+// lights: this test is about the direct map, whose validity the fast
+// kernel keeps; with lights, its rounded constructions make the shadow
+// pass fail on many seeds (fuzz_hard --fast-kernel shows them).
+SeedResult check_unlit_seed(std::uint64_t seed, Kernel kernel) {
+  DegenerateScene d = degenerate_scene(seed);
+  d.scene.lights.clear();
+  SeedResult r = check_scene_json(scene_json(d.scene), "seed " + std::to_string(seed) + " unlit (" + d.name + ")", kernel);
+  r.seed = seed;
+  return r;
+}
+
 TEST(FastKernel, FailsSeedsTheExactKernelPassesWithValidMaps) {
   std::size_t fast_failed = 0, exact_failed = 0;
   std::vector<std::string> caught;  // "seed: what failed", seeds the exact kernel passes
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const SeedResult fast = check_seed(seed, Kernel::fast);
+    const SeedResult fast = check_unlit_seed(seed, Kernel::fast);
     EXPECT_TRUE(fast.valid_partition) << fast.name << ", fast kernel:\n" << fast.failure;
     if (fast.ok()) continue;
     ++fast_failed;
     // Only the seeds the fast kernel fails need the exact map here: the
     // stability suite checks every seed with it.
-    if (!check_seed(seed).ok()) {
+    if (!check_unlit_seed(seed, Kernel::exact).ok()) {
       ++exact_failed;
       continue;
     }

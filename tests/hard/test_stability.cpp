@@ -1,9 +1,10 @@
 // The numerical stability suite: seeded near-degenerate scenes
-// (hard/degenerate_scenes.h), each through the direct map and every check
-// of hard/seed_check.h; in batches so that ctest -j2 spreads them. Seeds
-// known to fail (hard/known_failures.json, with the bug each shows and its
-// minimized scene) are reported but not counted while their bug is open;
-// each is a regression test, skipped until its bug is fixed.
+// (hard/degenerate_scenes.h; half of them lit), each through the direct
+// map and every check of hard/seed_check.h (shadows against the exact
+// tracer where there are lights); in batches so that ctest -j2 spreads
+// them. Seeds known to fail (hard/known_failures.json, with the bug each
+// shows and its minimized scene) are reported but not counted while their
+// bug is open; each is a regression test, skipped until its bug is fixed.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "hard/degenerate_scenes.h"
@@ -66,12 +68,13 @@ const KnownFailure* known_failure(std::uint64_t seed) {
 
 class StabilitySeeds : public testing::TestWithParam<int> {};
 
-TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCast) {
+TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCastAndTheTracer) {
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t first = 1 + std::uint64_t(GetParam()) * kSeedsPerBatch;
   DegeneracyCount degenerate;
   std::size_t failed = 0, known = 0, regions = 0, points = 0, polygons = 0, dropped = 0, boundary = 0;
-  double map_seconds = 0;
+  std::size_t lit_seeds = 0, lit_passed = 0, shadow_points = 0, shadowed = 0;
+  double map_seconds = 0, shadow_seconds = 0;
   for (std::uint64_t seed = first; seed < first + kSeedsPerBatch; ++seed) {
     const SeedResult r = check_seed(seed);
     degenerate += r.degeneracies;
@@ -81,6 +84,13 @@ TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCast) {
     dropped += r.dropped;
     boundary += r.boundary_mismatches;
     map_seconds += r.map_seconds;
+    shadow_seconds += r.shadow_seconds;
+    if (r.lights) {
+      ++lit_seeds;
+      lit_passed += r.ok();
+      shadow_points += r.shadow_points;
+      shadowed += r.shadowed;
+    }
     const KnownFailure* k = known_failure(seed);
     if (k && r.ok()) {
       std::printf("seed %llu, listed as failing (%s), passes now: drop it from known_failures.json if its "
@@ -95,14 +105,24 @@ TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCast) {
   std::printf(
       "seeds %llu..%llu: %zu failed, %zu known failures; %zu polygons (%zu dropped as degenerate), %zu regions, %zu label points "
       "(%zu mismatches within 1e-9 px of a boundary); exactly degenerate predicates: collinear %zu of %zu, "
-      "coplanar %zu of %zu, edge-on faces %zu; maps %.1f s, total %.1f s\n",
+      "coplanar %zu of %zu, edge-on faces %zu; %zu seeds with lights (%zu passed), %zu shadow points (%zu lights "
+      "shadowed), lights on a face's plane %zu, on an edge's line %zu, above a corner %zu; maps %.1f s, shadow "
+      "checks %.1f s, total %.1f s\n",
       (unsigned long long)first, (unsigned long long)(first + kSeedsPerBatch - 1), failed, known, polygons, dropped,
       regions, points, boundary, degenerate.collinear, degenerate.collinear_tested, degenerate.coplanar,
-      degenerate.coplanar_tested, degenerate.edge_on, map_seconds, seconds_since(start));
+      degenerate.coplanar_tested, degenerate.edge_on, lit_seeds, lit_passed, shadow_points, shadowed,
+      degenerate.light_coplanar, degenerate.light_collinear, degenerate.light_above, map_seconds, shadow_seconds,
+      seconds_since(start));
   // The generator does make exact degeneracies, of every kind counted.
   EXPECT_GT(degenerate.collinear, 0u);
   EXPECT_GT(degenerate.coplanar, 0u);
   EXPECT_GT(degenerate.edge_on, 0u);
+  EXPECT_GT(degenerate.light_coplanar, 0u);
+  EXPECT_GT(degenerate.light_collinear, 0u);
+  EXPECT_GT(degenerate.light_above, 0u);
+  // Half the seeds are lit (the odd ones), and their shadows were checked.
+  EXPECT_EQ(lit_seeds, std::size_t(kSeedsPerBatch / 2));
+  EXPECT_GT(shadowed, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Batch, StabilitySeeds, testing::Range(0, kBatches));
@@ -113,7 +133,41 @@ TEST(DegenerateScenes, SameSeedSameSceneOtherSeedOtherScene) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_NE(scene_json(a.scene), scene_json(c.scene));
   EXPECT_GE(a.scene.polygon_count(), 4u);
-  EXPECT_LE(a.scene.polygon_count(), 41u);  // up to 40, plus the backdrop
+  EXPECT_LE(a.scene.polygon_count(), 41u + kConcaveBudget);  // up to 40, the backdrop, the concave configuration
+}
+
+// The odd seeds have one or two lights, the even ones none; about half
+// the seeds have a concave configuration, each with a face that is not
+// convex (that every face is exactly planar, each seed's check tells).
+TEST(DegenerateScenes, OddSeedsAreLitAndHalfHaveConcaveFaces) {
+  std::size_t concave_seeds = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    const DegenerateScene d = degenerate_scene(seed);
+    EXPECT_EQ(has_lights(seed), seed % 2 == 1);
+    EXPECT_EQ(d.scene.lights.empty(), !has_lights(seed)) << seed;
+    EXPECT_LE(d.scene.lights.size(), 2u);
+    EXPECT_EQ(d.name.find("lights(") != std::string::npos, has_lights(seed));
+    bool concave = false;
+    for (const HardObject& o : d.scene.objects) {
+      if (o.name.rfind("concave", 0) != 0) continue;
+      concave = true;
+      // A reflex corner: the turn there against the polygon's orientation.
+      bool reflex = false;
+      for (const Polygon& p : o.polygons) {
+        Vec3 sum(0, 0, 0);  // the fan's normal, relative to a corner (the scene may be far from 0)
+        for (std::size_t k = 1; k + 1 < p.size(); ++k) sum += glm::cross(p[k] - p[0], p[k + 1] - p[0]);
+        for (std::size_t k = 0; k < p.size(); ++k) {
+          const Vec3 &a = p[k], &b = p[(k + 1) % p.size()], &c = p[(k + 2) % p.size()];
+          reflex |= glm::dot(glm::cross(b - a, c - b), sum) < 0;
+        }
+      }
+      EXPECT_TRUE(reflex) << "seed " << seed << ": " << o.name;
+    }
+    concave_seeds += concave;
+    EXPECT_EQ(d.name.find("concave(") != std::string::npos, concave);
+  }
+  EXPECT_GT(concave_seeds, 70u);  // 100 expected; 70 is 4 standard deviations below
+  EXPECT_LT(concave_seeds, 130u);
 }
 
 // Counts worked out by hand on a small orthographic scene (the projection
@@ -131,6 +185,7 @@ TEST(DegenerateScenes, CountsExactlyDegeneratePredicates) {
                {"T", {{{1, -1, 0}, {2, 0, 0}, {1, 1, 0}}}},
                {"U", {{{0, -1, -1}, {0.5, -2, -1}, {-0.5, -2, -1}}}},
                {"V", {{{-1, 2, 0}, {1, 2, 0}, {0, 2, -1}}}}};
+  h.lights = {{1, 3, 0}};
   const Scene scene = reference::scene_from_json(scene_json(h));
   const reference::ReferenceRayCast ray(scene, h.width, h.height);
   const DegeneracyCount c = count_degeneracies(scene, ray);
@@ -148,6 +203,12 @@ TEST(DegenerateScenes, CountsExactlyDegeneratePredicates) {
   EXPECT_EQ(c.coplanar, 8u);
   EXPECT_EQ(c.coplanar_tested, 7u + 8 + 8 + 8);  // each face against the points not its corners
   EXPECT_EQ(c.edge_on, 1u);  // V
+  // The light (1, 3, 0): in the plane z = 0 of Q and T, on the line x = 1
+  // of their shared edge, and two coordinates (x, z) equal to those of
+  // (1, -1, 0), (1, 1, 0) and (1, 2, 0).
+  EXPECT_EQ(c.light_coplanar, 2u);
+  EXPECT_EQ(c.light_collinear, 1u);
+  EXPECT_EQ(c.light_above, 3u);
 }
 
 // --- Regressions: the known failures, one test per seed ----------------------
