@@ -14,10 +14,10 @@ namespace faisceau::app {
 namespace {
 
 int run_inspect(const Args& args) {
-  const Options options(args, {"--shading"}, {"--help", "--edges"});
+  const Options options(args, {"--shading"}, {"--help", "--edges", "--linear", "--srgb"});
   if (options.flag("--help")) {
     std::printf(
-        "usage: faisceau inspect MAP.json -o VIEW.html [--shading flat] [--edges]\n"
+        "usage: faisceau inspect MAP.json -o VIEW.html [--shading flat] [--edges] [--linear]\n"
         "Writes one self-contained HTML page (no network, no other files) showing the\n"
         "map as SVG. Drag to pan, wheel to zoom about the pointer, the key 0 or the\n"
         "button to reset the view. Hovering a region outlines it and shows its id,\n"
@@ -25,8 +25,9 @@ int run_inspect(const Args& args) {
         "the panel also shows the cursor's map coordinates in px. The zoom stops at\n"
         "x10^4 (the browser draws in single precision; `zoom` renders windows exactly).\n"
         "--shading flat (the default): each region's colour; lit: the shading model at\n"
-        "one point per region, from the map's own shading data. --edges strokes the map's visible edges by kind. Reads the map\n"
-        "alone, never the scene.\n");
+        "one point per region, from the map's own shading data. --edges strokes the map's visible edges by kind. Colours are\n"
+        "sRGB-encoded for viewing (--linear: linear values). Reads the map alone, never\n"
+        "the scene.\n");
     return 0;
   }
   options.expect_positional(1, "MAP");
@@ -38,6 +39,7 @@ int run_inspect(const Args& args) {
   InspectorOptions inspector;
   inspector.fill = region_colors(map, shading == "lit" ? ShadingMode::lit : ShadingMode::flat, print_warning);
   inspector.edges = options.flag("--edges");
+  inspector.encoding = color_encoding(options, ".html");
   if (inspector.edges && !map.edges) print_warning("--edges", "the map has no edges");
   inspector.title = path;
   write_file_atomically(output, [&](std::ostream& out) { write_inspector(map, inspector, out); });

@@ -16,19 +16,21 @@ namespace {
 const char* const kHelp =
     "usage: faisceau raytrace SCENE.json -o OUT.png|OUT.pfm --spp N [--shading flat|lit]\n"
     "                        [--size WxH] [--max-depth N] [--seed S] [--threads T] [--quiet]\n"
+    "                        [--max-pixels N] [--linear]\n"
     "Whitted ray tracing on Embree, every hit re-checked in double precision against\n"
     "the contract's rules (near plane, backfaces, ties by lowest source face index).\n"
     "Each pixel is the mean of k x k jittered stratified samples, k = ceil(sqrt(N)).\n"
     "--shading lit (default): ambient + Lambert with shadow rays, mirrors and Snell\n"
     "refraction up to --max-depth secondary sight lines; flat: the material colour\n"
     "of the first face hit. --seed S (default 0) fixes the jitter: the image does\n"
-    "not depend on --threads (default: every core). PNG stores [0,1] x 255, no gamma;\n"
-    "PFM the floats. Progress and ray counts go to stderr unless --quiet.\n";
+    "not depend on --threads (default: every core). PNG stores [0,1] sRGB-encoded\n"
+    "x 255 (--linear: no gamma); PFM the linear floats. Progress and ray counts go to stderr unless --quiet. Images\n"
+    "over --max-pixels (default 2^28) are refused before any work.\n";
 
 int run_raytrace(const Args& args) {
   std::set<std::string> valued = kSceneOptions;
-  valued.insert({"--spp", "--shading", "--seed", "--threads"});
-  const Options options(args, valued, {"--help", "--quiet"});
+  valued.insert({"--spp", "--shading", "--seed", "--threads", "--max-pixels"});
+  const Options options(args, valued, {"--help", "--quiet", "--linear", "--srgb"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -36,6 +38,7 @@ int run_raytrace(const Args& args) {
   const std::string output = options.output();
   const std::string ext = extension_of(output);
   if (ext != ".png" && ext != ".pfm") throw InputError("-o", "expected a .png or .pfm file");
+  const ColorEncoding encoding = color_encoding(options, ext);
   if (!options.value("--spp")) throw InputError("--spp", "the number of samples per pixel is required");
   RaytraceSettings settings;
   settings.spp = options.int_value("--spp", 1);
@@ -51,6 +54,7 @@ int run_raytrace(const Args& args) {
 
   options.expect_positional(1, "SCENE");
   const Scene scene = load_scene_option(options, options.positional()[0], settings.width, settings.height);
+  check_raster_pixels(settings.width, settings.height, max_raster_pixels(options));
   const auto start = std::chrono::steady_clock::now();
   const RayTracer tracer(scene, mode);
   RaytraceResult result;
@@ -61,7 +65,7 @@ int run_raytrace(const Args& args) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_file_atomically(output, [&](std::ostream& out) {
-    if (ext == ".png") write_png(result.image, out);
+    if (ext == ".png") write_png(result.image, out, encoding);
     else write_pfm(result.image, out);
   });
   if (!quiet)

@@ -1,4 +1,4 @@
-// faisceau render SCENE -o OUT.svg|.pdf|.png|.pfm [--shading flat|lit] [--edges] [--srgb]
+// faisceau render SCENE -o OUT.svg|.pdf|.png|.pfm [--shading flat|lit] [--edges] [--linear]
 #include <cstdio>
 
 #include "apps/command.h"
@@ -16,7 +16,7 @@ int run_render(const Args& args) {
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau render SCENE.json -o OUT.svg|.pdf|.png|.pfm [--shading flat|lit]\n"
-        "                       [--edges] [--srgb] [--quiet] [--size WxH] [--max-depth N]\n"
+        "                       [--edges] [--linear] [--quiet] [--size WxH] [--max-depth N]\n"
         "                       [--kernel exact|fast] [--threads N]\n"
         "Computes the exact image map of the scene and draws it.\n%s%s",
         kPictureHelp, kKernelHelp);

@@ -1,12 +1,17 @@
 // faisceau: parse the command line, run one subcommand, map failures to the
 // contract's exit codes (CONTRACT.md section 1).
+#include <csignal>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <iostream>
 #include <exception>
 #include <new>
 #include <string>
 
 #include "apps/command.h"
 #include "gmap/diagnostics.h"
+#include "gmap/input_file.h"
 
 namespace faisceau::app {
 std::vector<Command>& commands() {
@@ -23,10 +28,35 @@ void print_usage(std::FILE* to) {
     std::fprintf(to, "  %-10s %s\n", c.name, c.summary);
 }
 
+// Standard output flushed, and its failure (a full disk, a closed pipe)
+// the run's: exit 1, as for any output.
+int finish(int code) {
+  errno = 0;
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    std::fprintf(stderr, "faisceau: error: stdout: cannot write: %s\n", errno ? std::strerror(errno) : "write failed");
+    return code == 0 ? 1 : code;
+  }
+  return code;
+}
+
+void report(const char* where, const std::string& what) {
+  // One line, as the contract wants, even for CGAL's multi-line assertion
+  // messages; nothing from an input file reaches the terminal raw.
+  std::string line = what;
+  for (char& ch : line)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  std::fprintf(stderr, "faisceau: error: %s: %s\n", faisceau::printable(where).c_str(),
+               faisceau::printable(line).c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace faisceau;
+  std::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error, reported
+  remember_inputs();              // -o naming an input is refused
   if (argc < 2) {
     print_usage(stderr);
     return 2;
@@ -34,29 +64,26 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     print_usage(stdout);
-    return 0;
+    return finish(0);
   }
   for (const auto& c : app::commands()) {
     if (name != c.name) continue;
     try {
-      return c.run(app::Args(argv + 2, argv + argc));
+      return finish(c.run(app::Args(argv + 2, argv + argc)));
     } catch (const InputError& e) {
-      std::fprintf(stderr, "faisceau: error: %s: %s\n", e.where().c_str(), e.what());
+      report(e.where().c_str(), e.what());
       return 2;
+    } catch (const OutputError& e) {
+      report(e.where().c_str(), e.what());
+      return 1;
     } catch (const std::bad_alloc&) {
-      std::fprintf(stderr, "faisceau: error: %s: out of memory\n", name.c_str());
+      report(name.c_str(), "out of memory");
       return 1;
     } catch (const std::exception& e) {
-      // One line, as the contract wants, even for CGAL's multi-line
-      // assertion messages.
-      std::string what = e.what();
-      for (char& ch : what)
-        if (ch == '\n' || ch == '\r') ch = ' ';
-      while (!what.empty() && what.back() == ' ') what.pop_back();
-      std::fprintf(stderr, "faisceau: error: %s: %s\n", name.c_str(), what.c_str());
+      report(name.c_str(), e.what());
       return 1;
     }
   }
-  std::fprintf(stderr, "faisceau: error: %s: unknown command (faisceau --help)\n", name.c_str());
+  report(name.c_str(), "unknown command (faisceau --help)");
   return 2;
 }

@@ -96,6 +96,39 @@ void image_size(const Options& options, int& width, int& height) {
   height = h;
 }
 
+long long max_raster_pixels(const Options& options) {
+  long long limit = kMaxRasterPixels;
+  if (const auto v = options.value("--max-pixels")) {
+    char* end = nullptr;
+    errno = 0;
+    limit = std::strtoll(v->c_str(), &end, 10);
+    if (v->empty() || *end != '\0' || errno != 0 || limit < 1)
+      throw InputError("--max-pixels", "expected a positive whole number, got '" + *v + "'");
+  }
+  return limit;
+}
+
+void check_raster_pixels(long long columns, long long rows, long long limit) {
+  const double pixels = double(columns) * double(rows);
+  if (pixels <= double(limit)) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "a %lldx%lld raster is %.3g pixels, %.3g GiB at 24 bytes a pixel: over the limit of %lld pixels "
+                "(--max-pixels N allows more)",
+                columns, rows, pixels, pixels * 24 / double(1LL << 30), limit);
+  throw InputError("--size", text);
+}
+
+ColorEncoding color_encoding(const Options& options, const std::string& extension) {
+  const bool linear = options.flag("--linear");
+  if (options.flag("--srgb")) {
+    if (linear) throw InputError("--srgb", "contradicts --linear");
+    print_warning("--srgb", "sRGB is the default now: the option does nothing and will be removed");
+  }
+  if (linear && extension == ".pfm") throw InputError("--linear", "a PFM is always linear (applies to .png, .svg, .pdf)");
+  return linear ? ColorEncoding::linear : ColorEncoding::srgb;
+}
+
 std::string extension_of(const std::string& path) {
   const auto dot = path.find_last_of('.');
   const auto slash = path.find_last_of('/');
@@ -106,7 +139,7 @@ std::string extension_of(const std::string& path) {
 }
 
 void print_warning(const std::string& where, const std::string& what) {
-  std::fprintf(stderr, "faisceau: warning: %s: %s\n", where.c_str(), what.c_str());
+  std::fprintf(stderr, "faisceau: warning: %s: %s\n", printable(where).c_str(), printable(what).c_str());
 }
 
 }  // namespace faisceau::app

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "apps/command.h"
+#include "render/color_encoding.h"
 
 namespace faisceau::app {
 
@@ -39,6 +40,18 @@ class Options {
 
 // `--size WxH` if given, else the defaults.
 void image_size(const Options& options, int& width, int& height);
+
+// Rasters beyond `--max-pixels` (default kMaxRasterPixels) are refused
+// before any is allocated: a usage error (exit 2) saying the memory the
+// image would take.
+constexpr long long kMaxRasterPixels = 1LL << 28;
+long long max_raster_pixels(const Options& options);
+void check_raster_pixels(long long columns, long long rows, long long limit);
+
+// --linear / --srgb for an output of `extension` (".png", ".svg", ".pdf",
+// ".html"): sRGB unless --linear; --srgb is the default and only warns
+// that it is; --linear on a PFM (always linear) is a usage error.
+ColorEncoding color_encoding(const Options& options, const std::string& extension);
 
 // The extension of an output path, lower case, with its dot (".svg").
 std::string extension_of(const std::string& path);

@@ -8,17 +8,20 @@
 
 namespace faisceau::app {
 
-const std::set<std::string> kPictureOptions = {"--shading", "--output"};
-const std::set<std::string> kPictureFlags = {"--edges", "--srgb", "--quiet"};
+const std::set<std::string> kPictureOptions = {"--shading", "--output", "--max-pixels"};
+const std::set<std::string> kPictureFlags = {"--edges", "--linear", "--srgb", "--quiet"};
 
 const char* const kPictureHelp =
     "  --shading lit|flat  lit (default): ambient + Lambert from the point lights, with\n"
     "                      shadows where the map has them, mirrors and glass along\n"
     "                      each region's path; flat: the material colours\n"
     "  --edges             (.svg, .pdf) stroke the map's visible edges by kind\n"
-    "  --srgb              (.png) sRGB-encode the channels for viewing (default:\n"
-    "                      linear, x255 rounded, no gamma)\n"
+    "  --linear            (.png, .svg, .pdf) store linear values (default: sRGB-\n"
+    "                      encoded for viewing; .pfm is always linear); --srgb, the\n"
+    "                      default, is accepted with a warning\n"
     "  --quiet             no progress on stderr\n"
+    "  --max-pixels N      (.png, .pfm) the largest raster allowed (default 2^28 =\n"
+    "                      268435456 pixels, 6 GiB of memory)\n"
     ".svg and .pdf are vector pictures (coordinates to better than 1e-6 px, one\n"
     "colour per region, evaluated at one point inside it); .png and .pfm are the\n"
     "exact box filter of the picture: each pixel the area-weighted sum of the colours\n"
@@ -36,10 +39,10 @@ PictureOutput picture_output(const Options& options) {
   if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit, got '" + shading + "'");
   out.mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
   out.edges = options.flag("--edges");
-  out.srgb = options.flag("--srgb");
   out.quiet = options.flag("--quiet");
+  out.max_pixels = max_raster_pixels(options);
   if (out.edges && !vector) throw InputError("--edges", "applies to .svg and .pdf output only");
-  if (out.srgb && out.extension != ".png") throw InputError("--srgb", "applies to .png output only");
+  out.encoding = color_encoding(options, out.extension);
   return out;
 }
 
@@ -47,6 +50,7 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
   if (output.extension == ".svg" || output.extension == ".pdf") {
     VectorStyle style;
     style.fill = region_colors(map, output.mode, print_warning);
+    style.encoding = output.encoding;
     style.edges = output.edges;
     style.window = view.window;
     style.width = view.width;
@@ -58,6 +62,7 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
     return;
   }
   const int columns = view.width != 0 ? view.width : map.width, rows = view.height != 0 ? view.height : map.height;
+  check_raster_pixels(columns, rows, output.max_pixels);
   // Cairo's image surfaces, which write the PNG, stop at 32767 a side.
   if (output.extension == ".png" && (columns > 32767 || rows > 32767))
     throw InputError("--size", "a PNG is at most 32767 pixels a side (write a .pfm for larger rasters)");
@@ -65,7 +70,7 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
   const Image image = rasterize(map, output.mode, view, print_warning, &progress);
   progress.finish();
   write_file_atomically(output.path, [&](std::ostream& out) {
-    if (output.extension == ".png") write_png(image, out, output.srgb ? PngEncoding::srgb : PngEncoding::linear);
+    if (output.extension == ".png") write_png(image, out, output.encoding);
     else write_pfm(image, out);
   });
 }

@@ -23,10 +23,12 @@ extern const char* const kPictureHelp;
 struct PictureOutput {
   std::string path, extension;  // extension lower case with its dot
   ShadingMode mode = ShadingMode::lit;
-  bool edges = false, srgb = false, quiet = false;
+  ColorEncoding encoding = ColorEncoding::srgb;  // .png, .svg, .pdf
+  bool edges = false, quiet = false;
+  long long max_pixels = kMaxRasterPixels;  // --max-pixels
 };
 
-// -o, --shading, --edges, --srgb, --quiet checked before any work is done:
+// -o, --shading, --edges, --linear, --quiet checked before any work is done:
 // an InputError naming the option when they do not fit together.
 PictureOutput picture_output(const Options& options);
 

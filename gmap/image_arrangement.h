@@ -8,20 +8,13 @@
 
 #include <unordered_set>
 #include <utility>
+#include <vector>
 
 #include "gmap/exact.h"
 #include "gmap/image_map.h"
 
 namespace faisceau {
 
-// CGAL's segment traits over Epeck, with shortcuts that keep every answer
-// exact but spare exact evaluations. A mesh vertex shared by neighbouring
-// faces is one point object per view (see `identity` in image_map.cpp), and
-// Epeck's filters cannot certify that an object equals itself: without the
-// shortcuts, each comparison of such a point with itself, and each segment
-// meeting another at their common endpoint, is evaluated in GMP, the latter
-// through a constructed line intersection whose exact value every later
-// comparison with it needs again.
 // Points known to lie on lines, by the identities of their objects: where
 // a caller built a segment on the line of another (a shadow's edge along
 // the edge of the face it falls on), it says so, and the traits below
@@ -30,7 +23,11 @@ namespace faisceau {
 class LineFacts {
  public:
   using Line_2 = Exact::Line_2;
-  void add(const ExactPoint2& p, const Line_2& l) { facts_.insert({p.rep().id(), l.rep().id()}); }
+  // The objects are kept alive: a dead one's identity can be taken over by
+  // a new point or line, which the fact would then wrongly put on the line.
+  void add(const ExactPoint2& p, const Line_2& l) {
+    if (facts_.insert({p.rep().id(), l.rep().id()}).second) kept_.emplace_back(p, l);
+  }
   bool on(const ExactPoint2& p, const Line_2& l) const {
     return !facts_.empty() && facts_.count({p.rep().id(), l.rep().id()}) > 0;
   }
@@ -42,6 +39,7 @@ class LineFacts {
     }
   };
   std::unordered_set<std::pair<std::ptrdiff_t, std::ptrdiff_t>, Hash> facts_;
+  std::vector<std::pair<ExactPoint2, Line_2>> kept_;
 };
 
 // CGAL's segment traits over Epeck, with shortcuts that keep every answer

@@ -6,6 +6,7 @@
 #include <set>
 #include <unordered_map>
 #include <deque>
+#include <tuple>
 #include <unordered_set>
 
 #include <CGAL/Arr_observer.h>
@@ -377,11 +378,12 @@ struct ImageMap::Impl {
     return false;
   }
 
-  // Inserts segment a-b unless present, by a walk from a point near it
-  // (an endpoint already in the map, else `near`).
-  void insert(const ExactPoint2& a, const ExactPoint2& b, Vertex_handle near = Vertex_handle()) {
+  // Inserts segment a-b (on `known`, when given) unless present, by a walk
+  // from a point near it (an endpoint already in the map, else `near`).
+  void insert(const ExactPoint2& a, const ExactPoint2& b, Vertex_handle near = Vertex_handle(),
+              const std::optional<Exact::Line_2>& known = {}) {
     if (present(a, b)) return;
-    const Segment s = segment(a, b);
+    const Segment s = segment(a, b, known);
     locator.hint = book.identical(b);
     if (locator.hint == Vertex_handle()) locator.hint = book.identical(a);
     if (locator.hint == Vertex_handle()) locator.hint = near;
@@ -391,9 +393,15 @@ struct ImageMap::Impl {
 
   // Inserts the edges of the polygons not present yet, all in one plane
   // sweep (with the map's edges): cheaper than one walk each when there
-  // are many. Returns the number of segments inserted.
+  // are many. Edges on a known line (along an edge of the map, which they
+  // overlap) are inserted one at a time after it: CGAL 5.5's sweep can fail
+  // on chains of overlapping curves (an assertion in Surface_sweep_2_impl.h
+  // on stability seeds, depending on the input's order; in Release, a
+  // corrupt map), which insertion through a segment's zone never builds.
+  // Returns the number of segments inserted.
   std::size_t insert_by_sweep(const std::vector<Shape>& shapes) {
     std::vector<Segment> segments;
+    std::vector<std::tuple<ExactPoint2, ExactPoint2, Exact::Line_2>> along;
     std::unordered_set<SegmentKey, SegmentKeyHash> seen;
     for (const Shape& shape : shapes)
       for (const Ring& ring : shape)
@@ -401,10 +409,12 @@ struct ImageMap::Impl {
           const ExactPoint2& a = ring.points[k];
           const ExactPoint2& b = ring.points[(k + 1) % ring.points.size()];
           if (!seen.insert(segment_key(a, b)).second || present(a, b)) continue;
-          segments.push_back(segment(a, b, ring.lines.empty() ? std::nullopt : ring.lines[k]));
+          if (!ring.lines.empty() && ring.lines[k]) along.emplace_back(a, b, *ring.lines[k]);
+          else segments.push_back(segment(a, b));
         }
     if (!segments.empty()) CGAL::insert(arr, segments.begin(), segments.end());
-    return segments.size();
+    for (const auto& [a, b, line] : along) insert(a, b, Vertex_handle(), line);
+    return segments.size() + along.size();
   }
 
   // The next halfedge from v along the segment a -> b (b not reached yet;
@@ -724,20 +734,27 @@ ImageMap::PaintRecorder& paint_recorder() {
 void ImageMap::record_paints(PaintRecorder recorder) { paint_recorder() = std::move(recorder); }
 
 namespace {
-// Convex with no three consecutive vertices collinear: any three tell the
-// orientation (CGAL's polygon orientation starts from the leftmost vertex,
-// an exact evaluation whenever an edge is vertical).
+// Is a convex polygon clockwise? Any three consecutive corners not on one
+// line tell (CGAL's polygon orientation starts from the leftmost corner, an
+// exact evaluation whenever an edge is vertical); corners on a line, as a
+// cut point on an edge, are passed over.
+bool clockwise(const std::vector<ExactPoint2>& p) {
+  const std::size_t n = p.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const CGAL::Orientation o = CGAL::orientation(p[k], p[(k + 1) % n], p[(k + 2) % n]);
+    if (o != CGAL::COLLINEAR) return o == CGAL::CLOCKWISE;
+  }
+  return false;
+}
 ImageMap::Ring counter_clockwise(const std::vector<ExactPoint2>& polygon) {
   ImageMap::Ring ring{polygon, {}};
-  if (CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::CLOCKWISE)
-    std::reverse(ring.points.begin(), ring.points.end());
+  if (clockwise(polygon)) std::reverse(ring.points.begin(), ring.points.end());
   return ring;
 }
 // The same for a ring with lines: reversed, edge k is edge n - 2 - k was.
 ImageMap::Ring counter_clockwise(ImageMap::Ring ring) {
-  const std::vector<ExactPoint2>& p = ring.points;
-  if (CGAL::orientation(p[0], p[1], p[2]) != CGAL::CLOCKWISE) return ring;
-  const std::size_t n = p.size();
+  if (!clockwise(ring.points)) return ring;
+  const std::size_t n = ring.points.size();
   std::reverse(ring.points.begin(), ring.points.end());
   if (!ring.lines.empty()) {
     std::vector<std::optional<ImageMap::Line>> lines(n);
@@ -978,7 +995,13 @@ std::vector<ImageMap::Ring> ImageMap::painted_union(const std::vector<Ring>& rin
   shapes.reserve(rings.size());
   for (const Ring& p : rings) shapes.push_back({p});
   Impl& m = *map.impl_;
-  m.insert_by_sweep(shapes);
+  // One segment at a time: this is the fallback for rings whose collinear
+  // overlaps are not all known, on which CGAL's sweep can fail (see
+  // insert_by_sweep).
+  for (const Ring& r : rings)
+    for (std::size_t k = 0; k < r.points.size(); ++k)
+      m.insert(r.points[k], r.points[(k + 1) % r.points.size()], Vertex_handle(),
+               r.lines.empty() ? std::nullopt : r.lines[k]);
   const Comparison in{Comparison::nearer, {}, kIn};
   // The faces inside are labelled, not merged: the boundary walk goes
   // round the edges between them.

@@ -309,7 +309,8 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
         problems.add(w + ": " + std::to_string(ring.size()) + " vertices (a ring needs at least 3)");
       } else if (info.size < 3) {
         problems.add(w + ": fewer than 3 distinct vertices");
-      } else {
+      } else if (outside == 0) {  // off the screen (reported): kept out of the arrangement, which needs
+                                  // coordinates whose products stay finite (1e308 crashed CGAL's sweep)
         const int sign = exact_area_sign(points.data() + info.first, info.size);
         if (sign == 0) {
           problems.add(w + ": zero area");

@@ -4,6 +4,7 @@
 // work from, so that they never need the scene.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <utility>
@@ -75,6 +76,15 @@ struct ShadingFace {
   // the face's corners and a unit normal at each, interpolated
   // barycentrically across the triangles of a fan from corners[0].
   std::vector<glm::dvec3> corners, corner_normals;
+  // A non-planar polygon the loader split into planar triangles: each
+  // triangle's plane and corners (`normal` and `offset` above are the
+  // first's); a point is shaded on the piece its sight line meets.
+  struct Piece {
+    glm::dvec3 normal{0, 0, 1};
+    double offset = 0;
+    std::array<glm::dvec3, 3> corners;
+  };
+  std::vector<Piece> pieces;
 };
 
 struct MapShading {

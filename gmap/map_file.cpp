@@ -1,17 +1,15 @@
 #include "gmap/map_file.h"
 
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 
+#include "gmap/input_file.h"
 #include "gmap/json_reader.h"
 
 namespace faisceau {
@@ -262,6 +260,23 @@ void write_shading(Writer& w, const MapShading& s) {
       }
       w.raw(']');
     }
+    if (!f.pieces.empty()) {
+      w.raw(", \"pieces\": [");
+      for (std::size_t k = 0; k < f.pieces.size(); ++k) {
+        const ShadingFace::Piece& p = f.pieces[k];
+        w.raw(k ? ", {\"normal\": " : "{\"normal\": ");
+        w.vec3(p.normal);
+        w.raw(", \"offset\": ");
+        w.number(p.offset);
+        w.raw(", \"corners\": [");
+        for (std::size_t c = 0; c < 3; ++c) {
+          if (c) w.raw(", ");
+          w.vec3(p.corners[c]);
+        }
+        w.raw("]}");
+      }
+      w.raw(']');
+    }
     w.raw('}');
   }
   w.raw(s.faces.empty() ? "]}" : "\n    ]}");
@@ -284,7 +299,8 @@ const std::set<std::string> kShadingFields{"camera", "lights", "materials", "poi
 const std::set<std::string> kCameraFields{"eye", "f", "r", "u", "t", "orthographic"};
 const std::set<std::string> kLightFields{"position", "color", "intensity"};
 const std::set<std::string> kMaterialFields{"color", "reflect", "transmit", "ior"};
-const std::set<std::string> kFaceFields{"face", "normal", "offset", "material", "corners"};
+const std::set<std::string> kFaceFields{"face", "normal", "offset", "material", "corners", "pieces"};
+const std::set<std::string> kPieceFields{"normal", "offset", "corners"};
 
 int int_of(const JsonNode& node) {
   const long v = node.integer();
@@ -476,6 +492,18 @@ MapShading shading_of(const JsonNode& node, const WarningSink& warn) {
         const std::size_t v = index_of(corners.at(k), points.size(), "points");
         face.corners.push_back(points[v]);
         face.corner_normals.push_back(normals[v]);
+      }
+    }
+    if (f.has("pieces")) {
+      const JsonNode pieces = f["pieces"];
+      pieces.expect_array();
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const JsonNode p = pieces.at(k);
+        p.expect_object();
+        p.warn_unknown(kPieceFields, warn);
+        const std::vector<glm::dvec3> corners = vec3_list_of(p["corners"]);
+        if (corners.size() != 3) p["corners"].fail("expected 3 corners (a piece is a triangle)");
+        face.pieces.push_back({p["normal"].vec3(), p["offset"].number(), {corners[0], corners[1], corners[2]}});
       }
     }
     s.faces.push_back(std::move(face));
@@ -670,15 +698,7 @@ MapData read_map_json(const std::string& text, const std::string& display, const
 }
 
 MapData read_map_file(const std::string& path, const WarningSink& warn) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path, "cannot open map file: is a folder");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, std::string("cannot open map file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, "cannot read map file");
-  return read_map_json(text.str(), path, warn);
+  return read_map_json(read_input_file(path, "map file"), path, warn);
 }
 
 }  // namespace faisceau

@@ -15,7 +15,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "gmap/atomic_file.h"
 #include "gmap/diagnostics.h"
+#include "gmap/input_file.h"
 
 namespace faisceau {
 
@@ -272,6 +274,19 @@ void put(std::string& out, T value) {
 // ---------------------------------------------------------------------------
 // OBJ
 
+// The statements of the OBJ format (Wavefront's specification, polygonal
+// and free-form geometry, grouping, display and rendering attributes).
+bool obj_statement(string_view w) {
+  static const string_view known[] = {"v", "vt", "vn", "vp", "f", "l", "p", "g", "o", "s", "mg", "usemtl",
+                                      "mtllib", "maplib", "usemap", "cstype", "deg", "bmat", "step", "curv",
+                                      "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con",
+                                      "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj",
+                                      "ctech", "stech", "call", "csh", "fo"};
+  for (const string_view k : known)
+    if (w == k) return true;
+  return false;
+}
+
 void read_obj(string_view text, const std::string& display, MeshData& mesh) {
   TextReader in(text, display, '#');
   std::vector<std::uint32_t> face;
@@ -293,7 +308,11 @@ void read_obj(string_view text, const std::string& display, MeshData& mesh) {
       if (face.size() < 3) in.fail("face with fewer than 3 corners");
       mesh.add_face(face);
     }
-    // Anything else (vt vn usemtl mtllib g o l s ...) does not matter here.
+    // Other statements (vt vn usemtl mtllib g o l s ...) do not matter
+    // here; a word that is none is not OBJ (a text file of another kind).
+    else if (!obj_statement(w)) {
+      in.fail("not an OBJ statement " + quoted(std::string(w.substr(0, 40))));
+    }
   }
 }
 
@@ -770,40 +789,29 @@ MeshData read_mesh(const std::string& path, const std::string& display_name) {
   if (read == nullptr)
     throw InputError(display, "unknown mesh format " + quoted(ext.empty() ? path : "." + ext) +
                                   " (expected .obj, .off, .ply or .stl)");
-  errno = 0;
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(display, std::string("cannot open file: ") + std::strerror(errno));
-  std::string data;
-  try {  // libstdc++ throws here on read errors (a folder, say) even without exceptions()
-    char buffer[1 << 16];  // in blocks: a character at a time is slow on big meshes
-    for (std::streamsize got; (got = file.rdbuf()->sgetn(buffer, sizeof buffer)) > 0;)
-      data.append(buffer, std::size_t(got));
-  } catch (const std::exception&) {
-    file.setstate(std::ios::badbit);
-  }
-  if (file.bad()) throw InputError(display, std::string("cannot read file: ") + std::strerror(errno));
+  const std::string data = read_input_file(path, "file", display);
   MeshData mesh;
   read(data, display, mesh);
   return mesh;
 }
 
-void write_mesh(const std::string& path, const MeshData& mesh, MeshFormat format) {
+std::string mesh_bytes(const MeshData& mesh, MeshFormat format) {
   for (std::uint32_t c : mesh.corners)
     if (c >= mesh.vertices.size()) throw std::invalid_argument("write_mesh: corner index out of range");
-  std::string data;
   switch (format) {
-    case MeshFormat::obj: data = obj_text(mesh); break;
-    case MeshFormat::off: data = off_text(mesh); break;
-    case MeshFormat::ply_ascii: data = ply_data(mesh, false); break;
-    case MeshFormat::ply_binary: data = ply_data(mesh, true); break;
-    case MeshFormat::stl_ascii: data = stl_data(mesh, false); break;
-    case MeshFormat::stl_binary: data = stl_data(mesh, true); break;
+    case MeshFormat::obj: return obj_text(mesh);
+    case MeshFormat::off: return off_text(mesh);
+    case MeshFormat::ply_ascii: return ply_data(mesh, false);
+    case MeshFormat::ply_binary: return ply_data(mesh, true);
+    case MeshFormat::stl_ascii: return stl_data(mesh, false);
+    case MeshFormat::stl_binary: return stl_data(mesh, true);
   }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw InputError(path, "cannot open file for writing");
-  file.write(data.data(), static_cast<std::streamsize>(data.size()));
-  file.close();
-  if (!file) throw InputError(path, "write failed");
+  return {};
+}
+
+void write_mesh(const std::string& path, const MeshData& mesh, MeshFormat format) {
+  const std::string data = mesh_bytes(mesh, format);
+  write_file_atomically(path, [&](std::ostream& out) { out.write(data.data(), std::streamsize(data.size())); });
 }
 
 }  // namespace faisceau

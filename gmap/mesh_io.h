@@ -34,7 +34,10 @@ enum class MeshFormat { obj, off, ply_ascii, ply_binary, stl_ascii, stl_binary }
 // case-insensitive). `display` is how errors name the file (defaults to path).
 MeshData read_mesh(const std::string& path, const std::string& display = "");
 
-// Writes `mesh`; STL needs triangles. Used by the generators and round trips.
+// The bytes of `mesh` in `format`; STL needs triangles (std::invalid_argument
+// otherwise, and on a corner out of range). Used by the generators.
+std::string mesh_bytes(const MeshData& mesh, MeshFormat format);
+// Writes them to `path` (write_file_atomically). Used by round trips.
 void write_mesh(const std::string& path, const MeshData& mesh, MeshFormat format);
 
 }  // namespace faisceau

@@ -1,16 +1,15 @@
 // The scene loader: CONTRACT.md section 3, to the letter.
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include <glm/geometric.hpp>
 
+#include "gmap/input_file.h"
 #include "gmap/json_reader.h"
 #include "gmap/mesh_io.h"
 #include "gmap/polygon.h"
@@ -207,6 +206,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     const fs::path path = fs::path(base_dir) / o.mesh;
     if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
     const MeshData mesh = read_mesh(path.string(), path.string());
+    if (mesh.face_count() == 0 && warn) warn(path.string(), "mesh file with no faces: the object is empty");
     // The mesh's vertices are the object's points, shared by its faces'
     // corners as the file shares them (welding, by value, is the 3-G-map's).
     const auto first_point = std::uint32_t(scene.points.size());
@@ -279,14 +279,9 @@ Scene load_scene_text(const std::string& text, const std::string& display,
 }
 
 Scene load_scene(const std::string& path, const WarningSink& warn) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || fs::is_directory(path))
-    throw InputError(path, std::string("cannot open scene file: ") +
-                               (fs::is_directory(path) ? "is a folder" : std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string dir = fs::path(path).parent_path().string();
-  return load_scene_text(text.str(), path, dir, warn);
+  // Standard input's relative mesh paths are relative to the working folder.
+  const std::string dir = path == "-" ? "." : fs::path(path).parent_path().string();
+  return load_scene_text(read_input_file(path, "scene file"), path, dir, warn);
 }
 
 }  // namespace faisceau

@@ -1,13 +1,10 @@
 #include "gmap/scene_generator.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <unordered_map>
@@ -15,6 +12,7 @@
 #include <glm/common.hpp>
 #include <glm/vec2.hpp>
 
+#include "gmap/atomic_file.h"
 #include "gmap/diagnostics.h"
 
 // Byte-identical output needs every rounding to be the same everywhere: no
@@ -515,13 +513,6 @@ const char* extension(MeshFormat f) {
   return "";
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw InputError(path, "cannot open file for writing");
-  file.write(text.data(), std::streamsize(text.size()));
-  file.close();
-  if (!file) throw InputError(path, "write failed");
-}
 
 }  // namespace
 
@@ -614,26 +605,20 @@ std::vector<std::string> write_scene(const GeneratedScene& s, const std::string&
     if (o.polygons.empty())
       mesh_names.push_back(stem + (mesh_count > 1 ? "-" + o.name : "") + extension(o.mesh_format));
 
-  // Final and temporary paths, JSON last: once it is there, so are its meshes.
-  std::vector<fs::path> finals, temps;
-  for (const auto& name : mesh_names) finals.push_back(dir / name);
-  finals.push_back(json);
-  for (const auto& f : finals)
-    temps.push_back(dir / ("." + f.filename().string() + ".tmp" + std::to_string(::getpid())));
-  std::size_t renamed = 0;
-  try {
-    std::size_t m = 0;
-    for (const auto& o : s.objects)
-      if (o.polygons.empty()) write_mesh(temps[m++].string(), o.mesh, o.mesh_format);
-    write_text(temps.back().string(), scene_json(s, mesh_names));
-    for (; renamed < finals.size(); ++renamed) fs::rename(temps[renamed], finals[renamed]);
-  } catch (...) {
-    std::error_code ignored;
-    for (std::size_t i = 0; i < finals.size(); ++i) fs::remove(i < renamed ? finals[i] : temps[i], ignored);
-    throw;
-  }
+  // JSON last: once it is there, so are its meshes.
+  std::vector<OutputFile> files;
+  std::size_t m = 0;
+  for (const auto& o : s.objects)
+    if (o.polygons.empty()) {
+      files.push_back({(dir / mesh_names[m++]).string(), [&o](std::ostream& out) {
+                         const std::string data = mesh_bytes(o.mesh, o.mesh_format);
+                         out.write(data.data(), std::streamsize(data.size()));
+                       }});
+    }
+  files.push_back({json.string(), [&](std::ostream& out) { out << scene_json(s, mesh_names); }});
+  write_files_atomically(files);
   std::vector<std::string> written{json.string()};
-  for (std::size_t i = 0; i + 1 < finals.size(); ++i) written.push_back(finals[i].string());
+  for (std::size_t i = 0; i + 1 < files.size(); ++i) written.push_back(files[i].path);
   return written;
 }
 

@@ -28,13 +28,11 @@ bool little_endian_host() {
 
 }  // namespace
 
-unsigned char png_channel(double v, PngEncoding encoding) {
-  v = std::clamp(std::isnan(v) ? 0.0 : v, 0.0, 1.0);
-  if (encoding == PngEncoding::srgb) v = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-  return static_cast<unsigned char>(std::lround(v * 255));
+unsigned char png_channel(double v, ColorEncoding encoding) {
+  return static_cast<unsigned char>(std::lround(encoded(v, encoding) * 255));
 }
 
-void write_png(const Image& image, std::ostream& out, PngEncoding encoding) {
+void write_png(const Image& image, std::ostream& out, ColorEncoding encoding) {
   // Cairo's RGB24 surface: one native-endian 32-bit word per pixel, 0x00RRGGBB.
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height);
   cairo_surface_flush(surface);

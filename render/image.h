@@ -11,6 +11,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "render/color_encoding.h"
+
 namespace faisceau {
 
 struct Image {
@@ -24,9 +26,7 @@ struct Image {
   const glm::dvec3& at(int x, int y) const { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
 };
 
-enum class PngEncoding { linear, srgb };
-
-void write_png(const Image& image, std::ostream& out, PngEncoding encoding = PngEncoding::linear);
+void write_png(const Image& image, std::ostream& out, ColorEncoding encoding = ColorEncoding::srgb);
 void write_pfm(const Image& image, std::ostream& out);
 
 // Reads a PFM written by write_pfm (or any 3-channel PFM, either byte
@@ -34,6 +34,6 @@ void write_pfm(const Image& image, std::ostream& out);
 Image read_pfm(const std::string& bytes, const std::string& display);
 
 // The 8-bit value a channel is stored as in a PNG.
-unsigned char png_channel(double linear, PngEncoding encoding);
+unsigned char png_channel(double linear, ColorEncoding encoding);
 
 }  // namespace faisceau

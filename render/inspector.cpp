@@ -258,6 +258,7 @@ const char* const kScript = R"js(
 void write_inspector(const MapData& map, const InspectorOptions& options, std::ostream& out) {
   VectorStyle style;
   style.fill = options.fill;
+  style.encoding = options.encoding;
   style.edges = options.edges;
   style.region_indices = true;
   style.xml_declaration = false;

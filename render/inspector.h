@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "gmap/map_data.h"
+#include "render/color_encoding.h"
 
 namespace faisceau {
 
@@ -21,6 +22,7 @@ struct InspectorOptions {
   std::vector<glm::dvec3> fill;
   bool edges = false;  // stroke MapData::edges (if present) by kind
   std::string title;   // shown as the page's title and heading (any text)
+  ColorEncoding encoding = ColorEncoding::srgb;  // of the fills (VectorStyle)
 };
 
 // The page: the SVG of write_svg with `data-region="i"` on each region's

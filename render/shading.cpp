@@ -37,8 +37,10 @@ glm::dvec3 continue_path(const MapShading& shading, const std::vector<PathElemen
                          const SightLine& line, const glm::dvec3& background) {
   if (k >= path.size()) return background;  // the sight line left the scene
   const PathElement& e = path[k];
-  const ShadingFace* face = shading.find(e.face);
-  if (face == nullptr) return glm::dvec3(0);  // not in the map's shading data: nothing known
+  const ShadingFace* named = shading.find(e.face);
+  if (named == nullptr) return glm::dvec3(0);  // not in the map's shading data: nothing known
+  const ShadingFace piece = named->pieces.empty() ? ShadingFace{} : piece_met(line, *named);
+  const ShadingFace* face = named->pieces.empty() ? named : &piece;
   const glm::dvec3 at = hit_point(line, *face);
   glm::dvec3 color = local_color(*face, at, line.direction, e.lit ? &*e.lit : nullptr, shading.lights);
   const bool last = k + 1 == path.size();
@@ -160,7 +162,7 @@ std::vector<ShadingFace> shading_faces_of(const Scene& scene, const std::vector<
 
 ShadingFace shading_face(const Scene& scene, const Face& f) {
   const Material& m = scene.materials[scene.objects[f.object].material];
-  return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior, {}, {}};
+  return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior, {}, {}, {}};
 }
 
 ShadingCamera shading_camera(const Camera& cam) {
@@ -191,6 +193,18 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
     if (source >= 0 && source < scene.source_count && first[std::size_t(source)] >= 0)
       faces.push_back(std::size_t(first[std::size_t(source)]));
   out.faces = shading_faces_of(scene, faces);
+  // Split polygons carry every piece.
+  std::vector<int> split = scene.split;
+  std::sort(split.begin(), split.end());
+  std::unordered_map<int, std::size_t> split_named;
+  for (std::size_t k = 0; k < out.faces.size(); ++k)
+    if (std::binary_search(split.begin(), split.end(), out.faces[k].face)) split_named.emplace(out.faces[k].face, k);
+  if (!split_named.empty())
+    for (const Face& f : scene.faces) {
+      const auto it = split_named.find(f.source);
+      if (it == split_named.end() || f.corner_count != 3) continue;
+      out.faces[it->second].pieces.push_back({f.normal, f.offset, {scene.corner(f, 0), scene.corner(f, 1), scene.corner(f, 2)}});
+    }
   return out;
 }
 
@@ -211,6 +225,37 @@ glm::dvec3 hit_point(const SightLine& line, const ShadingFace& face) {
   const double along = glm::dot(face.normal, line.direction);
   if (along == 0) return line.origin;
   return line.origin + line.direction * ((face.offset - glm::dot(face.normal, line.origin)) / along);
+}
+
+ShadingFace piece_met(const SightLine& line, const ShadingFace& face) {
+  if (face.pieces.empty()) return face;
+  const ShadingFace::Piece* best = &face.pieces.front();
+  double best_inside = -INFINITY, best_t = INFINITY;
+  for (const ShadingFace::Piece& p : face.pieces) {
+    const double along = glm::dot(p.normal, line.direction);
+    if (along == 0) continue;
+    const double t = (p.offset - glm::dot(p.normal, line.origin)) / along;
+    if (!(t > 0)) continue;
+    // The least barycentric coordinate of the hit: >= 0 inside the triangle.
+    const glm::dvec3 at = line.origin + t * line.direction;
+    const auto& c = p.corners;
+    const double w0 = glm::dot(glm::cross(c[2] - c[1], at - c[1]), p.normal);
+    const double w1 = glm::dot(glm::cross(c[0] - c[2], at - c[2]), p.normal);
+    const double w2 = glm::dot(glm::cross(c[1] - c[0], at - c[0]), p.normal);
+    const double total = w0 + w1 + w2;
+    if (total == 0) continue;
+    const double inside = std::min({w0, w1, w2}) / total;
+    // Among pieces that hold it, the nearest (a fold can hide one behind another).
+    const bool better = inside >= 0 ? best_inside < 0 || t < best_t : inside > best_inside;
+    if (better) best = &p, best_inside = inside, best_t = t;
+  }
+  ShadingFace out;
+  out.face = face.face;
+  out.normal = best->normal;
+  out.offset = best->offset;
+  out.color = face.color;
+  out.reflect = face.reflect, out.transmit = face.transmit, out.ior = face.ior;
+  return out;
 }
 
 SightLine reflected(const SightLine& line, const ShadingFace& face, const glm::dvec3& at) {

@@ -72,6 +72,12 @@ SightLine sight_line(const ShadingCamera& camera, int width, int height, const g
 // Where a sight line meets a face's plane (the origin when parallel).
 glm::dvec3 hit_point(const SightLine& line, const ShadingFace& face);
 
+// The face as the sight line meets it: for a split polygon (`pieces`), the
+// nearest piece whose triangle holds the hit, else the one it misses
+// least, as a face of that piece's plane with the polygon's material;
+// otherwise the face itself.
+ShadingFace piece_met(const SightLine& line, const ShadingFace& face);
+
 // The sight line after a face, at its point `at`.
 SightLine reflected(const SightLine& line, const ShadingFace& face, const glm::dvec3& at);
 SightLine refracted(const SightLine& line, const ShadingFace& face, const glm::dvec3& at);

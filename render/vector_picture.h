@@ -12,13 +12,15 @@
 #include <glm/vec4.hpp>
 
 #include "gmap/map_data.h"
+#include "render/color_encoding.h"
 
 namespace faisceau {
 
 struct VectorStyle {
   // One colour per region (same order as MapData::regions), linear [0, 1],
-  // clamped when written, no gamma. Empty: each region's flat `color`.
+  // clamped and encoded when written. Empty: each region's flat `color`.
   std::vector<glm::dvec3> fill;
+  ColorEncoding encoding = ColorEncoding::srgb;  // of the fills; edge kinds keep their display colours
   bool edges = false;       // stroke MapData::edges (if present) by kind
   double edge_width = 1.0;  // output pixels
   // Seam underlay (see vector_writers.cpp): each region is first stroked in

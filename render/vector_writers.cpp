@@ -64,8 +64,6 @@ constexpr std::size_t kEdgeKinds = static_cast<std::size_t>(EdgeKind::screen) + 
 // Map screen coordinates to page pixels.
 using Frame = ViewFrame;
 
-double channel(double c) { return c > 0 ? (c < 1 ? c : 1) : 0; }  // NaN -> 0
-
 void svg_number(std::string& out, double v) {
   if (!std::isfinite(v)) throw std::invalid_argument("vector picture: non-finite coordinate");
   if (v == 0) v = 0;  // no "-0"
@@ -151,7 +149,7 @@ Picture make_picture(const MapData& map, const VectorStyle& style, const Syntax&
     Picture::Item item;
     item.index = i;
     const glm::dvec3 c = style.fill.empty() ? r.color : style.fill[i];
-    item.color = {channel(c.r), channel(c.g), channel(c.b)};
+    item.color = {encoded(c.r, style.encoding), encoded(c.g, style.encoding), encoded(c.b, style.encoding)};
     for (const Ring& ring : r.rings)
       append_points(item.path, ring.data(), ring.size(), true, pic.frame, syntax);
     pic.regions.push_back(std::move(item));

@@ -1242,7 +1242,9 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     Region r;
     r.id = int(out.regions.size());
     r.path = path_of(scene, visibility, face.label);
-    r.color = face.label < 0 ? scene.background : material_of(scene, visibility.labels[face.label].face).color;
+    // The first face's colour (CONTRACT.md section 5): a mirror shows its own in flat shading.
+    r.color = face.label < 0 ? scene.background
+                             : material_of(scene, visibility.labels[visibility.labels.chain(face.label).front()].face).color;
     r.rings = std::move(face.rings);
     for (const auto& ring : r.rings)
       for (std::size_t k = 0; k < ring.size(); ++k) {

@@ -64,6 +64,19 @@ TEST(CliCheck, InvalidMapExitsWithOne) {
   EXPECT_NE(p.out.find("problem: /regions/1/path/0/lit: 2 values"), std::string::npos) << p.out;
 }
 
+// A vertex far off the screen (up to the largest double) is reported, not
+// given to the arrangement, whose sweep crashed on it (issue 13).
+TEST(CliCheck, HugeCoordinatesAreInvalidNotACrash) {
+  for (const char* far : {"1e308", "-1e308", "1.7976931348623157e308"}) {
+    const std::string triangle = std::string(R"({"id": 1, "path": [{"face": 0, "object": "a", "event": "eye", "lit": [1]}], "color": [1, 1, 1], "rings": [[[1, 1], [3, 1], [2, )") +
+                                 far + "]]]}";
+    const auto r = check(map_json(kBackground + ", " + triangle));
+    EXPECT_EQ(r.exit_code, 1) << far << r.out << r.err;
+    EXPECT_NE(r.out.find("problem: /regions/1/rings/0: 1 vertex(es) outside the screen"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.substr(r.out.size() - 13), "valid: false\n");
+  }
+}
+
 TEST(CliCheck, WarningsGoToStderr) {
   const std::string left = R"({"id": 0, "path": [], "color": [0, 0, 0], "rings": [[[0, 0], [2, 0], [2, 3], [0, 3]]]})";
   const std::string right = R"({"id": 1, "path": [], "color": [0, 0, 0], "rings": [[[2, 0], [4, 0], [4, 3], [2, 3]]]})";

@@ -76,15 +76,19 @@ TEST(CliMap, RenderWritesSvgAndPdf) {
   }
   const std::string svg = test::read_file(dir + "/c.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
-  // The red wall's flat colour (0.63, 0.065, 0.05) appears as a fill.
-  EXPECT_NE(svg.find("rgb(161"), std::string::npos);
+  // The red wall's flat colour (0.63, 0.065, 0.05) appears as a fill,
+  // sRGB-encoded for viewing (CONTRACT.md section 6).
+  EXPECT_NE(svg.find("rgb(208,72,63)"), std::string::npos);
   EXPECT_EQ(test::read_file(dir + "/c.pdf").rfind("%PDF-1.4", 0), 0u);
   // Lit shading has the map's shadows: no warning, and the floor in the
-  // blocks' shadow is ambient only, 0.73 x 0.15 -> 28 of 255.
+  // blocks' shadow is ambient only, 0.73 x 0.15 = 0.1095: 93 of 255 in
+  // sRGB, 28 with --linear.
   const auto lit = run_faisceau("render " + cornell() + " -o " + dir + "/l.svg");
   EXPECT_EQ(lit.exit_code, 0);
   EXPECT_EQ(lit.err, "");
-  EXPECT_NE(test::read_file(dir + "/l.svg").find("rgb(28,28,28)"), std::string::npos);
+  EXPECT_NE(test::read_file(dir + "/l.svg").find("rgb(93,93,93)"), std::string::npos);
+  ASSERT_EQ(run_faisceau("render " + cornell() + " --linear -o " + dir + "/ll.svg").exit_code, 0);
+  EXPECT_NE(test::read_file(dir + "/ll.svg").find("rgb(28,28,28)"), std::string::npos);
 }
 
 TEST(CliMap, FailuresLeaveNoOutput) {

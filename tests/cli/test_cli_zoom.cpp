@@ -1,6 +1,6 @@
 // `render` to PNG and PFM and `zoom` on the command line (CONTRACT.md
 // sections 2 and 6): zoom reads nothing but the map, PFM and PNG hold the
-// raster's values (PNG x255 rounded, no gamma; sRGB with --srgb), bad
+// raster's values (PNG sRGB-encoded x255 rounded; linear with --linear), bad
 // --window / --size / combinations exit 2 with no output file.
 #include <gtest/gtest.h>
 
@@ -68,11 +68,16 @@ TEST(CliZoom, PfmHoldsTheRasterAndPngItsChannels) {
   const std::string dir = test::scratch_dir();
   const std::string map = cornell_map(dir);
   const std::string window = " --window 10.5,20.25,40.5,50.25 --size 48x40 --shading flat -o " + dir;
-  for (const char* out : {"/z.pfm", "/z.png", "/zs.png --srgb"}) {
+  for (const char* out : {"/z.pfm", "/z.png", "/zl.png --linear"}) {
     const auto r = run_faisceau("zoom " + map + window + out);
     ASSERT_EQ(r.exit_code, 0) << out << r.err;
     EXPECT_EQ(r.err, "") << out;
   }
+  // --srgb, the default since v1.1: the same bytes, and a warning.
+  const auto srgb = run_faisceau("zoom " + map + window + "/zs.png --srgb");
+  ASSERT_EQ(srgb.exit_code, 0) << srgb.err;
+  EXPECT_EQ(srgb.err, "faisceau: warning: --srgb: sRGB is the default now: the option does nothing and will be removed\n");
+  EXPECT_EQ(test::read_file(dir + "/zs.png"), test::read_file(dir + "/z.png"));
   const Image expected = rasterize(read_map_file(map, nullptr), ShadingMode::flat,
                                    {glm::dvec4(10.5, 20.25, 40.5, 50.25), 48, 40}, nullptr);
   const Image z = pfm(dir + "/z.pfm");
@@ -80,8 +85,8 @@ TEST(CliZoom, PfmHoldsTheRasterAndPngItsChannels) {
   ASSERT_EQ(z.height, 40);
   for (std::size_t i = 0; i < z.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) ASSERT_EQ(z.pixels[i][c], double(float(expected.pixels[i][c]))) << i;
-  for (const auto& [file, encoding] : {std::pair<const char*, PngEncoding>{"/z.png", PngEncoding::linear},
-                                       {"/zs.png", PngEncoding::srgb}}) {
+  for (const auto& [file, encoding] : {std::pair<const char*, ColorEncoding>{"/z.png", ColorEncoding::srgb},
+                                       {"/zl.png", ColorEncoding::linear}}) {
     int w = 0, h = 0;
     const auto channels = png_channels(dir + file, w, h);
     ASSERT_EQ(w, 48);
@@ -91,14 +96,14 @@ TEST(CliZoom, PfmHoldsTheRasterAndPngItsChannels) {
       for (int c = 0; c < 3; ++c) {
         const double v = expected.pixels[i][c];
         ASSERT_EQ(channels[3 * i + c], png_channel(v, encoding)) << file << " " << i;
-        differing_from_linear += channels[3 * i + c] != png_channel(v, PngEncoding::linear);
+        differing_from_linear += channels[3 * i + c] != png_channel(v, ColorEncoding::linear);
       }
-    if (encoding == PngEncoding::srgb) {
+    if (encoding == ColorEncoding::srgb) {
       EXPECT_GT(differing_from_linear, 1000) << "sRGB is not linear";
     }
   }
-  EXPECT_EQ(png_channel(0.5, PngEncoding::linear), 128);  // x255 rounded, no gamma
-  EXPECT_EQ(png_channel(0.5, PngEncoding::srgb), 188);
+  EXPECT_EQ(png_channel(0.5, ColorEncoding::linear), 128);  // x255 rounded, no gamma
+  EXPECT_EQ(png_channel(0.5, ColorEncoding::srgb), 188);
 }
 
 TEST(CliZoom, RenderWritesTheRasterToo) {
@@ -168,12 +173,39 @@ TEST(CliZoom, BadWindowOrSizeExitsWithTwoAndWritesNothing) {
   expect_refused("--window 0,0,1,1 --shading phong", "--shading");
 }
 
+// A raster is refused beyond --max-pixels (2^28 by default), saying the
+// memory it would take, before any is allocated (issue 13: a map 1e9 px
+// wide zoomed at its own size failed in vector::reserve).
+TEST(CliZoom, RastersBeyondThePixelLimitAreRefused) {
+  const std::string dir = test::scratch_dir();
+  test::write_file(dir + "/wide.json",
+                   R"({"format": "faisceau-map", "version": 1, "width": 1000000000, "height": 768, "background": [0, 0, 0],
+                       "lights": 0, "regions": [{"id": 0, "path": [], "color": [0, 0, 0],
+                       "rings": [[[0, 0], [1000000000, 0], [1000000000, 768], [0, 768]]]}], "stats": {}})");
+  const auto wide = run_faisceau("zoom " + dir + "/wide.json --window 0,0,1000000000,768 -o " + dir + "/z.pfm");
+  EXPECT_EQ(wide.exit_code, 2) << wide.err;
+  EXPECT_NE(wide.err.find("faisceau: error: --size: a 1000000000x768 raster is 7.68e+11 pixels, 1.72e+04 GiB"),
+            std::string::npos)
+      << wide.err;
+  EXPECT_FALSE(fs::exists(dir + "/z.pfm"));
+  // The limit is the user's to move, both ways.
+  const std::string map = cornell_map(dir);
+  const auto small = run_faisceau("zoom " + map + " --window 0,0,8,8 --size 20x20 --max-pixels 399 -o " + dir + "/z.pfm");
+  EXPECT_EQ(small.exit_code, 2);
+  EXPECT_NE(small.err.find("over the limit of 399 pixels"), std::string::npos) << small.err;
+  EXPECT_EQ(run_faisceau("zoom " + map + " --window 0,0,8,8 --size 20x20 --max-pixels 400 -o " + dir + "/z.pfm").exit_code, 0);
+  EXPECT_EQ(run_faisceau("zoom " + map + " --window 0,0,8,8 --max-pixels 0 -o " + dir + "/y.pfm").exit_code, 2);
+  const auto traced = run_faisceau("raytrace " + dir + "/s.json --spp 1 --size 65536x65536 -o " + dir + "/r.pfm");
+  EXPECT_EQ(traced.exit_code, 2);
+  EXPECT_NE(traced.err.find("faisceau: error: --size: a 65536x65536 raster"), std::string::npos) << traced.err;
+}
+
 TEST(CliZoom, OptionsThatDoNotFitTheOutput) {
   const std::string dir = test::scratch_dir();
   const std::string map = cornell_map(dir);
-  const auto srgb = run_faisceau("zoom " + map + " --window 0,0,8,8 --srgb -o " + dir + "/z.pfm");
-  EXPECT_EQ(srgb.exit_code, 2);
-  EXPECT_NE(srgb.err.find("--srgb"), std::string::npos);
+  const auto linear = run_faisceau("zoom " + map + " --window 0,0,8,8 --linear -o " + dir + "/z.pfm");
+  EXPECT_EQ(linear.exit_code, 2);
+  EXPECT_NE(linear.err.find("faisceau: error: --linear: a PFM is always linear"), std::string::npos) << linear.err;
   const auto edges = run_faisceau("zoom " + map + " --window 0,0,8,8 --edges -o " + dir + "/z.png");
   EXPECT_EQ(edges.exit_code, 2);
   EXPECT_NE(edges.err.find("--edges"), std::string::npos);

@@ -5,13 +5,16 @@
 // member (round trip, strict reading).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include <glm/geometric.hpp>
 
 #include "gmap/map_file.h"
+#include "gmap/scene.h"
 #include "render/raster.h"
 #include "render/shading.h"
 #include "render/test_raster_reference.h"
@@ -32,8 +35,8 @@ MapShading plane_shading() {
   s.camera.eye = {0, 0, 5};
   s.camera.t = std::tan(20 * M_PI / 180);
   s.lights.push_back({{1, 2, 1.5}, {1, 1, 1}, 1});
-  s.faces.push_back({0, {0, 0, 1}, 0, {0.9, 0.6, 0.3}, 0, 0, 1, {}, {}});
-  s.faces.push_back({1, {0, 0, 1}, 0, {0.2, 0.5, 0.8}, 0, 0, 1, {}, {}});
+  s.faces.push_back({0, {0, 0, 1}, 0, {0.9, 0.6, 0.3}, 0, 0, 1, {}, {}, {}});
+  s.faces.push_back({1, {0, 0, 1}, 0, {0.2, 0.5, 0.8}, 0, 0, 1, {}, {}, {}});
   return s;
 }
 
@@ -176,7 +179,7 @@ TEST(RasterShading, CornerNormalsBlendBelowTheCreaseAngle) {
 }
 
 TEST(RasterShading, QuadsInterpolateOverAFan) {
-  ShadingFace quad{0, {0, 0, 1}, 0, {1, 1, 1}, 0, 0, 1, {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}}, {}};
+  ShadingFace quad{0, {0, 0, 1}, 0, {1, 1, 1}, 0, 0, 1, {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}}, {}, {}};
   quad.corner_normals = {glm::normalize(glm::dvec3(-1, -1, 4)), glm::normalize(glm::dvec3(1, -1, 4)),
                          glm::normalize(glm::dvec3(1, 1, 4)), glm::normalize(glm::dvec3(-1, 1, 4))};
   for (std::size_t k = 0; k < 4; ++k)
@@ -279,6 +282,113 @@ TEST(RasterShading, MapFileCarriesTheShadingData) {
                "at least 3");
   expect_error(replaced("\"intensity\": 1", "\"intensity\": \"1\""), "m.json#/shading/lights/0/intensity",
                "expected a number");
+}
+
+// The ray tracer's shading of a sight line that meets the faces of `path`
+// in turn: at each element the nearest scene face of that source index
+// whose polygon holds the hit (its own plane and normals: shading_faces,
+// what the ray tracer shades with), through mirrors; nullopt when the path
+// refracts (the map's approximation is not the tracer's Snell) or a face
+// is not met.
+std::optional<glm::dvec3> tracer_shading(const Scene& scene, const std::vector<ShadingFace>& faces,
+                                         const std::vector<ShadingLight>& lights, const std::vector<PathElement>& path,
+                                         std::size_t k, const SightLine& line) {
+  if (k >= path.size()) return scene.background;
+  const PathElement& e = path[k];
+  long best = -1;
+  double best_t = INFINITY;
+  for (std::size_t i = 0; i < scene.faces.size(); ++i) {
+    const Face& f = scene.faces[i];
+    if (f.source != e.face) continue;
+    const double along = glm::dot(f.normal, line.direction);
+    if (along == 0) continue;
+    const double t = (f.offset - glm::dot(f.normal, line.origin)) / along;
+    if (!(t > 1e-9) || t >= best_t) continue;
+    // Inside: the crossing number in the plane of the two axes off the normal's largest.
+    const glm::dvec3 at = line.origin + t * line.direction, n = glm::abs(f.normal);
+    const int drop = n.x > n.y ? (n.x > n.z ? 0 : 2) : (n.y > n.z ? 1 : 2), u = (drop + 1) % 3, v = (drop + 2) % 3;
+    bool inside = false;
+    for (std::uint32_t c = 0, d = f.corner_count - 1; c < f.corner_count; d = c++) {
+      const glm::dvec3 &a = scene.corner(f, c), &b = scene.corner(f, d);
+      if ((a[v] > at[v]) != (b[v] > at[v]) && at[u] < (b[u] - a[u]) * (at[v] - a[v]) / (b[v] - a[v]) + a[u])
+        inside = !inside;
+    }
+    if (inside) best = long(i), best_t = t;
+  }
+  if (best < 0) return std::nullopt;
+  const ShadingFace& face = faces[std::size_t(best)];
+  if (face.transmit > 0) return std::nullopt;
+  const glm::dvec3 at = line.origin + best_t * line.direction;
+  glm::dvec3 color = local_color(face, at, line.direction, e.lit ? &*e.lit : nullptr, lights);
+  if (face.reflect > 0 && !(e.truncated && k + 1 == path.size())) {
+    const auto beyond = tracer_shading(scene, faces, lights, path, k + 1, reflected(line, face, at));
+    if (!beyond) return std::nullopt;
+    color += face.reflect * *beyond;
+  }
+  return color;
+}
+
+// The raster's lit shading (path_color on the map's shading data) is the
+// ray tracer's at interior points of every region of every data scene:
+// the same model, the same normals, the same face met. Split non-planar
+// polygons (the polyhedra's) are shaded on the piece the sight line meets
+// (issue 13: the violet ball's top octagon was shaded on its first piece's
+// plane, facing away from the light, and drawn at ambient only).
+TEST(RasterShading, LitShadingIsTheRayTracersOnEveryDataScene) {
+  for (const char* name : {"bunny", "cornell-box", "cornell-mirror", "facing-mirrors", "glass-slab", "polyhedra",
+                           "teapot"}) {
+    const Scene scene = load_scene(test::data_path(std::string("scenes/") + name + ".json"), nullptr);
+    const std::string size = std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height);
+    const MapData map = test::data_scene_map(name, size);
+    ASSERT_TRUE(map.shading);
+    const std::vector<ShadingFace> faces = shading_faces(scene);
+    std::size_t compared = 0, split = 0;
+    for (const Region& r : map.regions) {
+      if (r.path.empty()) continue;
+      const glm::dvec2 s = shading_point(r);
+      const SightLine line = sight_line(map.shading->camera, map.width, map.height, s);
+      const auto want = tracer_shading(scene, faces, map.shading->lights, r.path, 0, line);
+      if (!want) continue;
+      const glm::dvec3 got = path_color(*map.shading, map.width, map.height, r.path, s, map.background);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], (*want)[c], 1e-6) << name << " region " << r.id;
+      ++compared;
+      split += std::count(scene.split.begin(), scene.split.end(), r.path[0].face) > 0;
+    }
+    // Most regions; the glass slab's, seen through it, refract.
+    EXPECT_GT(compared, std::string(name) == "glass-slab" ? map.regions.size() / 4 : map.regions.size() / 2) << name;
+    if (std::string(name) == "polyhedra") {
+      EXPECT_GT(split, 6u);  // the violet ball's seven regions, and more
+    }
+  }
+}
+
+// A split polygon's pieces go through the map file and back.
+TEST(RasterShading, MapFileCarriesTheSplitPolygonsPieces) {
+  MapData m = lit_map(4, 3, {region_of({rect(0, 0, 4, 3)}, {0.1, 0.2, 0.3})});
+  m.shading->faces[1].pieces = {{{0, 0, 1}, 0, {glm::dvec3(0, 0, 0), {1, 0, 0}, {0, 1, 0}}},
+                                {{0, 0.6, 0.8}, 0.25, {glm::dvec3(1, 0, 0), {1, 1, 0.5}, {0, 1, 0}}}};
+  const std::string text = to_text(m);
+  EXPECT_NE(text.find("\"pieces\": [{\"normal\": [0, 0, 1], \"offset\": 0, \"corners\": [[0, 0, 0], [1, 0, 0], "
+                      "[0, 1, 0]]}, {\"normal\": [0, 0.6, 0.8], \"offset\": 0.25, \"corners\": [[1, 0, 0], "
+                      "[1, 1, 0.5], [0, 1, 0]]}]"),
+            std::string::npos)
+      << text;
+  const MapData back = read_map_json(text, "m.json", nullptr);
+  EXPECT_EQ(to_text(back), text);
+  ASSERT_EQ(back.shading->faces[1].pieces.size(), 2u);
+  EXPECT_EQ(back.shading->faces[1].pieces[1].corners[1], glm::dvec3(1, 1, 0.5));
+  std::string bad = text;
+  bad.replace(bad.find("[1, 1, 0.5], "), 13, "");
+  try {
+    read_map_json(bad, "m.json", nullptr);
+    ADD_FAILURE() << "a piece of two corners was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "m.json#/shading/faces/1/pieces/1/corners") << e.what();
+  }
+  // Shaded on the piece met: above (0.75, 0.75) the second piece's plane.
+  const SightLine down{{0.75, 0.75, 5}, {0, 0, -1}};
+  EXPECT_EQ(piece_met(down, back.shading->faces[1]).normal, glm::dvec3(0, 0.6, 0.8));
+  EXPECT_EQ(piece_met({{0.25, 0.25, 5}, {0, 0, -1}}, back.shading->faces[1]).normal, glm::dvec3(0, 0, 1));
 }
 
 }  // namespace

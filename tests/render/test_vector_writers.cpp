@@ -427,7 +427,7 @@ TEST(VectorWriters, PdfIsWellFormed) {
   if (img.width == 80 && img.height == 48) {
     EXPECT_LT(img.max_channel(2, 1), 160);    // on the edge near (0, 0): dark grey
     EXPECT_GT(img.max_channel(2, 46), 100);   // far from it: the region's grey
-    EXPECT_EQ(img.max_channel(2, 46), 128);
+    EXPECT_EQ(img.max_channel(2, 46), 188);   // 0.5, sRGB-encoded
   }
   fs::remove_all(dir);
 }
@@ -465,10 +465,18 @@ TEST(VectorWriters, EdgesAreStrokedByKindAfterTheFills) {
       EXPECT_NE(edge_kind_color(EdgeKind(a)), edge_kind_color(EdgeKind(b)));
 }
 
-TEST(VectorWriters, ColoursAreLinearAndClamped) {
+// Fills are clamped and sRGB-encoded by default (0.5 -> 188, 0.25 -> 137,
+// 0.75 -> 225 of 255), linear on request.
+TEST(VectorWriters, ColoursAreEncodedAndClamped) {
   const MapData m = tiny_map();
   VectorStyle style;
   style.fill = {{0.5, -1, 2}, {0.25, 0.75, 1}};
+  const std::string srgb = svg_of(m, style);
+  EXPECT_NE(srgb.find("fill=\"rgb(188,0,255)\""), std::string::npos) << srgb;
+  EXPECT_NE(srgb.find("fill=\"rgb(137,225,255)\""), std::string::npos);
+  EXPECT_NE(pdf_content(pdf_of(m, style)).find("0.73536 0 1 rg\n"), std::string::npos)
+      << pdf_content(pdf_of(m, style));
+  style.encoding = ColorEncoding::linear;
   const std::string svg = svg_of(m, style);
   EXPECT_NE(svg.find("fill=\"rgb(128,0,255)\""), std::string::npos);  // no gamma
   EXPECT_NE(svg.find("fill=\"rgb(64,191,255)\""), std::string::npos);

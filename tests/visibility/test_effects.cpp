@@ -7,6 +7,7 @@
 // program's approximation and are not followed (CONTRACT.md section 5).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -80,6 +81,25 @@ TEST(Effects, DepthZeroFollowsNoMirror) {
   }
   EXPECT_GT(mirror_regions, 0u);
   EXPECT_EQ(check_effects(scene, map).mismatches, 0u);
+}
+
+// A region's colour is its first face's material (CONTRACT.md section 5),
+// the mirror's own where a mirror shows another face.
+TEST(Effects, RegionColourIsTheFirstFacesMaterial) {
+  for (const char* name : {"cornell-mirror", "facing-mirrors", "glass-slab"}) {
+    const Scene scene = load_scene(test::data_path(std::string("scenes/") + name + ".json"), nullptr);
+    const MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height);
+    std::size_t deeper = 0;
+    for (const Region& r : map.regions) {
+      if (r.path.empty()) continue;
+      const auto object = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                       [&](const Object& o) { return o.name == r.path[0].object; });
+      ASSERT_NE(object, scene.objects.end());
+      EXPECT_EQ(r.color, scene.materials[std::size_t(object->material)].color) << name << " region " << r.id;
+      deeper += r.path.back().object != r.path[0].object;
+    }
+    EXPECT_GT(deeper, 0u) << name;  // regions where the first face shows another
+  }
 }
 
 TEST(Effects, GlassSlabShadowsOnTheEyesFaces) { check_data_scene("glass-slab", 6); }
