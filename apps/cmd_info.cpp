@@ -1,4 +1,5 @@
 // faisceau info SCENE: the scene and its 3-G-map, counted and checked.
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 
@@ -36,6 +37,8 @@ int run_info(const Args& args) {
     lo = i ? glm::min(lo, scene.points[i]) : scene.points[i];
     hi = i ? glm::max(hi, scene.points[i]) : scene.points[i];
   }
+  for (int k = 0; k < 3; ++k)  // in the file's units
+    lo[k] = std::ldexp(lo[k], -scene.scale_exponent), hi[k] = std::ldexp(hi[k], -scene.scale_exponent);
   const std::string path = scene.path;
 
   // The whole 3-G-map: stats() makes the darts of every volume.

@@ -23,27 +23,62 @@ void remove_repeated_vertices(std::vector<std::uint32_t>& corners, const std::ve
   while (corners.size() > 1 && same(corners.front(), corners.back())) corners.pop_back();
 }
 
-PolygonShape classify_polygon(const std::vector<glm::dvec3>& points) {
-  PolygonShape shape;
-  if (points.size() < 3) return shape;
-  glm::dvec3 lo = points.front(), hi = points.front(), centroid(0.0);
+namespace {
+
+// The exponent e of the largest side of the points' bounding box (side in
+// [2^(e-1), 2^e)): differences of corners times 2^-e fit in a unit box.
+int unit_exponent(const std::vector<glm::dvec3>& points) {
+  glm::dvec3 lo = points.front(), hi = points.front();
   for (const auto& p : points) {
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  // Centroid relative to lo, for the same reason as newell_vector.
-  for (const auto& p : points) centroid += p - lo;
+  const glm::dvec3 extent = hi - lo;
+  int e = 0;
+  std::frexp(std::max({extent.x, extent.y, extent.z}), &e);
+  return e;
+}
+
+}  // namespace
+
+PolygonShape classify_polygon(const std::vector<glm::dvec3>& points) {
+  PolygonShape shape;
+  if (points.size() < 3) return shape;
+  glm::dvec3 lo = points.front(), hi = points.front();
+  for (const auto& p : points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  // The tests on differences of corners scaled by a power of two to a unit
+  // box: exact, and the same for the polygon at any scale (squares of
+  // 1e-160 underflow, of 1e160 overflow).
+  const glm::dvec3 extent = hi - lo;
+  const int e = unit_exponent(points);
+  // (Differences are taken first, then scaled: at ordinary scales the very
+  // numbers of the unscaled formulas, times a power of two.)
+  const auto scaled = [e](const glm::dvec3& v) {
+    return glm::dvec3(std::ldexp(v.x, -e), std::ldexp(v.y, -e), std::ldexp(v.z, -e));
+  };
+  std::vector<glm::dvec3> from_first, from_lo;  // newell_vector's differences, and the centroid's
+  from_first.reserve(points.size());
+  from_lo.reserve(points.size());
+  glm::dvec3 centroid(0.0);
+  for (const auto& p : points) {
+    from_first.push_back(scaled(p - points.front()));
+    from_lo.push_back(scaled(p - lo));
+    centroid += from_lo.back();
+  }
   centroid /= double(points.size());
-  const double diagonal = glm::length(hi - lo);
-  const glm::dvec3 n = newell_vector(points);
+  const double diagonal = glm::length(scaled(extent));
+  const glm::dvec3 n = newell_vector(from_first);
   const double area = 0.5 * glm::length(n);
   if (!(area >= 1e-12 * diagonal * diagonal) || area == 0) return shape;
   shape.normal = n / glm::length(n);
   double deviation = 0;
-  for (const auto& p : points)
-    deviation = std::max(deviation, std::fabs(glm::dot(shape.normal, (p - lo) - centroid)));
+  for (const auto& p : from_lo) deviation = std::max(deviation, std::fabs(glm::dot(shape.normal, p - centroid)));
   shape.kind = deviation <= 1e-7 * diagonal ? PolygonKind::planar : PolygonKind::non_planar;
-  shape.offset = glm::dot(shape.normal, lo + centroid);
+  shape.offset = glm::dot(shape.normal, lo + glm::dvec3(std::ldexp(centroid.x, e), std::ldexp(centroid.y, e),
+                                                        std::ldexp(centroid.z, e)));
   return shape;
 }
 
@@ -66,15 +101,23 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::dvec3
     if (std::fabs(normal[k]) > std::fabs(normal[axis])) axis = k;
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
   const bool flip = normal[axis] < 0;
+  // Differences scaled by a power of two to a unit box, as in
+  // classify_polygon: the same triangles at any scale.
+  const int e = unit_exponent(points);
+  const auto scaled = [e](double x) { return std::ldexp(x, -e); };
   std::vector<std::array<double, 2>> q;
   for (const auto& p : points)
-    q.push_back({p[u] - points[0][u], flip ? -(p[v] - points[0][v]) : p[v] - points[0][v]});
+    q.push_back({scaled(p[u] - points[0][u]), scaled(flip ? -(p[v] - points[0][v]) : p[v] - points[0][v])});
 
   std::vector<int> ring(points.size());
   for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = int(i);
   std::vector<std::array<int, 3>> triangles;
   auto emit = [&](int a, int b, int c) {
-    const double area2 = glm::length(glm::cross(points[b] - points[a], points[c] - points[a]));
+    const auto d = [&](int from, int to) {
+      const glm::dvec3 v = points[to] - points[from];
+      return glm::dvec3(scaled(v.x), scaled(v.y), scaled(v.z));
+    };
+    const double area2 = glm::length(glm::cross(d(a, b), d(a, c)));
     if (area2 > 0) triangles.push_back({a, b, c});
   };
   while (ring.size() > 3) {

@@ -64,6 +64,11 @@ struct Face {
   double offset = 0;     // plane: dot(normal, p) == offset
 };
 
+// The largest coordinate magnitude a scene may have (after transforms):
+// within it every scene computes as at unit scale (load_scene scales by a
+// power of two, see Scene::scale_exponent); beyond it, loading fails.
+constexpr double kMaxCoordinate = 1e150;
+
 struct Scene {
   std::string path;  // the scene file, for messages
   Camera camera;
@@ -78,6 +83,12 @@ struct Scene {
   std::vector<int> dropped;      // source indices of degenerate polygons
   std::vector<int> split;        // source indices split into planar pieces
   int max_depth = 4;
+  // Every length here (points, camera, lights, face offsets) is the file's
+  // times 2^scale_exponent: a scene far outside unit scale (largest
+  // coordinate beyond 2^100 or below 2^-100) is brought to it on loading,
+  // exactly, so that no product in the pipeline overflows or underflows;
+  // 0 for ordinary scenes. Outputs in scene units divide it out.
+  int scale_exponent = 0;
 
   const Vec3& corner(const Face& f, std::uint32_t i) const {
     return points[corners[f.first_corner + i]];

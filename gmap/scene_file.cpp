@@ -24,14 +24,28 @@ namespace fs = std::filesystem;
 // Degenerate-polygon warnings per object beyond this are summed up in one.
 constexpr int kMaxWarningsPerObject = 5;
 
+// A position: finite and within the scene coordinate limit.
+glm::dvec3 position(const JsonNode& node) {
+  const glm::dvec3 v = node.vec3();
+  for (int k = 0; k < 3; ++k)
+    if (!(std::fabs(v[k]) <= kMaxCoordinate)) node.at(std::size_t(k)).fail("beyond the coordinate limit of 1e150");
+  return v;
+}
+
+// A length (near plane, view height) within the limit.
+double length_within_limit(const JsonNode& node, double v) {
+  if (!(v <= kMaxCoordinate)) node.fail("beyond the coordinate limit of 1e150");
+  return v;
+}
+
 Camera read_camera(const JsonNode& node, const WarningSink& warn) {
   node.expect_object();
   node.warn_unknown({"eye", "look_at", "up", "fov_y_deg", "view_height", "width", "height",
                      "near", "projection"},
                     warn);
   Camera c;
-  c.eye = node["eye"].vec3();
-  c.look_at = node["look_at"].vec3();
+  c.eye = position(node["eye"]);
+  c.look_at = position(node["look_at"]);
   if (node.has("up")) c.up = node["up"].vec3();
   const std::string projection = node.string("projection", "perspective");
   if (projection != "perspective" && projection != "orthographic")
@@ -46,6 +60,7 @@ Camera read_camera(const JsonNode& node, const WarningSink& warn) {
   if (c.orthographic) {
     c.view_height = node["view_height"].number();
     if (!(c.view_height > 0)) node["view_height"].fail("must be positive");
+    length_within_limit(node["view_height"], c.view_height);
   } else {
     c.fov_y_deg = node["fov_y_deg"].number();
     if (!(c.fov_y_deg > 0 && c.fov_y_deg < 180))
@@ -53,11 +68,17 @@ Camera read_camera(const JsonNode& node, const WarningSink& warn) {
   }
   c.near = node.number("near", c.near);
   if (!c.orthographic && !(c.near > 0)) node["near"].fail("must be positive");
+  if (node.has("near")) length_within_limit(node["near"], c.near);
   const glm::dvec3 f = c.look_at - c.eye;
   if (f == glm::dvec3(0.0)) node["look_at"].fail("look_at equals eye: no view direction");
   if (c.up == glm::dvec3(0.0)) node["up"].fail("up is the zero vector");
-  // Scale-free test: the sine of the angle between f and up.
-  const double sine = glm::length(glm::cross(f / glm::length(f), c.up / glm::length(c.up)));
+  // Scale-free test: the sine of the angle between f and up (each first
+  // divided by its largest component, so that no square overflows).
+  const auto unit = [](glm::dvec3 v) {
+    v /= std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+    return v / glm::length(v);
+  };
+  const double sine = glm::length(glm::cross(unit(f), unit(c.up)));
   if (!(sine > 1e-9))
     (node.has("up") ? node["up"] : node).fail("up is parallel to the view direction");
   return c;
@@ -87,7 +108,7 @@ PointLight read_light(const JsonNode& node, const WarningSink& warn) {
   if (node.string("type", "point") != "point")
     node["type"].fail("only \"point\" lights are supported");
   PointLight l;
-  l.position = node["position"].vec3();
+  l.position = position(node["position"]);
   if (node.has("color")) l.color = node["color"].vec3();
   l.intensity = node.number("intensity", 1);
   if (l.intensity < 0) node["intensity"].fail("must be non-negative");
@@ -171,10 +192,12 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
   // lines with a subnormal determinant is found empty, and the image map's
   // arrangement asserts), and such a coordinate moves by less than 2^-1022.
   std::size_t flushed = 0;
-  auto placed = [&](const glm::dvec3& p) {
+  auto placed = [&](const glm::dvec3& p, const auto& fail) {
     glm::dvec3 q = transform(p);
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::fabs(q[k]) <= kMaxCoordinate)) fail(k);
       if (std::fpclassify(q[k]) == FP_SUBNORMAL) q[k] = 0, ++flushed;
+    }
     return q;
   };
   const int index = int(scene.objects.size());
@@ -196,7 +219,10 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
       corners.clear();
       for (std::size_t k = 0; k < polygon.size(); ++k) {
         corners.push_back(std::uint32_t(scene.points.size()));
-        scene.points.push_back(placed(polygon.at(k).vec3()));
+        const JsonNode vertex = polygon.at(k);
+        scene.points.push_back(placed(vertex.vec3(), [&](int c) {
+          vertex.at(std::size_t(c)).fail("beyond the coordinate limit of 1e150 (after the object's transform)");
+        }));
       }
       const int source = scene.source_count++;
       if (!add_polygon(scene, index, source, corners, points)) note_dropped(polygon.where(), source);
@@ -213,7 +239,11 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     if (mesh.vertices.size() > std::numeric_limits<std::uint32_t>::max() - first_point)
       node["mesh"].fail("too many vertices in all (at most 2^32 - 1)");
     scene.points.reserve(scene.points.size() + mesh.vertices.size());
-    for (const auto& p : mesh.vertices) scene.points.push_back(placed(p));
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+      scene.points.push_back(placed(mesh.vertices[v], [&](int) {
+        throw InputError(path.string(), "vertex " + std::to_string(v + 1) +
+                                            " beyond the coordinate limit of 1e150 (after the object's transform)");
+      }));
     scene.corners.reserve(scene.corners.size() + mesh.corners.size());
     scene.faces.reserve(scene.faces.size() + mesh.face_count());
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
@@ -234,6 +264,33 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
 }
 
 }  // namespace
+
+// Scene::scale_exponent: a scene whose largest coordinate is beyond 2^100
+// or below 2^-100 is scaled by the power of two that brings it to
+// [2^9, 2^10), exactly (no digit changes), before anything is computed.
+void normalize_scale(Scene& scene) {
+  double largest = 0;
+  const auto see = [&](const glm::dvec3& v) {
+    largest = std::max({largest, std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+  };
+  for (const auto& p : scene.points) see(p);
+  see(scene.camera.eye);
+  see(scene.camera.look_at);
+  for (const auto& l : scene.lights) see(l.position);
+  if (largest == 0 || (largest <= 0x1p100 && largest >= 0x1p-100)) return;
+  int e = 0;
+  std::frexp(largest, &e);
+  const int k = 10 - e;
+  const auto scale = [k](glm::dvec3& v) { v = glm::dvec3(std::ldexp(v.x, k), std::ldexp(v.y, k), std::ldexp(v.z, k)); };
+  for (auto& p : scene.points) scale(p);
+  scale(scene.camera.eye);
+  scale(scene.camera.look_at);
+  scene.camera.near = std::ldexp(scene.camera.near, k);
+  scene.camera.view_height = std::ldexp(scene.camera.view_height, k);
+  for (auto& l : scene.lights) scale(l.position);
+  for (auto& f : scene.faces) f.offset = std::ldexp(f.offset, k);
+  scene.scale_exponent = k;
+}
 
 Scene load_scene_text(const std::string& text, const std::string& display,
                       const std::string& base_dir, const WarningSink& warn) {
@@ -275,6 +332,7 @@ Scene load_scene_text(const std::string& text, const std::string& display,
     for (std::size_t i = 0; i < objects.size(); ++i)
       read_object(scene, objects.at(i), materials, base_dir, warn);
   }
+  normalize_scale(scene);
   return scene;
 }
 

@@ -205,6 +205,22 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
       if (it == split_named.end() || f.corner_count != 3) continue;
       out.faces[it->second].pieces.push_back({f.normal, f.offset, {scene.corner(f, 0), scene.corner(f, 1), scene.corner(f, 2)}});
     }
+  // In the file's units (Scene::scale_exponent): exact, and the shading
+  // model does not depend on the scale.
+  if (const int k = -scene.scale_exponent) {
+    const auto scale = [k](glm::dvec3& v) { v = glm::dvec3(std::ldexp(v.x, k), std::ldexp(v.y, k), std::ldexp(v.z, k)); };
+    scale(out.camera.eye);
+    if (out.camera.orthographic) out.camera.t = std::ldexp(out.camera.t, k);
+    for (auto& l : out.lights) scale(l.position);
+    for (auto& f : out.faces) {
+      f.offset = std::ldexp(f.offset, k);
+      for (auto& c : f.corners) scale(c);
+      for (auto& p : f.pieces) {
+        p.offset = std::ldexp(p.offset, k);
+        for (auto& c : p.corners) scale(c);
+      }
+    }
+  }
   return out;
 }
 
