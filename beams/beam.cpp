@@ -31,8 +31,26 @@ int apex_orientation(const Apex& apex, const Vec3& a, const Vec3& b, const Vec3&
 
 // The face plane: through corner 0 and the two corners spanning the
 // largest triangle with it (doubles only choose; the predicates stay exact).
+// Beyond kExhaustive corners, in linear time: b the corner farthest from
+// corner 0, c the one spanning the largest triangle with both (at least
+// half the largest area: as well conditioned, for a face planar within
+// the contract's tolerance).
+constexpr std::size_t kExhaustive = 16;
 void spanning_corners(const std::vector<Vec3>& corners, std::size_t& b, std::size_t& c) {
   double best = -1;
+  if (corners.size() > kExhaustive) {
+    for (std::size_t i = 1; i < corners.size(); ++i) {
+      const glm::dvec3 d = corners[i] - corners[0];
+      if (glm::dot(d, d) > best) best = glm::dot(d, d), b = i;
+    }
+    best = -1;
+    for (std::size_t j = 1; j < corners.size(); ++j) {
+      const double area = glm::length(glm::cross(corners[b] - corners[0], corners[j] - corners[0]));
+      if (j != b && area > best) best = area, c = j;
+    }
+    if (c < b) std::swap(b, c);
+    return;
+  }
   for (std::size_t i = 1; i + 1 < corners.size(); ++i)
     for (std::size_t j = i + 1; j < corners.size(); ++j) {
       const double area = glm::length(glm::cross(corners[i] - corners[0], corners[j] - corners[0]));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -527,7 +528,35 @@ struct ImageMap::Impl {
     for (const Halfedge_handle h : redundant)
       for (const Vertex_handle v : {h->source(), h->target()})
         if (touched_set.insert(&*v).second) touched.push_back(v);
-    for (const Halfedge_handle h : redundant) arr.remove_edge(h, false, false);
+    // CGAL merges the face across the removed halfedge into the face along
+    // it, walking the former's boundary and moving its holes and isolated
+    // vertices: remove each edge from the side of the larger face, so that
+    // each edge is walked O(log n) times (a face of 10^5 edges absorbing
+    // its neighbours one by one was quadratic).
+    std::unordered_map<const void*, std::size_t> size_of;  // boundary edges + holes + isolated vertices
+    const auto size = [&](Face_handle f) -> std::size_t {
+      if (!f->has_outer_ccb()) return std::numeric_limits<std::size_t>::max();
+      const auto known = size_of.find(&*f);
+      if (known != size_of.end()) return known->second;
+      std::size_t n = f->number_of_holes() + f->number_of_isolated_vertices();
+      auto c = f->outer_ccb();
+      const auto first = c;
+      do ++n;
+      while (++c != first);
+      return size_of[&*f] = n;
+    };
+    for (const Halfedge_handle h : redundant) {
+      const Face_handle a = h->face(), b = h->twin()->face();
+      if (a == b) {
+        arr.remove_edge(h, false, false);
+        continue;
+      }
+      const std::size_t sa = size(a), sb = size(b);
+      const Face_handle kept = arr.remove_edge(sa >= sb ? h : h->twin(), false, false);
+      size_of.erase(&*a);
+      size_of.erase(&*b);
+      if (kept->has_outer_ccb()) size_of[&*kept] = sa + sb;  // a bound: enough to choose sides
+    }
     straighten(touched);
     return redundant.size();
   }

@@ -239,6 +239,9 @@ void apply(Winding& w, int ring, int delta) {
 
 }  // namespace
 
+// Same-path neighbours are listed up to this many, then counted.
+constexpr std::size_t kMaxSamePathWarnings = 20;
+
 MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
   MapCheckReport report;
   Problems problems(report.problems, max_problems);
@@ -514,11 +517,16 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
         if (a == b || same_path_warned.count({a, b})) continue;
         if (same_path(map.regions[std::size_t(a)].path, map.regions[std::size_t(b)].path)) {
           same_path_warned.insert({a, b});
-          report.warnings.push_back(region_where(a) + " and " + region_where(b) +
-                                    " share an edge and have the same path (they could be one region)");
+          if (same_path_warned.size() <= kMaxSamePathWarnings)
+            report.warnings.push_back(region_where(a) + " and " + region_where(b) +
+                                      " share an edge and have the same path (they could be one region)");
         }
       }
   }
+  if (same_path_warned.size() > kMaxSamePathWarnings)
+    report.warnings.push_back("... and " + std::to_string(same_path_warned.size() - kMaxSamePathWarnings) +
+                              " more pairs of neighbouring regions with the same path (" +
+                              std::to_string(same_path_warned.size()) + " in all)");
 
   // ---- Faces: winding numbers by a walk from the unbounded face.
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(0);

@@ -336,8 +336,9 @@ int SceneMap::neighbour(int face, std::uint32_t k) const {
   impl_->ready();
   impl_->build(impl_->volume_of[face]);
   const SceneLcc& lcc = impl_->lcc;
-  SceneLcc::Dart_const_handle d = impl_->face_dart[face];
-  for (std::uint32_t i = 0; i < k; ++i) d = lcc.alpha<0, 1>(d);
+  // The dart at corner k on edge k (the face's k-th alpha<0, 1> from its
+  // first): no walk round a face of many corners.
+  const SceneLcc::Dart_const_handle d = impl_->corner_dart[impl_->scene.faces[std::size_t(face)].first_corner + k];
   if (lcc.is_free<2>(d)) return -1;
   return lcc.info<2>(lcc.alpha<2>(d)).face;
 }

@@ -635,8 +635,12 @@ class Pipeline {
     return map_.grid().for_cells(p.x0, p.y0, p.x1, p.y1, visit);
   }
 
-  // Does the convex polygon hold the cell (its corners, doubles)?
+  // Does the convex polygon hold the cell (its corners, doubles)? Polygons
+  // of more than kMaxHolder corners are said not to: coverage is only a
+  // shortcut, and each cell would cost a test per corner.
+  static constexpr std::size_t kMaxHolder = 64;
   static bool holds(const std::vector<ExactPoint2>& polygon, const ConstructionGrid::Cell& cell) {
+    if (polygon.size() > kMaxHolder) return false;
     const bool ccw = CGAL::orientation(polygon[0], polygon[1], polygon[2]) == CGAL::LEFT_TURN;
     const ExactPoint2 corners[4] = {{cell.x0, cell.y0}, {cell.x1, cell.y0}, {cell.x1, cell.y1}, {cell.x0, cell.y1}};
     for (std::size_t k = 0; k < polygon.size(); ++k) {

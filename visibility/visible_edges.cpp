@@ -1,7 +1,10 @@
 #include "visibility/visible_edges.h"
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "gmap/image_map.h"
@@ -17,18 +20,70 @@ double distance(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec2& b) {
   return glm::length(p - (a + t * ab));
 }
 
-// The edge of scene face f under screen point p, or -1.
-int edge_under(const Scene& scene, const CameraFrame& camera, int f, const glm::dvec2& p) {
-  const Face& face = scene.faces[f];
-  for (std::uint32_t k = 0; k < face.corner_count; ++k) {
-    double ax, ay, bx, by;
-    if (!camera.project_approx(scene.corner(face, k), ax, ay) ||
-        !camera.project_approx(scene.corner(face, (k + 1) % face.corner_count), bx, by))
-      continue;
-    if (distance(p, {ax, ay}, {bx, by}) < 1e-6) return int(k);
+// The projected edges of one scene face, and for faces with many corners a
+// grid of them (about one edge a cell), so that finding the edge under a
+// point costs the same whatever the face's size: a 10^4-gon's outline has
+// 10^4 image edges to label.
+class FaceEdges {
+ public:
+  FaceEdges(const Scene& scene, const CameraFrame& camera, int f) {
+    const Face& face = scene.faces[f];
+    const std::uint32_t n = face.corner_count;
+    std::vector<glm::dvec2> at(n);
+    std::vector<bool> seen(n);
+    for (std::uint32_t k = 0; k < n; ++k) seen[k] = camera.project_approx(scene.corner(face, k), at[k].x, at[k].y);
+    for (std::uint32_t k = 0; k < n; ++k)
+      if (seen[k] && seen[(k + 1) % n]) edges_.push_back({k, at[k], at[(k + 1) % n]});
+    if (edges_.size() <= kLinear) return;
+    lo_ = hi_ = edges_[0].a;
+    for (const Edge& e : edges_) lo_ = glm::min(glm::min(lo_, e.a), e.b), hi_ = glm::max(glm::max(hi_, e.a), e.b);
+    side_ = int(std::ceil(std::sqrt(double(edges_.size()))));
+    cells_.resize(std::size_t(side_) * std::size_t(side_));
+    for (std::size_t i = 0; i < edges_.size(); ++i) {
+      const Edge& e = edges_[i];
+      const auto [x0, y0] = cell(glm::min(e.a, e.b) - kNear);
+      const auto [x1, y1] = cell(glm::max(e.a, e.b) + kNear);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) cells_[std::size_t(y) * std::size_t(side_) + std::size_t(x)].push_back(i);
+    }
   }
-  return -1;
-}
+
+  // The first edge (in corner order) within 1e-6 px of p, or -1.
+  int under(const glm::dvec2& p) const {
+    if (cells_.empty()) {
+      for (const Edge& e : edges_)
+        if (distance(p, e.a, e.b) < kNear) return int(e.corner);
+      return -1;
+    }
+    if (p.x < lo_.x - kNear || p.y < lo_.y - kNear || p.x > hi_.x + kNear || p.y > hi_.y + kNear) return -1;
+    const auto [x, y] = cell(p);
+    int best = -1;
+    for (const std::size_t i : cells_[std::size_t(y) * std::size_t(side_) + std::size_t(x)]) {
+      const Edge& e = edges_[i];
+      if ((best < 0 || int(e.corner) < best) && distance(p, e.a, e.b) < kNear) best = int(e.corner);
+    }
+    return best;
+  }
+
+ private:
+  static constexpr std::size_t kLinear = 32;
+  static constexpr double kNear = 1e-6;
+  struct Edge {
+    std::uint32_t corner;
+    glm::dvec2 a, b;
+  };
+  std::pair<int, int> cell(const glm::dvec2& p) const {
+    const auto index = [&](double v, double lo, double hi) {
+      const double t = hi > lo ? (v - lo) / (hi - lo) * side_ : 0;
+      return int(std::clamp(t, 0.0, double(side_ - 1)));
+    };
+    return {index(p.x, lo_.x, hi_.x), index(p.y, lo_.y, hi_.y)};
+  }
+  std::vector<Edge> edges_;
+  glm::dvec2 lo_{0, 0}, hi_{0, 0};
+  int side_ = 0;
+  std::vector<std::vector<std::size_t>> cells_;
+};
 
 // The scene faces made from face f's source polygon, [first, last): a
 // non-planar polygon's pieces, consecutive in Scene::faces. A region shows
@@ -55,6 +110,12 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
       const int sa = scene.faces[a].source, sb = scene.faces[b].source;
       crossed.insert({std::min(sa, sb), std::max(sa, sb)});
     }
+  std::unordered_map<int, FaceEdges> projected;  // by scene face, made when first asked
+  const auto edge_under = [&](int f, const glm::dvec2& p) {
+    auto it = projected.find(f);
+    if (it == projected.end()) it = projected.emplace(f, FaceEdges(scene, camera, f)).first;
+    return it->second.under(p);
+  };
   std::vector<EdgeKind> kinds;
   for (const LabelledEdge& e : edges) {
     if (e.left == ImageMap::kOutside || e.right == ImageMap::kOutside) {
@@ -70,7 +131,7 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
       const int other = f == e.left ? e.right : e.left;
       const auto [first, last] = pieces_of(scene, f);
       for (int g = first; g < last; ++g) {
-        const int k = edge_under(scene, camera, g, mid);
+        const int k = edge_under(g, mid);
         if (k < 0) continue;
         const int across = map.neighbour(g, std::uint32_t(k));
         if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source) crease = true;

@@ -77,6 +77,24 @@ TEST(CliCheck, HugeCoordinatesAreInvalidNotACrash) {
   }
 }
 
+// Many same-path neighbours: the first 20 pairs named, the rest counted.
+TEST(CliCheck, SamePathWarningsAreSummarised) {
+  std::string regions;
+  for (int i = 0; i < 30; ++i)
+    regions += std::string(i ? ", " : "") + "{\"id\": " + std::to_string(i) +
+               R"(, "path": [{"face": 0, "object": "a", "event": "eye"}], "color": [1, 1, 1], "rings": [[[)" +
+               std::to_string(i) + ", 0], [" + std::to_string(i + 1) + ", 0], [" + std::to_string(i + 1) + ", 1], [" +
+               std::to_string(i) + ", 1]]]}";
+  const auto r = check(R"({"format": "faisceau-map", "version": 1, "width": 30, "height": 1, "background": [0, 0, 0], "lights": 0, "regions": [)" +
+                       regions + R"(], "stats": {}})");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto l = lines_of(r.err);
+  ASSERT_EQ(l.size(), 21u) << r.err;
+  EXPECT_NE(l[0].find("/regions/0 and /regions/1 share an edge and have the same path"), std::string::npos) << l[0];
+  EXPECT_NE(l[20].find("... and 9 more pairs of neighbouring regions with the same path (29 in all)"), std::string::npos)
+      << l[20];
+}
+
 TEST(CliCheck, WarningsGoToStderr) {
   const std::string left = R"({"id": 0, "path": [], "color": [0, 0, 0], "rings": [[[0, 0], [2, 0], [2, 3], [0, 3]]]})";
   const std::string right = R"({"id": 1, "path": [], "color": [0, 0, 0], "rings": [[[2, 0], [4, 0], [4, 3], [2, 3]]]})";

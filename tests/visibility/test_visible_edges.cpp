@@ -3,7 +3,10 @@
 // names, and on whole maps.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "gmap/scene_map.h"
 #include "support/reference_map_checks.h"
@@ -92,6 +95,42 @@ TEST(VisibleEdges, ClosedPolyhedronHasCreasesInsideAndSilhouettesAround) {
   EXPECT_EQ(count[EdgeKind::crease], 3);  // three faces seen, meeting at a corner
   EXPECT_EQ(count[EdgeKind::silhouette], 6);
   EXPECT_EQ(count[EdgeKind::screen], 4);
+}
+
+// A polygon of many corners (a 3000-gon: past the linear searches, which
+// made its map quadratic in them): the fast paths give the exact area and
+// a boundary edge all round its outline.
+TEST(VisibleEdges, PolygonOfThousandsOfCornersIsOneRegionWithItsBoundary) {
+  const int n = 3000;
+  std::string corners;
+  std::vector<Vec3> polygon;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 p(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0);
+    polygon.push_back(p);
+    corners += (i ? ", [" : "[") + std::to_string(p.x) + ", " + std::to_string(p.y) + ", 0]";
+  }
+  // The corners as written (std::to_string keeps 6 decimals).
+  const Scene scene = scene_from_json(
+      R"({"camera": {"eye": [0.2, 0.3, 3], "look_at": [0, 0, 0], "fov_y_deg": 50, "width": 320, "height": 240},
+          "materials": {"m": {"color": [1, 1, 1]}}, "objects": [{"name": "disc", "material": "m", "polygons": [[)" +
+      corners + "]]}]}");
+  ASSERT_EQ(scene.faces.size(), 1u);
+  ASSERT_EQ(scene.faces[0].corner_count, std::uint32_t(n));
+  for (std::size_t k = 0; k < polygon.size(); ++k) polygon[k] = scene.corner(scene.faces[0], std::uint32_t(k));
+  const MapData map = direct_map(scene, 320, 240);
+  double area = 0;
+  for (const Region& r : map.regions)
+    if (!r.path.empty())
+      for (const Ring& ring : r.rings) area += ring_area(ring);
+  const ReferenceRayCast ray(scene, 320, 240);
+  EXPECT_NEAR(area, to_double(ray.projected_area(polygon)), 1e-6);
+  ASSERT_TRUE(map.edges);
+  std::size_t boundary = 0;
+  for (const MapEdge& e : *map.edges) {
+    EXPECT_NE(e.kind, EdgeKind::silhouette);
+    boundary += e.kind == EdgeKind::boundary;
+  }
+  EXPECT_EQ(boundary, std::size_t(n));
 }
 
 }  // namespace
