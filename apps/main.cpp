@@ -23,7 +23,7 @@ std::vector<Command>& commands() {
 namespace {
 
 void print_usage(std::FILE* to) {
-  std::fprintf(to, "usage: faisceau COMMAND [options]   (faisceau COMMAND --help)\n\ncommands:\n");
+  std::fprintf(to, "usage: faisceau COMMAND [options]   (faisceau COMMAND --help; faisceau --version)\n\ncommands:\n");
   for (const auto& c : faisceau::app::commands())
     std::fprintf(to, "  %-10s %s\n", c.name, c.summary);
 }
@@ -64,6 +64,10 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     print_usage(stdout);
+    return finish(0);
+  }
+  if (name == "--version" || name == "-V") {
+    std::printf("faisceau " FAISCEAU_VERSION " (scene and map formats of CONTRACT v1.1; map version 1)\n");
     return finish(0);
   }
   for (const auto& c : app::commands()) {

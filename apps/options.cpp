@@ -8,11 +8,17 @@
 #include "gmap/diagnostics.h"
 
 namespace faisceau::app {
+namespace {
+const std::string kHelpFlag = "--help", kQuietFlag = "--quiet";
+}  // namespace
 
 Options::Options(const Args& args, const std::set<std::string>& valued,
                  const std::set<std::string>& flags) {
   for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
+    // -h and -q: --help and --quiet, where the command has them.
+    const std::string& a = args[i] == "-h" && flags.count("--help")    ? kHelpFlag
+                           : args[i] == "-q" && flags.count("--quiet") ? kQuietFlag
+                                                                       : args[i];
     if (a.size() < 2 || a.compare(0, 2, "--") != 0) {
       if (a.size() == 2 && a[0] == '-' && a[1] == 'o') {  // -o is --output
         if (i + 1 >= args.size()) throw InputError("-o", "needs a value");

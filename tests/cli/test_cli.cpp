@@ -197,5 +197,23 @@ TEST(Cli, UsageErrors) {
   EXPECT_EQ(run_faisceau("--help").exit_code, 0);
 }
 
+// --version; -h and -q on every command that has --help and --quiet.
+TEST(Cli, VersionAndShortOptions) {
+  const auto version = run_faisceau("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("faisceau 0.", 0), 0u) << version.out;
+  for (const char* command : {"info", "map", "render", "zoom", "visible", "check", "inspect", "raytrace",
+                              "bench-error", "generate"}) {
+    const auto h = run_faisceau(std::string(command) + " -h");
+    EXPECT_EQ(h.exit_code, 0) << command << h.err;
+    EXPECT_NE(h.out.find(std::string("usage: faisceau ") + command), std::string::npos) << command << h.out;
+  }
+  const std::string dir = test::scratch_dir();
+  const auto quiet = run_faisceau("visible " + test::data_path("scenes/cornell-box.json") + " -q -o " + dir + "/v.csv");
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  expect_input_error(run_faisceau("check -q x.json"), "-q", "unknown option");  // check has no --quiet
+}
+
 }  // namespace
 }  // namespace faisceau
