@@ -93,6 +93,7 @@ struct FlatImage {
   std::unique_ptr<SceneMap> scene;
   MapData map;
   Image image;
+  std::vector<double> area;  // per source face: where the eye sees it, from the exact map (direct_areas)
 };
 FlatImage flat_image(const Scene& loaded, int width, int height, Kernel kernel) {
   FlatImage out;
@@ -100,19 +101,10 @@ FlatImage flat_image(const Scene& loaded, int width, int height, Kernel kernel) 
   VisibilityOptions what(kernel);
   what.shadows = false;  // the flat image has none
   DirectVisibility visibility = compute_direct_visibility(*out.scene, width, height, what);
+  out.area = direct_areas(out.scene->scene(), visibility);
   out.map = direct_map_data(*out.scene, visibility, width, height);
   out.image = rasterize(out.map, ShadingMode::flat, RasterView{}, print_warning);
   return out;
-}
-
-// Per source face, its area in the map where the eye sees it directly.
-std::vector<double> visible_area(const MapData& map, int source_count) {
-  std::vector<double> area(std::size_t(source_count), 0.0);
-  for (const auto& region : map.regions) {
-    if (region.path.empty()) continue;
-    for (const auto& ring : region.rings) area[std::size_t(region.path.front().face)] += ring_area(ring);
-  }
-  return area;
 }
 
 // Process CPU time (every thread, user and system), in seconds.
@@ -173,7 +165,7 @@ std::vector<Row> bench_scene(const Options& options, const std::string& path, co
   FlatImage reference;
   time_runs(runs, exact_row, [&] { reference = flat_image(loaded, width, height, Kernel::exact); });
   const Image& exact = reference.image;
-  const std::vector<double> area = visible_area(reference.map, loaded.source_count);
+  const std::vector<double>& area = reference.area;
   exact_row.visible_faces = long(std::count_if(area.begin(), area.end(), [](double a) { return a > 0; }));
   std::printf("%s: %dx%d, %zu scene faces, %ld visible (area > 0 in the exact map)\n", exact_row.scene.c_str(), width,
               height, loaded.faces.size(), exact_row.visible_faces);
@@ -185,7 +177,7 @@ std::vector<Row> bench_scene(const Options& options, const std::string& path, co
     FlatImage approximate;
     time_runs(runs, row, [&] { approximate = flat_image(loaded, width, height, Kernel::fast); });
     compare(approximate.image, exact, row);
-    const std::vector<double> fast_area = visible_area(approximate.map, loaded.source_count);
+    const std::vector<double>& fast_area = approximate.area;
     for (std::size_t f = 0; f < area.size(); ++f)
       if (area[f] > 0 && !(fast_area[f] > 0)) ++row.faces_missed;
     rows.push_back(row);

@@ -31,14 +31,10 @@ int run_visible(const Args& args) {
         kKernelHelp);
     return 0;
   }
-  const SceneMapJob job = run_scene_map(options, {false, false});  // areas need neither shadows nor shading
-  std::vector<double> area(std::size_t(job.scene->scene().source_count), 0.0);
-  for (const auto& region : job.map.regions) {
-    if (region.path.empty()) continue;
-    double a = 0;
-    for (const auto& ring : region.rings) a += ring_area(ring);
-    area[std::size_t(region.path.front().face)] += a;
-  }
+  // Areas from the exact map, not the written one's rounded rings; they
+  // need neither shadows nor shading.
+  const SceneMapJob job = run_scene_map(options, {false, false, true});
+  const std::vector<double>& area = job.visible_area;
   std::ostringstream csv;
   csv.precision(17);
   csv << "face,object,area\n";

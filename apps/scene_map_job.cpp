@@ -66,6 +66,7 @@ SceneMapJob run_scene_map(const Options& options, const MapNeeds& needs) {
   what.shadows = needs.shadows;
   what.threads = threads_option(options);
   DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height, what);
+  if (needs.areas) job.visible_area = direct_areas(job.scene->scene(), visibility);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);
   lap();
   if (needs.shading) job.map.shading = shading_of(job.scene->scene(), job.map);

@@ -25,6 +25,7 @@ struct SceneMapJob {
   std::unique_ptr<SceneMap> scene;  // the scene's 3-G-map, owning the scene
   int width = 0, height = 0;
   MapData map;
+  std::vector<double> visible_area;  // per source face, from the exact map (MapNeeds::areas)
 };
 
 // Loads the scene file `path` and applies --max-depth; `width` and
@@ -42,6 +43,7 @@ Kernel kernel_option(const Options& options);
 struct MapNeeds {
   bool shadows = true;  // else paths have no `lit`
   bool shading = true;  // the map's "shading" member, for lit pictures
+  bool areas = false;   // SceneMapJob::visible_area
 };
 
 // Loads SCENE (the one positional argument) with load_scene_option, then

@@ -1134,6 +1134,42 @@ std::vector<ImageMap::LabelBox> ImageMap::label_boxes() const {
   return out;
 }
 
+std::vector<std::pair<int, double>> ImageMap::face_areas() const {
+  const auto shoelace = [](auto ccb) {
+    // Differences from the first vertex rounded from their exact values
+    // (evaluated exactly only where intervals are too wide: a sliver's
+    // width is far below the ulp of its coordinates).
+    const ExactPoint2& o = ccb->source()->point();
+    const auto difference = [](const Exact::FT& p, const Exact::FT& q) {
+      const auto a = CGAL::to_interval(p), b = CGAL::to_interval(q);
+      const double d = 0.5 * (a.first + a.second) - 0.5 * (b.first + b.second);
+      const double error = (a.second - a.first) + (b.second - b.first);
+      return error <= 1e-10 * std::fabs(d) ? d : CGAL::to_double(p - q);
+    };
+    const auto from_origin = [&](const ExactPoint2& p) {
+      if (p.rep().identical(o.rep())) return glm::dvec2(0, 0);
+      return glm::dvec2(difference(p.x(), o.x()), difference(p.y(), o.y()));
+    };
+    double twice = 0;
+    const auto first = ccb;
+    glm::dvec2 a = from_origin(ccb->source()->point());
+    do {
+      const glm::dvec2 b = from_origin(ccb->target()->point());
+      twice += a.x * b.y - a.y * b.x;
+      a = b;
+    } while (++ccb != first);
+    return twice / 2;
+  };
+  std::vector<std::pair<int, double>> out;
+  for (auto f = impl_->arr.faces_begin(); f != impl_->arr.faces_end(); ++f) {
+    if (f->data() == kOutside || !f->has_outer_ccb()) continue;
+    double area = shoelace(f->outer_ccb());
+    for (auto h = f->holes_begin(); h != f->holes_end(); ++h) area += shoelace(*h);  // holes turn the other way
+    out.emplace_back(f->data(), std::fabs(area));
+  }
+  return out;
+}
+
 std::size_t ImageMap::face_count() const { return impl_->arr.number_of_faces(); }
 std::size_t ImageMap::edge_count() const { return impl_->arr.number_of_edges(); }
 std::size_t ImageMap::vertex_count() const { return impl_->arr.number_of_vertices(); }

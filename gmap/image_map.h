@@ -120,6 +120,12 @@ class ImageMap {
   };
   std::vector<LabelBox> label_boxes() const;
 
+  // Each face's label and area in px² (outer boundary less holes), from
+  // the exact map's vertices (the shoelace sum of differences from each
+  // boundary's first vertex, each rounded from its exact value): slivers
+  // thinner than the written map's snap-rounding grid keep their area.
+  std::vector<std::pair<int, double>> face_areas() const;
+
   // The construction grid (gmap/construction_grid.h): its lines become
   // fixed edges of the map, so that faces stay small where the picture is
   // dense. Set it before the first paint; it goes away in merge_equal(),

@@ -1192,6 +1192,13 @@ DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int
   return out;
 }
 
+std::vector<double> direct_areas(const Scene& scene, const DirectVisibility& visibility) {
+  std::vector<double> area(std::size_t(scene.source_count), 0.0);
+  for (const auto& [label, a] : visibility.map.face_areas())
+    if (label >= 0) area[std::size_t(scene.faces[std::size_t(visibility.labels[visibility.labels.chain(label).front()].face)].source)] += a;
+  return area;
+}
+
 MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility, int width, int height) {
   const auto start = Clock::now();
   const Scene& scene = scene_map.scene();

@@ -78,6 +78,11 @@ struct VisibilityOptions {
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height,
                                            const VisibilityOptions& options = {});
 
+// The screen area (px²) where the eye sees each source face directly (by
+// source index), from the exact map: a face seen only in slivers thinner
+// than the written map's grid keeps its area (CONTRACT.md `visible`).
+std::vector<double> direct_areas(const Scene& scene, const DirectVisibility& visibility);
+
 // The map file's content: the exact map's regions merged by path, snap
 // rounded to doubles (a grid of 2^-32 px, so that the written map is valid
 // whatever slivers the exact one has), carried into the image 2-G-map, and

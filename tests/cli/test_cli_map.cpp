@@ -129,5 +129,27 @@ TEST(CliMap, VisibleCsvListsEverySourceFace) {
   EXPECT_GT(total, 0.5 * 512.0 * 512.0);
 }
 
+// `visible` takes its areas from the exact map: a face seen only as a
+// sliver thinner than the written map's snap-rounding grid (2^-32 px),
+// which the rounded rings lose, keeps its area (issue 13, item 6). An
+// orthographic view at 100 px a unit: a 1e-12 x 1 quad is 1e-10 px wide
+// and 1e-8 px² in area.
+TEST(CliMap, VisibleAreasOfSliversComeFromTheExactMap) {
+  const std::string dir = test::scratch_dir();
+  test::write_file(dir + "/s.json", R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "projection": "orthographic",
+      "view_height": 2, "width": 200, "height": 200}, "materials": {"m": {"color": [1, 1, 1]}},
+      "objects": [{"name": "sliver", "material": "m", "polygons": [[[0, -0.5, 1], [1e-12, -0.5, 1], [1e-12, 0.5, 1], [0, 0.5, 1]]]},
+                  {"name": "back", "material": "m", "polygons": [[[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]]]}]})");
+  const auto r = run_faisceau("visible " + dir + "/s.json --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string header, sliver, back;
+  std::getline(in, header);
+  std::getline(in, sliver);
+  std::getline(in, back);
+  EXPECT_NEAR(std::stod(sliver.substr(sliver.rfind(',') + 1)), 1e-8, 1e-14) << sliver;
+  EXPECT_NEAR(std::stod(back.substr(back.rfind(',') + 1)), 1e4 - 1e-8, 1e-6) << back;
+}
+
 }  // namespace
 }  // namespace faisceau
