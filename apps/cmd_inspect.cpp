@@ -1,4 +1,4 @@
-// faisceau inspect MAP -o VIEW.html [--shading flat] [--edges]: an
+// faisceau inspect MAP -o VIEW.html [--shading lit|flat] [--edges]: an
 // interactive HTML page of a map file (render/inspector.h), from the map
 // alone.
 #include <cstdio>
@@ -17,22 +17,23 @@ int run_inspect(const Args& args) {
   const Options options(args, {"--shading"}, {"--help", "--edges", "--linear", "--srgb"});
   if (options.flag("--help")) {
     std::printf(
-        "usage: faisceau inspect MAP.json -o VIEW.html [--shading flat] [--edges] [--linear]\n"
+        "usage: faisceau inspect MAP.json -o VIEW.html [--shading flat|lit] [--edges] [--linear]\n"
         "Writes one self-contained HTML page (no network, no other files) showing the\n"
         "map as SVG. Drag to pan, wheel to zoom about the pointer, the key 0 or the\n"
         "button to reset the view. Hovering a region outlines it and shows its id,\n"
         "area, colour and path (face, object, event, lit, truncated, transmitted);\n"
         "the panel also shows the cursor's map coordinates in px. The zoom stops at\n"
         "x10^4 (the browser draws in single precision; `zoom` renders windows exactly).\n"
-        "--shading flat (the default): each region's colour; lit: the shading model at\n"
-        "one point per region, from the map's own shading data. --edges strokes the map's visible edges by kind. Colours are\n"
-        "sRGB-encoded for viewing (--linear: linear values). Reads the map alone, never\n"
-        "the scene.\n");
+        "--shading lit (the default, as for render): the shading model at one point per\n"
+        "region, from the map's own shading data (flat, with a warning, if it has none);\n"
+        "--shading flat: each region's colour. --edges strokes the map's visible edges\n"
+        "by kind. Colours are sRGB-encoded for viewing (--linear: linear values). Reads\n"
+        "the map alone, never the scene.\n");
     return 0;
   }
   options.expect_positional(1, "MAP");
   const std::string output = options.output();
-  const std::string shading = options.value("--shading").value_or("flat");
+  const std::string shading = options.value("--shading").value_or("lit");
   if (shading != "flat" && shading != "lit") throw InputError("--shading", "expected flat or lit");
   const std::string path = options.positional()[0];
   const MapData map = read_map_file(path, print_warning);

@@ -194,6 +194,22 @@ TEST(CliInspect, WritesThePage) {
   EXPECT_NE(help.out.find("--shading flat"), std::string::npos) << help.out;
 }
 
+// Lit by default, as render is (issue 16).
+TEST(CliInspect, LitByDefault) {
+  const std::string dir = test::scratch_dir();
+  ASSERT_EQ(test::run_faisceau("map " + test::data_path("scenes/cornell-box.json") + " -o " + dir + "/m.json --quiet").exit_code, 0);
+  for (const auto& [name, shading] : {std::pair<const char*, const char*>{"default", ""}, {"lit", " --shading lit"},
+                                      {"flat", " --shading flat"}}) {
+    const auto r = test::run_faisceau("inspect " + dir + "/m.json" + shading + " -o " + dir + "/" + name + ".html");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+  }
+  const std::string plain = test::read_file(dir + "/default.html");
+  ASSERT_FALSE(plain.empty());
+  EXPECT_TRUE(plain == test::read_file(dir + "/lit.html"));
+  EXPECT_TRUE(plain != test::read_file(dir + "/flat.html"));
+}
+
 TEST(CliInspect, BadInputExitsWithTwoAndWritesNothing) {
   const std::string dir = test::scratch_dir();
   const std::string map = write_sample(dir);
