@@ -10,6 +10,8 @@
 #include <tuple>
 #include <unordered_set>
 
+#include <glm/geometric.hpp>
+
 #include <CGAL/Arr_observer.h>
 #include <CGAL/Arr_point_location_result.h>
 #include <CGAL/Interval_nt.h>
@@ -1075,6 +1077,42 @@ std::vector<ImageMap::Ring> ImageMap::boundary_of(const std::function<bool(int)>
     if (ring.points.size() >= 3) rings.push_back(std::move(ring));
   }
   return rings;
+}
+
+std::size_t ImageMap::absorb_slivers(double width) {
+  Impl& m = *impl_;
+  const auto at = [](const ExactPoint2& p) {
+    const auto x = CGAL::to_interval(p.x()), y = CGAL::to_interval(p.y());
+    return glm::dvec2(0.5 * (x.first + x.second), 0.5 * (y.first + y.second));
+  };
+  std::vector<std::pair<Face_handle, int>> relabel;
+  std::unordered_map<int, double> shared;  // neighbour label -> boundary length shared with it
+  for (auto f = m.arr.faces_begin(); f != m.arr.faces_end(); ++f) {
+    if (f->data() == kOutside || !f->has_outer_ccb()) continue;
+    double twice_area = 0, perimeter = 0;
+    shared.clear();
+    const auto walk = [&](auto ccb) {
+      const glm::dvec2 origin = at(ccb->source()->point());
+      const auto first = ccb;
+      do {
+        const glm::dvec2 a = at(ccb->source()->point()) - origin, b = at(ccb->target()->point()) - origin;
+        twice_area += a.x * b.y - a.y * b.x;
+        const double length = glm::length(b - a);
+        perimeter += length;
+        const int across = ccb->twin()->face()->data();
+        if (across != kOutside && ccb->twin()->face() != Face_handle(f)) shared[across] += length;
+      } while (++ccb != first);
+    };
+    walk(f->outer_ccb());
+    for (auto h = f->holes_begin(); h != f->holes_end(); ++h) walk(*h);
+    if (!(std::fabs(twice_area) / 2 < width * perimeter) || shared.empty()) continue;
+    const auto longest = std::max_element(shared.begin(), shared.end(), [](const auto& a, const auto& b) {
+      return a.second < b.second || (a.second == b.second && a.first > b.first);  // ties: the lower label
+    });
+    if (longest->first != f->data()) relabel.emplace_back(f, longest->first);
+  }
+  for (const auto& [f, label] : relabel) f->set_data(label);
+  return relabel.size();
 }
 
 void ImageMap::merge_equal(const std::function<long(int)>& key) {

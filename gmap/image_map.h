@@ -134,6 +134,14 @@ class ImageMap {
   void set_grid(ConstructionGrid grid);
   const ConstructionGrid& grid() const;
 
+  // Gives each face thinner than `width` on average (area below width x
+  // perimeter, in doubles: a threshold, not a decision of visibility) the
+  // label of the neighbour it shares the longest boundary with (never the
+  // outside), so that merge_equal joins them: slivers the written map's
+  // snap rounding would squash to zero area go to a neighbour first.
+  // Returns the number of faces relabelled.
+  std::size_t absorb_slivers(double width);
+
   // Removes the edges between faces whose labels have the same key (e.g.
   // the same visibility path), so that the final faces are maximal, and the
   // construction grid. Call once, after the last paint.

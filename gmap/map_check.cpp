@@ -119,6 +119,17 @@ int exact_area_sign(const glm::dvec2* p, std::size_t n) {
   return CGAL::sign(e);
 }
 
+// Half the shoelace sum in doubles, of the differences from the first
+// vertex (as a careful reader of the map would compute the area).
+double shoelace_from_first(const glm::dvec2* p, std::size_t n) {
+  double s = 0;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const glm::dvec2 a = p[i] - p[0], b = p[i + 1] - p[0];
+    s += a.x * b.y - b.x * a.y;
+  }
+  return s / 2;
+}
+
 // ---------------------------------------------------------------------------
 // Paths.
 
@@ -315,8 +326,14 @@ MapCheckReport check_map(const MapData& map, std::size_t max_problems) {
       } else if (outside == 0) {  // off the screen (reported): kept out of the arrangement, which needs
                                   // coordinates whose products stay finite (1e308 crashed CGAL's sweep)
         const int sign = exact_area_sign(points.data() + info.first, info.size);
+        const double rounded = shoelace_from_first(points.data() + info.first, info.size);
         if (sign == 0) {
           problems.add(w + ": zero area");
+        } else if (rounded == 0 || (rounded > 0) != (sign > 0)) {
+          // Nonzero, but a sliver below what doubles resolve: the writer
+          // absorbs regions thinner than its grid (ImageMap::absorb_slivers).
+          problems.add(w + ": an area below what doubles resolve (the shoelace sum from its first vertex gives " +
+                       num(rounded) + " px^2, of the wrong sign or zero)");
         } else {
           info.usable = true;
           const bool outer = k == 0;

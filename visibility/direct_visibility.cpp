@@ -1221,6 +1221,10 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     const long id = path_ids.emplace(text, long(path_ids.size())).first->second;
     return key_of.emplace(label, id).first->second;
   };
+  // Regions thinner than the snap-rounding grid (2^-32 px) would round to
+  // rings of zero area: they join a neighbour first (their area is below
+  // what the written map resolves; `visible` takes areas from before).
+  const std::size_t slivers = map.absorb_slivers(std::ldexp(1.0, -32));
   map.merge_equal(path_key);
   std::vector<ExactEdge> exact_edges;
   for (const auto& e : map.edges()) exact_edges.push_back({e.a, e.b, e.left, e.right});
@@ -1330,6 +1334,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
                {"exact_edges", double(map.edge_count())},
                {"exact_faces", double(map.face_count())}};
   for (const auto& kv : visibility.stats.as_list(map.counters())) out.stats.push_back(kv);
+  out.stats.push_back({"slivers_absorbed", double(slivers)});
   out.stats.push_back({"light_beams", double(visibility.shadow.beams)});
   out.stats.push_back({"light_candidates", double(visibility.shadow.candidates)});
   out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});

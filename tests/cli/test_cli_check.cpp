@@ -77,6 +77,20 @@ TEST(CliCheck, HugeCoordinatesAreInvalidNotACrash) {
   }
 }
 
+// A ring whose exact area is 2^-105 px²: not zero, but its shoelace sum in
+// doubles is (issue 13, item 6: the writer absorbs such slivers; check
+// fails on them).
+TEST(CliCheck, AreaBelowWhatDoublesResolveIsAProblem) {
+  const std::string sliver =
+      R"({"id": 1, "path": [{"face": 0, "object": "a", "event": "eye", "lit": [1]}], "color": [1, 1, 1], "rings": [[[0, 0], [1.0000000000000002, 1.0000000000000004], [1, 1.0000000000000002]]]})";
+  const auto r = check(map_json(kBackground + ", " + sliver));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("problem: /regions/1/rings/0: an area below what doubles resolve (the shoelace sum from its "
+                       "first vertex gives 0 px^2"),
+            std::string::npos)
+      << r.out;
+}
+
 // Many same-path neighbours: the first 20 pairs named, the rest counted.
 TEST(CliCheck, SamePathWarningsAreSummarised) {
   std::string regions;

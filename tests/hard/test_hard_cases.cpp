@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -17,6 +18,7 @@
 
 #include <CGAL/intersections.h>
 
+#include "gmap/map_check.h"
 #include "hard/hard_scene.h"
 #include "support/reference_map_checks.h"
 #include "support/reference_ray_cast.h"
@@ -574,6 +576,48 @@ TEST(HardCases, DISABLED_CgalIntersectsLinesWithASubnormalDeterminant) {
   const K::Line_2 ab(a, b), bc(b, c);
   ASSERT_NE(CGAL::exact(ab.a()) * CGAL::exact(bc.b()) - CGAL::exact(bc.a()) * CGAL::exact(ab.b()), 0);
   EXPECT_TRUE(bool(CGAL::intersection(ab, bc)));
+}
+
+// --- Slivers thinner than the written map's grid ----------------------------
+
+// Coplanar tiles, tilted, with gaps of 1e-12 (about 1e-10 px) in front of a
+// back face: the back face seen through the gaps makes regions thinner
+// than the 2^-32 px snap-rounding grid, which rounded to rings of zero or
+// negative shoelace area (issue 13, item 6). They join a neighbour first:
+// the written map is valid, and every ring's plain shoelace sum in doubles
+// has the contract's sign.
+TEST(HardCases, SliversThinnerThanTheGridJoinANeighbour) {
+  std::string tiles;
+  const double c = std::cos(0.5), s = std::sin(0.5), gap = 1e-12;
+  const auto corner = [&](double x, double y) {
+    char text[128];
+    std::snprintf(text, sizeof text, "[%.17g, %.17g, %.17g]", c * x - s * y, s * x + c * y, 0.5 + 0.1 * x);
+    return std::string(text);
+  };
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const double x0 = i * 0.08 - 0.5, x1 = x0 + 0.08 - gap, y0 = j * 0.08 - 0.5, y1 = y0 + 0.08 - gap;
+      tiles += std::string(tiles.empty() ? "" : ", ") + "[" + corner(x0, y0) + ", " + corner(x1, y0) + ", " +
+               corner(x1, y1) + ", " + corner(x0, y1) + "]";
+    }
+  const Scene scene = scene_from_json(
+      R"({"camera": {"eye": [0.3, 0.2, 5], "look_at": [0, 0, 0], "fov_y_deg": 30, "width": 320, "height": 240},
+          "materials": {"a": {"color": [1, 0, 0]}, "b": {"color": [0, 0, 1]}},
+          "objects": [{"name": "tiles", "material": "a", "polygons": [)" +
+      tiles + R"(]}, {"name": "back", "material": "b", "polygons": [[[-2, -2, 0], [2, -2, 0], [2, 2, 0], [-2, 2, 0]]]}]})");
+  const MapData map = direct_map(scene, 320, 240);
+  std::map<std::string, double> stats(map.stats.begin(), map.stats.end());
+  EXPECT_GT(stats.at("slivers_absorbed"), 50);
+  const MapCheckReport report = check_map(map);
+  EXPECT_TRUE(report.valid) << (report.problems.empty() ? "" : report.problems.front());
+  for (const Region& r : map.regions)
+    for (std::size_t k = 0; k < r.rings.size(); ++k) {
+      double twice = 0;
+      const Ring& ring = r.rings[k];
+      for (std::size_t i = 0; i < ring.size(); ++i)
+        twice += ring[i].x * ring[(i + 1) % ring.size()].y - ring[(i + 1) % ring.size()].x * ring[i].y;
+      EXPECT_TRUE(k == 0 ? twice > 0 : twice < 0) << "region " << r.id << " ring " << k << ": " << twice / 2;
+    }
 }
 
 }  // namespace
