@@ -184,7 +184,9 @@ std::size_t bridge_holes(Arr& arr, FaceH f) {
   }
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return PointLess()(b.first, a.first); });
   std::size_t bridges = 0;
-  for (const auto& [m, k] : order) {
+  for (const auto& entry : order) {
+    const Point& m = entry.first;  // not a structured binding: lambdas capture it (Clang 14)
+    const std::size_t k = entry.second;
     Vertex vm;
     for (const Halfedge h : holes[k])
       if (h->target()->point() == m) vm = h->target();

@@ -545,6 +545,9 @@ template <class Source>
 void read_ply_data(Source& in, const PlyHeader& h, MeshData& mesh) {
   std::vector<std::uint32_t> face;
   for (const PlyElement& e : h.elements) {
+    // An element without properties holds no data, whatever its count
+    // (10^14 of them made the fuzzer's slowest input).
+    if (e.properties.empty()) continue;
     for (long long item = 0; item < e.count; ++item) {
       glm::dvec3 p(0);
       for (const PlyProperty& prop : e.properties) {
@@ -781,15 +784,24 @@ std::string extension(const std::string& path) {
 
 }  // namespace
 
+using MeshReader = void (*)(string_view, const std::string&, MeshData&);
+
+MeshReader reader_for(const std::string& ext) {
+  return ext == "obj" ? read_obj : ext == "off" ? read_off : ext == "ply" ? read_ply : ext == "stl" ? read_stl : nullptr;
+}
+
 MeshData read_mesh(const std::string& path, const std::string& display_name) {
   const std::string& display = display_name.empty() ? path : display_name;
   const std::string ext = extension(path);
-  void (*read)(string_view, const std::string&, MeshData&) =
-      ext == "obj" ? read_obj : ext == "off" ? read_off : ext == "ply" ? read_ply : ext == "stl" ? read_stl : nullptr;
-  if (read == nullptr)
+  if (reader_for(ext) == nullptr)
     throw InputError(display, "unknown mesh format " + quoted(ext.empty() ? path : "." + ext) +
                                   " (expected .obj, .off, .ply or .stl)");
-  const std::string data = read_input_file(path, "file", display);
+  return parse_mesh(read_input_file(path, "file", display), ext, display);
+}
+
+MeshData parse_mesh(std::string_view data, const std::string& format, const std::string& display) {
+  const MeshReader read = reader_for(format);
+  if (read == nullptr) throw InputError(display, "unknown mesh format " + quoted(format));
   MeshData mesh;
   read(data, display, mesh);
   return mesh;

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -33,6 +34,8 @@ enum class MeshFormat { obj, off, ply_ascii, ply_binary, stl_ascii, stl_binary }
 // Reads the mesh at `path`, format chosen by extension (.obj .off .ply .stl,
 // case-insensitive). `display` is how errors name the file (defaults to path).
 MeshData read_mesh(const std::string& path, const std::string& display = "");
+// The same from the file's bytes: `format` is "obj", "off", "ply" or "stl".
+MeshData parse_mesh(std::string_view data, const std::string& format, const std::string& display);
 
 // The bytes of `mesh` in `format`; STL needs triangles (std::invalid_argument
 // otherwise, and on a corner out of range). Used by the generators.

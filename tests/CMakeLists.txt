@@ -18,6 +18,7 @@ target_link_libraries(test_hard_seeds PUBLIC test_reference)
 set(test_libraries_visibility test_reference)
 set(test_libraries_hard test_hard_seeds)
 set(test_libraries_gmap faisceau_gmap_clip)  # bench/gmap_clip_map.h, the G-map clip prototype
+set(test_sources_gmap ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)  # the fuzz corpus replay
 
 # One test program per library folder, plus the command-line tests and the
 # numerical stability suite (hard).
@@ -26,7 +27,7 @@ foreach(folder gmap beams visibility render cli hard)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   list(REMOVE_ITEM sources ${hard_seed_sources} ${fuzz_main})  # built above; a main() of its own
   if(sources)
-    add_executable(test_${folder} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+    add_executable(test_${folder} ${sources} ${test_sources_${folder}} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
     target_include_directories(test_${folder} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${folder} PRIVATE ${test_libraries_${folder}} faisceau_visibility faisceau_render
       faisceau_beams faisceau_gmap CGAL::CGAL nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
@@ -47,6 +48,20 @@ target_link_libraries(fuzz_hard PRIVATE test_hard_seeds)
 target_compile_definitions(fuzz_hard PRIVATE
   FAISCEAU_DATA="${PROJECT_SOURCE_DIR}/data"
   FAISCEAU_BIN="$<TARGET_FILE:faisceau>")
+
+# Coverage-guided byte-level fuzzers of the readers (libFuzzer: Clang, and
+# the whole tree built with -fsanitize=fuzzer-no-link; scripts/fuzz.sh).
+option(FAISCEAU_FUZZ "build the libFuzzer targets fuzz_scene, fuzz_obj, ... (Clang)" OFF)
+if(FAISCEAU_FUZZ)
+  foreach(target scene obj off ply stl map)
+    add_executable(fuzz_${target} fuzz/fuzz_main.cpp fuzz/fuzz_targets.cpp)
+    target_include_directories(fuzz_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(fuzz_${target} PRIVATE FAISCEAU_FUZZ_TARGET="${target}")
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${target} PRIVATE faisceau_gmap)
+  endforeach()
+endif()
 
 # find_package(faisceau) from an installed tree works for a C++ user.
 add_test(NAME install_and_find_package
