@@ -1,7 +1,9 @@
 // faisceau info SCENE: the scene and its 3-G-map, counted and checked.
 #include <cmath>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include <glm/common.hpp>
 
@@ -64,9 +66,14 @@ int run_info(const Args& args) {
   std::printf("boundary edges: %zu\n", st.boundary_edges);
   std::printf("boundary loops: %zu\n", st.boundary_loops);
   std::printf("non-manifold edges: %zu\n", st.non_manifold_edges);
+  // Shortest round-trip digits (548.8, not 548.79999999999995).
+  const auto number = [](double v) {
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+  };
   if (points)
-    std::printf("bounding box: [%.17g, %.17g, %.17g] - [%.17g, %.17g, %.17g]\n", lo.x, lo.y, lo.z,
-                hi.x, hi.y, hi.z);
+    std::printf("bounding box: [%s, %s, %s] - [%s, %s, %s]\n", number(lo.x).c_str(), number(lo.y).c_str(),
+                number(lo.z).c_str(), number(hi.x).c_str(), number(hi.y).c_str(), number(hi.z).c_str());
   else
     std::printf("bounding box: empty\n");
   std::printf("load seconds: %.6f\nmap seconds: %.6f\n", load_seconds, build_seconds);

@@ -629,6 +629,9 @@ MapData read_map_json(const std::string& text, const std::string& display, const
   const json doc = parse_json(text, display, warn);
   const JsonNode root(doc, display);
   root.expect_object();
+  // A scene given where a map is expected: say what to do.
+  if (!root.has("format") && (root.has("camera") || root.has("objects")))
+    throw InputError(display, "this is a scene file, not a map: run `faisceau map` on it first");
   root.warn_unknown(kTopFields, warn);
 
   const JsonNode format = root["format"];

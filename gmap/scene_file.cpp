@@ -1,6 +1,8 @@
 // The scene loader: CONTRACT.md section 3, to the letter.
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -95,6 +97,14 @@ Material read_material(const std::string& name, const JsonNode& node, const Warn
   m.ior = node.number("ior", 1);
   for (double v : {m.color.x, m.color.y, m.color.z})
     if (v < 0) node["color"].fail("colour components must be non-negative");
+  // Colours are 0-1 (lights may be brighter, materials rarely are): a
+  // colour over 1 is most likely 0-255.
+  if (warn && std::max({m.color.x, m.color.y, m.color.z}) > 1) {
+    char hint[160];
+    std::snprintf(hint, sizeof hint, "colours are 0-1; did you mean [%.4g, %.4g, %.4g]?", m.color.x / 255,
+                  m.color.y / 255, m.color.z / 255);
+    warn(node["color"].where(), hint);
+  }
   if (m.reflect < 0 || m.reflect > 1) node["reflect"].fail("must be in [0, 1]");
   if (m.transmit < 0 || m.transmit > 1) node["transmit"].fail("must be in [0, 1]");
   if (m.reflect + m.transmit > 1) node.fail("reflect + transmit must not exceed 1");

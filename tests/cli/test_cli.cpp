@@ -63,7 +63,7 @@ TEST(Cli, InfoReportsTheCounts) {
   ASSERT_EQ(r.exit_code, 0);
   for (const char* line : {"objects: 8\n", "polygons: 16\n", "polygons split (non-planar): 1\n",
                            "faces: 17\n", "non-manifold edges: 0\n", "cells: 0:", "darts: ",
-                           "boundary edges: ", "bounding box: [0, 0, 0] - [556, 548.79999999999995, 559.20000000000005]\n",
+                           "boundary edges: ", "bounding box: [0, 0, 0] - [556, 548.8, 559.2]\n",
                            "load seconds: "})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
 }
@@ -195,6 +195,25 @@ TEST(Cli, UsageErrors) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("usage: faisceau info"), std::string::npos);
   EXPECT_EQ(run_faisceau("--help").exit_code, 0);
+}
+
+// A scene where a map is expected says what to do; a colour over 1 is
+// probably 0-255 (issue 16, item 6).
+TEST(Cli, HintsForCommonMistakes) {
+  const std::string scene = test::data_path("scenes/cornell-box.json");
+  for (const char* command : {"check ", "inspect "}) {
+    const auto r = run_faisceau(command + scene + " -o /tmp/unused-faisceau-page.html");
+    const auto l = test::lines_of(r.err);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    ASSERT_EQ(l.size(), 1u) << r.err;
+    EXPECT_EQ(l[0], "faisceau: error: " + scene + ": this is a scene file, not a map: run `faisceau map` on it first");
+  }
+  const std::string dir = test::scratch_dir();
+  test::write_file(dir + "/s.json", R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y_deg": 45,
+      "width": 32, "height": 24}, "materials": {"red": {"color": [255, 0, 0]}}, "objects": []})");
+  const auto info = run_faisceau("info " + dir + "/s.json");
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_EQ(info.err, "faisceau: warning: " + dir + "/s.json#/materials/red/color: colours are 0-1; did you mean [1, 0, 0]?\n");
 }
 
 // --version; -h and -q on every command that has --help and --quiet.
