@@ -1224,7 +1224,11 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   // Regions thinner than the snap-rounding grid (2^-32 px) would round to
   // rings of zero area: they join a neighbour first (their area is below
   // what the written map resolves; `visible` takes areas from before).
-  const std::size_t slivers = map.absorb_slivers(std::ldexp(1.0, -32));
+  // The bound is a mean width of 2^-33 px (area below 2^-33 x perimeter):
+  // a sliver wedge is then at most about 2^-31 px wide anywhere, within
+  // the stability suite's 1e-9 px tolerance (2^-32 let stability seed 3741
+  // move a 1.2e-9 px wide wedge to its neighbour).
+  const std::size_t slivers = map.absorb_slivers(std::ldexp(1.0, -33));
   map.merge_equal(path_key);
   std::vector<ExactEdge> exact_edges;
   for (const auto& e : map.edges()) exact_edges.push_back({e.a, e.b, e.left, e.right});
