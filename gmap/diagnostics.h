@@ -8,12 +8,11 @@
 
 namespace faisceau {
 
-// Bad input or bad usage: the CLI reports it on one line and exits with 2.
-// `where` names the place: "file:line", "file: byte N", a JSON pointer, or
-// an option name.
-class InputError : public std::runtime_error {
+// An error that names its place: "file:line", "file: byte N", a JSON
+// pointer, an option name, or an output's path.
+class LocatedError : public std::runtime_error {
  public:
-  InputError(std::string where, const std::string& what)
+  LocatedError(std::string where, const std::string& what)
       : std::runtime_error(what), where_(std::move(where)) {}
   const std::string& where() const { return where_; }
 
@@ -21,16 +20,15 @@ class InputError : public std::runtime_error {
   std::string where_;
 };
 
+// Bad input or bad usage: the CLI reports it on one line and exits with 2.
+class InputError : public LocatedError {
+  using LocatedError::LocatedError;
+};
+
 // An output that could not be written (disk full, no permission): the work
 // failed, the CLI reports it naming the target and exits with 1.
-class OutputError : public std::runtime_error {
- public:
-  OutputError(std::string where, const std::string& what)
-      : std::runtime_error(what), where_(std::move(where)) {}
-  const std::string& where() const { return where_; }
-
- private:
-  std::string where_;
+class OutputError : public LocatedError {
+  using LocatedError::LocatedError;
 };
 
 // `text` with every byte a terminal could act on (C0 and C1 controls,

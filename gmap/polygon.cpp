@@ -25,15 +25,18 @@ void remove_repeated_vertices(std::vector<std::uint32_t>& corners, const std::ve
 
 namespace {
 
-// The exponent e of the largest side of the points' bounding box (side in
-// [2^(e-1), 2^e)): differences of corners times 2^-e fit in a unit box.
-int unit_exponent(const std::vector<glm::dvec3>& points) {
-  glm::dvec3 lo = points.front(), hi = points.front();
+// The points' bounding box.
+void bounds(const std::vector<glm::dvec3>& points, glm::dvec3& lo, glm::dvec3& hi) {
+  lo = hi = points.front();
   for (const auto& p : points) {
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  const glm::dvec3 extent = hi - lo;
+}
+
+// The exponent e of the box's largest side (in [2^(e-1), 2^e)):
+// differences of corners times 2^-e fit in a unit box.
+int unit_exponent(const glm::dvec3& extent) {
   int e = 0;
   std::frexp(std::max({extent.x, extent.y, extent.z}), &e);
   return e;
@@ -44,16 +47,13 @@ int unit_exponent(const std::vector<glm::dvec3>& points) {
 PolygonShape classify_polygon(const std::vector<glm::dvec3>& points) {
   PolygonShape shape;
   if (points.size() < 3) return shape;
-  glm::dvec3 lo = points.front(), hi = points.front();
-  for (const auto& p : points) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
+  glm::dvec3 lo, hi;
+  bounds(points, lo, hi);
   // The tests on differences of corners scaled by a power of two to a unit
   // box: exact, and the same for the polygon at any scale (squares of
   // 1e-160 underflow, of 1e160 overflow).
   const glm::dvec3 extent = hi - lo;
-  const int e = unit_exponent(points);
+  const int e = unit_exponent(extent);
   // (Differences are taken first, then scaled: at ordinary scales the very
   // numbers of the unscaled formulas, times a power of two.)
   const auto scaled = [e](const glm::dvec3& v) {
@@ -103,7 +103,9 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::dvec3
   const bool flip = normal[axis] < 0;
   // Differences scaled by a power of two to a unit box, as in
   // classify_polygon: the same triangles at any scale.
-  const int e = unit_exponent(points);
+  glm::dvec3 lo, hi;
+  bounds(points, lo, hi);
+  const int e = unit_exponent(hi - lo);
   const auto scaled = [e](double x) { return std::ldexp(x, -e); };
   std::vector<std::array<double, 2>> q;
   for (const auto& p : points)
