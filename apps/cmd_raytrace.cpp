@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "apps/command.h"
+#include "apps/picture_output.h"
 #include "apps/scene_map_job.h"
-#include "gmap/atomic_file.h"
 #include "gmap/progress.h"
 #include "render/raytracer.h"
 
@@ -35,10 +35,7 @@ int run_raytrace(const Args& args) {
     std::fputs(kHelp, stdout);
     return 0;
   }
-  const std::string output = options.output();
-  const std::string ext = extension_of(output);
-  if (ext != ".png" && ext != ".pfm") throw InputError("-o", "expected a .png or .pfm file");
-  const ColorEncoding encoding = color_encoding(options, ext);
+  const RasterFile file = raster_file(options);
   if (!options.value("--spp")) throw InputError("--spp", "the number of samples per pixel is required");
   RaytraceSettings settings;
   settings.spp = options.int_value("--spp", 1);
@@ -54,7 +51,7 @@ int run_raytrace(const Args& args) {
 
   options.expect_positional(1, "SCENE");
   const Scene scene = load_scene_option(options, options.positional()[0], settings.width, settings.height);
-  check_raster_pixels(settings.width, settings.height, max_raster_pixels(options));
+  check_raster(file, settings.width, settings.height, max_raster_pixels(options));
   const auto start = std::chrono::steady_clock::now();
   const RayTracer tracer(scene, mode);
   RaytraceResult result;
@@ -64,10 +61,7 @@ int run_raytrace(const Args& args) {
     result = tracer.render(settings);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file_atomically(output, [&](std::ostream& out) {
-    if (ext == ".png") write_png(result.image, out, encoding);
-    else write_pfm(result.image, out);
-  });
+  write_raster(file, result.image);
   if (!quiet)
     std::fprintf(stderr,
                  "raytrace: %dx%d, %" PRIu64 " primary, %" PRIu64 " shadow, %" PRIu64

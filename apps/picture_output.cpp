@@ -3,7 +3,6 @@
 #include "gmap/atomic_file.h"
 #include "gmap/diagnostics.h"
 #include "gmap/progress.h"
-#include "render/image.h"
 #include "render/vector_picture.h"
 
 namespace faisceau::app {
@@ -62,15 +61,33 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
     return;
   }
   const int columns = view.width != 0 ? view.width : map.width, rows = view.height != 0 ? view.height : map.height;
-  check_raster_pixels(columns, rows, output.max_pixels);
-  // Cairo's image surfaces, which write the PNG, stop at 32767 a side.
-  if (output.extension == ".png" && (columns > 32767 || rows > 32767))
-    throw InputError("--size", "a PNG is at most 32767 pixels a side (write a .pfm for larger rasters)");
+  const RasterFile file{output.path, output.extension, output.encoding};
+  check_raster(file, columns, rows, output.max_pixels);
   Progress progress("raster", "rows", std::size_t(rows), output.quiet);
   const Image image = rasterize(map, output.mode, view, print_warning, &progress);
   progress.finish();
-  write_file_atomically(output.path, [&](std::ostream& out) {
-    if (output.extension == ".png") write_png(image, out, output.encoding);
+  write_raster(file, image);
+}
+
+RasterFile raster_file(const Options& options) {
+  RasterFile file;
+  file.path = options.output();
+  file.extension = extension_of(file.path);
+  if (file.extension != ".png" && file.extension != ".pfm") throw InputError("-o", "expected a .png or .pfm file");
+  file.encoding = color_encoding(options, file.extension);
+  return file;
+}
+
+void check_raster(const RasterFile& file, long long columns, long long rows, long long max_pixels) {
+  check_raster_pixels(columns, rows, max_pixels);
+  // Cairo's image surfaces, which write the PNG, stop at 32767 a side.
+  if (file.extension == ".png" && (columns > 32767 || rows > 32767))
+    throw InputError("--size", "a PNG is at most 32767 pixels a side (write a .pfm for larger rasters)");
+}
+
+void write_raster(const RasterFile& file, const Image& image) {
+  write_file_atomically(file.path, [&](std::ostream& out) {
+    if (file.extension == ".png") write_png(image, out, file.encoding);
     else write_pfm(image, out);
   });
 }

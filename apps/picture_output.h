@@ -8,6 +8,7 @@
 
 #include "apps/options.h"
 #include "gmap/map_data.h"
+#include "render/image.h"
 #include "render/raster.h"
 #include "render/shading.h"
 
@@ -34,5 +35,20 @@ PictureOutput picture_output(const Options& options);
 
 // Draws `view` of `map` into the output file (whole, or not at all).
 void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view);
+
+// -o OUT.png|OUT.pfm and --linear, for the commands that trace rasters
+// (raytrace, beamtrace): an InputError naming the option when they do not fit.
+struct RasterFile {
+  std::string path, extension;  // extension lower case with its dot
+  ColorEncoding encoding = ColorEncoding::srgb;
+};
+RasterFile raster_file(const Options& options);
+
+// A columns x rows raster for `file` is refused before any work (exit 2)
+// beyond `max_pixels`, or beyond what a PNG can hold.
+void check_raster(const RasterFile& file, long long columns, long long rows, long long max_pixels);
+
+// Writes `image` to the file (whole, or not at all).
+void write_raster(const RasterFile& file, const Image& image);
 
 }  // namespace faisceau::app

@@ -29,6 +29,8 @@ int apex_orientation(const Apex& apex, const Vec3& a, const Vec3& b, const Vec3&
   return int(CGAL::orientation(exact(a), exact(b), exact(q), apex.point));
 }
 
+}  // namespace
+
 // The face plane: through corner 0 and the two corners spanning the
 // largest triangle with it (doubles only choose; the predicates stay exact).
 // Beyond kExhaustive corners, in linear time: b the corner farthest from
@@ -61,8 +63,6 @@ void spanning_corners(const std::vector<Vec3>& corners, std::size_t& b, std::siz
       }
     }
 }
-
-}  // namespace
 
 int Beam::apex_orientation(const Vec3& a, const Vec3& b, const Vec3& q) const {
   return faisceau::apex_orientation(apex_, a, b, q);

@@ -42,6 +42,11 @@ struct BeamClass {
   bool vertex_inside = false;
 };
 
+// The two corners b < c spanning a face's plane with corner 0, chosen in
+// doubles for conditioning (the largest triangle; beyond 16 corners, one of
+// at least half its area in linear time): the plane Beam tests against.
+void spanning_corners(const std::vector<Vec3>& corners, std::size_t& b, std::size_t& c);
+
 class Beam {
  public:
   // `corners`: the convex face (at least 3 points, planar). A beam is

@@ -24,18 +24,25 @@ class FilteredPlane {
  public:
   FilteredPlane() = default;
   // The plane through o spanned by e1 = a - o and e2 = b - o (a, b, o doubles).
-  FilteredPlane(const Vec3& o, const Vec3& a, const Vec3& b) : origin_(o) {
-    const Vec3 e1 = a - o, e2 = b - o;
-    usable_ = in_range(e1) && in_range(e2);
-    normal_ = {e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x};
-    terms_ = {std::fabs(e1.y * e2.z) + std::fabs(e1.z * e2.y), std::fabs(e1.z * e2.x) + std::fabs(e1.x * e2.z),
-              std::fabs(e1.x * e2.y) + std::fabs(e1.y * e2.x)};
+  FilteredPlane(const Vec3& o, const Vec3& a, const Vec3& b) : FilteredPlane(spanned(o, a - o, b - o)) {}
+  // The plane through o spanned by the doubles e1 and e2 themselves (fewer
+  // roundings than differences: the same bound holds).
+  static FilteredPlane spanned(const Vec3& o, const Vec3& e1, const Vec3& e2) {
+    FilteredPlane p;
+    p.origin_ = o;
+    p.usable_ = in_range(e1) && in_range(e2);
+    p.normal_ = {e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x};
+    p.terms_ = {std::fabs(e1.y * e2.z) + std::fabs(e1.z * e2.y), std::fabs(e1.z * e2.x) + std::fabs(e1.x * e2.z),
+                std::fabs(e1.x * e2.y) + std::fabs(e1.y * e2.x)};
+    return p;
   }
 
   // The sign of (q - o) · (e1 × e2) (exact), or 0 when the filter cannot tell.
-  int sign(const Vec3& q) const {
+  int sign(const Vec3& q) const { return direction_sign(q - origin_); }
+  // The sign of d · (e1 × e2) for a double vector d (a point's q - o above,
+  // or a direction itself), or 0 when the filter cannot tell.
+  int direction_sign(const Vec3& d) const {
     if (!usable_) return 0;
-    const Vec3 d = q - origin_;
     if (!in_range(d)) return 0;
     const double v = d.x * normal_.x + d.y * normal_.y + d.z * normal_.z;
     const double bound = 1e-14 * (std::fabs(d.x) * terms_.x + std::fabs(d.y) * terms_.y + std::fabs(d.z) * terms_.z);

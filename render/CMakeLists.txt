@@ -1,1 +1,1 @@
-faisceau_library(render PUBLIC faisceau_gmap PRIVATE PkgConfig::CAIRO embree Threads::Threads)
+faisceau_library(render PUBLIC faisceau_gmap PRIVATE faisceau_beams PkgConfig::CAIRO embree Threads::Threads)

@@ -113,6 +113,8 @@ struct RayTracer::Impl {
     std::vector<double> lit;
     std::vector<bool> seen;
     RaytraceCounts rays;
+    bool shadows = true;                     // false: lights unoccluded
+    std::vector<PathVertex>* path = nullptr;  // if set, radiance() records what it meets
   };
 
   ShadingMode mode = ShadingMode::lit;
@@ -279,18 +281,36 @@ struct RayTracer::Impl {
   glm::dvec3 radiance(Worker& w, const SightLine& line, double t_lo, int skip, int depth) const {
     Query q = query(line.origin, line.direction, t_lo, kInf, skip, true);
     const Hit hit = nearest(q, w.candidates);
-    if (hit.face < 0) return background;
+    if (hit.face < 0) {
+      if (w.path) w.path->push_back({-1, depth});
+      return background;
+    }
     const ShadingFace& face = faces[std::size_t(hit.face)].shading;
     if (depth == 0) w.seen[std::size_t(face.face)] = true;
-    if (mode == ShadingMode::flat) return face.color;
     const glm::dvec3 at = line.origin + hit.t * line.direction;
+    if (mode == ShadingMode::flat) {
+      if (w.path) w.path->push_back({hit.face, depth, at});
+      return face.color;
+    }
     for (std::size_t l = 0; l < lights.size(); ++l)
-      w.lit[l] = lit_by(w, at, line.direction, hit.face, lights[l]) ? 1 : 0;
-    glm::dvec3 color = local_color(face, at, line.direction, &w.lit, lights);
+      w.lit[l] = w.shadows && lit_by(w, at, line.direction, hit.face, lights[l]) ? 1 : 0;
+    if (w.path) record(w, hit.face, depth, at);
+    glm::dvec3 color = local_color(face, at, line.direction, w.shadows ? &w.lit : nullptr, lights);
     if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth);
     if (face.transmit > 0)
       color += face.transmit * secondary(w, snell_refracted(line, face, at), hit.face, depth);
     return color;
+  }
+
+  // The path vertex of a lit hit: its lights as bits, those from 64 on hashed.
+  static void record(Worker& w, int face, int depth, const glm::dvec3& at) {
+    PathVertex v{face, depth, at};
+    for (std::size_t l = 0; l < w.lit.size(); ++l) {
+      if (w.lit[l] == 0) continue;
+      if (l < 64) v.lit |= std::uint64_t(1) << l;
+      else v.lit_more = mix(v.lit_more + l);
+    }
+    w.path->push_back(v);
   }
 
   glm::dvec3 secondary(Worker& w, const SightLine& line, int from, int depth) const {
@@ -392,6 +412,31 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
 
 RayTracer::RayTracer(const Scene& scene, ShadingMode mode) : impl_(std::make_unique<Impl>(scene, mode)) {}
 RayTracer::~RayTracer() = default;
+
+struct RayTracer::Caster::State {
+  const Impl* tracer;
+  Impl::Worker worker;
+};
+
+RayTracer::Caster::Caster(const RayTracer& tracer, bool shadows) : state_(std::make_unique<State>()) {
+  state_->tracer = tracer.impl_.get();
+  Impl::Worker& w = state_->worker;
+  w.lit.assign(tracer.impl_->lights.size(), 0);
+  w.seen.assign(std::size_t(tracer.impl_->source_count), false);
+  w.shadows = shadows;
+}
+RayTracer::Caster::~Caster() = default;
+
+glm::dvec3 RayTracer::Caster::sample(int width, int height, const glm::dvec2& s, std::vector<PathVertex>* path) {
+  Impl::Worker& w = state_->worker;
+  if (path) path->clear();
+  w.path = path;
+  const glm::dvec3 color = state_->tracer->primary(w, width, height, s);
+  w.path = nullptr;
+  return color;
+}
+
+const RaytraceCounts& RayTracer::Caster::rays() const { return state_->worker.rays; }
 
 RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   if (s.spp < 1 || s.spp > kMaxSpp)

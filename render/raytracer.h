@@ -34,6 +34,9 @@
 #include <memory>
 #include <vector>
 
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
 #include "gmap/scene.h"
 #include "render/image.h"
 #include "render/shading.h"
@@ -60,6 +63,20 @@ struct RaytraceResult {
   RaytraceCounts rays;
 };
 
+// One step of what a sight line met, as RayTracer::Caster records it,
+// from the eye outwards in the order the tracer follows them (a face that
+// reflects and transmits: its reflected branch first): the scene face
+// (index into Scene::faces; -1: the line left the scene), the secondary
+// sight lines followed before it (0: from the eye), the point, and which
+// lights reach it (lit shading).
+struct PathVertex {
+  int face = -1;
+  int depth = 0;
+  glm::dvec3 point{0};
+  std::uint64_t lit = 0;       // bit l: light l < 64 reaches the point
+  std::uint64_t lit_more = 0;  // a hash of the lights from 64 on that reach it (0: none)
+};
+
 class RayTracer {
  public:
   // Triangulates the scene's faces and builds Embree's BVH; `mode` is what
@@ -72,6 +89,23 @@ class RayTracer {
 
   // Throws InputError ("--spp", "--size") on bad settings.
   RaytraceResult render(const RaytraceSettings& settings) const;
+
+  // Sight lines one at a time, for one thread: what the beam tracer
+  // (render/beam_tracer.h) casts its corner and centre rays with.
+  // `shadows` false: lights count as unoccluded (no shadow rays).
+  class Caster {
+   public:
+    explicit Caster(const RayTracer& tracer, bool shadows = true);
+    ~Caster();
+    // The colour seen through screen point s of a width × height image
+    // (as render() samples it); `path`, if given, gets what the line met.
+    glm::dvec3 sample(int width, int height, const glm::dvec2& s, std::vector<PathVertex>* path);
+    const RaytraceCounts& rays() const;
+
+   private:
+    struct State;
+    std::unique_ptr<State> state_;
+  };
 
  private:
   struct Impl;

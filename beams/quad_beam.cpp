@@ -1,0 +1,277 @@
+// Four-sided beams and Rule 1 (beams/quad_beam.h).
+//
+// Why each family's test is exact and sound:
+// - A side plane, or an edge-family plane, is {x : det(e1, e2, x - o) = 0}
+//   with o, e1, e2 doubles; a point's side is that determinant's sign
+//   (FilteredPlane, else Epeck on the exact differences), a direction's
+//   the sign of det(e1, e2, d).
+// - The beam's vertices are its apex (or origins) and the points where its
+//   lateral lines meet the cap. Against a plane through lateral line k
+//   (the edge family) a vertex on line j is on the side of its direction
+//   (perspective: det(d_k, E, t·d_j), t > 0) or of its origin (parallel:
+//   det(d, E, o_j - o_k)), so only doubles enter. Against a face's own
+//   plane, the cap points are the quotients X = P + t·d with
+//   t = n_C·(a_C - P) / n_C·d: their sides are signs of polynomials in the
+//   doubles, evaluated in interval arithmetic and, if that cannot decide,
+//   in Epeck.
+// - A plane with every beam vertex on its closed side s and every polygon
+//   corner on the closed side -s separates them but for points of the
+//   plane itself: at most a touching of zero area, which no pixel sees.
+#include "beams/quad_beam.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/FPU.h>
+#include <CGAL/Interval_nt.h>
+
+#include <cmath>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "beams/beam.h"
+#include "gmap/exact.h"
+
+namespace faisceau {
+namespace {
+
+ExactVector3 exact_vec(const Vec3& v) { return ExactVector3(v.x, v.y, v.z); }
+ExactVector3 exact_difference(const Vec3& a, const Vec3& b) { return exact_vec(a) - exact_vec(b); }
+
+// A three-vector of any number type, for the cap points' sides.
+template <class NT>
+struct V3 {
+  NT x, y, z;
+  V3 operator-(const V3& o) const { return {x - o.x, y - o.y, z - o.z}; }
+};
+template <class NT>
+V3<NT> cross(const V3<NT>& a, const V3<NT>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class NT>
+NT dot(const V3<NT>& a, const V3<NT>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class NT>
+V3<NT> v3(const Vec3& v) {
+  return {NT(v.x), NT(v.y), NT(v.z)};
+}
+
+// n_G·(P - a_G)·(n_C·d) + n_C·(a_C - P)·(n_G·d): the side, against the
+// plane G, of the point where the line P + t·d meets the plane C, times
+// the sign of n_C·d.
+template <class NT>
+NT cap_point_value(const FacePlane& g, const FacePlane& c, const Vec3& p, const Vec3& d) {
+  const V3<NT> ag = v3<NT>(g.a()), ac = v3<NT>(c.a()), P = v3<NT>(p), D = v3<NT>(d);
+  const V3<NT> ng = cross(v3<NT>(g.b()) - ag, v3<NT>(g.c()) - ag);
+  const V3<NT> nc = cross(v3<NT>(c.b()) - ac, v3<NT>(c.c()) - ac);
+  return dot(ng, P - ag) * dot(D, nc) + dot(ac - P, nc) * dot(ng, D);
+}
+
+int cap_point_side(const FacePlane& g, const FacePlane& c, const Vec3& p, const Vec3& d) {
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    const CGAL::Interval_nt<false> v = cap_point_value<CGAL::Interval_nt<false>>(g, c, p, d);
+    if (v.inf() > 0) return 1;
+    if (v.sup() < 0) return -1;
+  }
+  return int(CGAL::sign(cap_point_value<ExactFT>(g, c, p, d)));
+}
+
+// Folds one more vertex side into the side a set of vertices is on:
+// 0 so far none off the plane, `kBoth` once they are on both sides.
+constexpr int kBoth = 2;
+int fold_side(int so_far, int s) {
+  if (s == 0 || so_far == kBoth) return so_far;
+  if (so_far == 0) return s;
+  return so_far == s ? so_far : kBoth;
+}
+
+}  // namespace
+
+// ---- FacePlane -------------------------------------------------------------
+
+FacePlane::FacePlane(const Scene& scene, const Face& face) {
+  std::vector<Vec3> corners(face.corner_count);
+  for (std::uint32_t k = 0; k < face.corner_count; ++k) corners[k] = scene.corner(face, k);
+  std::size_t b = 1, c = 2;
+  spanning_corners(corners, b, c);
+  a_ = corners[0], b_ = corners[b], c_ = corners[c];
+  filter_ = FilteredPlane(a_, b_, c_);
+  // A sign, not a decision near zero: the spanning triangle's normal is
+  // within a small angle of the face's, or of its opposite.
+  normal_sign_ = glm::dot(glm::cross(b_ - a_, c_ - a_), face.normal) >= 0 ? 1 : -1;
+}
+
+int FacePlane::side(const Vec3& q) const {
+  if (const int s = filter_.sign(q)) return s;
+  using P = CGAL::Epick::Point_3;
+  return int(CGAL::orientation(P(a_.x, a_.y, a_.z), P(b_.x, b_.y, b_.z), P(c_.x, c_.y, c_.z), P(q.x, q.y, q.z)));
+}
+
+int FacePlane::direction_side(const Vec3& d) const {
+  if (const int s = filter_.direction_sign(d)) return s;
+  return int(CGAL::sign(CGAL::determinant(exact_difference(b_, a_), exact_difference(c_, a_), exact_vec(d))));
+}
+
+bool convex_polygon(const Vec3* corners, std::uint32_t count, const Vec3& normal) {
+  if (count <= 3) return true;
+  int axis = 0;  // dropped: the normal's largest component
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(normal[i]) > std::fabs(normal[axis])) axis = i;
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  using P2 = CGAL::Epick::Point_2;
+  const auto at = [&](std::uint32_t k) { return P2(corners[k % count][u], corners[k % count][v]); };
+  int turn = 0;
+  for (std::uint32_t k = 0; k < count && turn != kBoth; ++k)
+    turn = fold_side(turn, int(CGAL::orientation(at(k), at(k + 1), at(k + 2))));
+  return turn != kBoth;
+}
+
+bool segment_crosses(const Vec3& p, const Vec3& q, const Vec3* corners, std::uint32_t count,
+                     const FacePlane& plane) {
+  const int sp = plane.side(p), sq = plane.side(q);
+  if (sp == 0 || sq == 0 || sp == sq) return false;
+  using P3 = CGAL::Epick::Point_3;
+  const P3 a(p.x, p.y, p.z), b(q.x, q.y, q.z);
+  int turn = 0;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    const Vec3& c = corners[k];
+    const Vec3& d = corners[(k + 1) % count];
+    const int o = int(CGAL::orientation(a, b, P3(c.x, c.y, c.z), P3(d.x, d.y, d.z)));
+    if (o == 0) return false;
+    turn = fold_side(turn, o);
+    if (turn == kBoth) return false;
+  }
+  return true;
+}
+
+// ---- QuadBeam --------------------------------------------------------------
+
+int QuadBeam::SidePlane::side(const Vec3& q) const {
+  if (const int s = filter.sign(q)) return s;
+  return int(CGAL::sign(CGAL::determinant(exact_vec(e1), exact_vec(e2), exact_difference(q, o))));
+}
+
+int QuadBeam::SidePlane::direction_side(const Vec3& d) const {
+  if (const int s = filter.direction_sign(d)) return s;
+  return int(CGAL::sign(CGAL::determinant(exact_vec(e1), exact_vec(e2), exact_vec(d))));
+}
+
+QuadBeam::SidePlane QuadBeam::spanned(const Vec3& o, const Vec3& e1, const Vec3& e2) {
+  return {o, e1, e2, FilteredPlane::spanned(o, e1, e2), 0};
+}
+
+QuadBeam QuadBeam::from_apex(const Vec3& apex, const std::array<Vec3, 4>& directions) {
+  QuadBeam b;
+  b.origins_.fill(apex);
+  b.directions_ = directions;
+  b.build_sides();
+  return b;
+}
+
+QuadBeam QuadBeam::parallel(const std::array<Vec3, 4>& origins, const Vec3& direction) {
+  QuadBeam b;
+  b.perspective_ = false;
+  b.origins_ = origins;
+  b.directions_.fill(direction);
+  b.build_sides();
+  return b;
+}
+
+void QuadBeam::build_sides() {
+  for (int k = 0; k < 4 && !degenerate_; ++k) {
+    const int k1 = (k + 1) % 4, k2 = (k + 2) % 4, k3 = (k + 3) % 4;
+    SidePlane& p = sides_[k];
+    int s2, s3;
+    if (perspective_) {
+      p = spanned(apex(), directions_[k], directions_[k1]);
+      s2 = p.direction_side(directions_[k2]);
+      s3 = p.direction_side(directions_[k3]);
+    } else {
+      p = spanned(origins_[k], directions_[k], origins_[k1] - origins_[k]);
+      s2 = p.side(origins_[k2]);
+      s3 = p.side(origins_[k3]);
+    }
+    // Convex: the two other lines strictly on one side of each side plane.
+    degenerate_ = s2 == 0 || s3 != s2;
+    p.inside = s2;
+  }
+}
+
+bool QuadBeam::close_at(const FacePlane& plane) {
+  if (degenerate_) return false;
+  const int inside = perspective_ ? plane.side(apex()) : -plane.direction_side(directions_[0]);
+  if (inside == 0) return false;
+  for (int k = 0; k < 4; ++k) {
+    if (plane.direction_side(directions_[k]) != -inside) return false;
+    if (!perspective_ && plane.side(origins_[k]) != inside) return false;
+  }
+  cap_ = &plane;
+  cap_inside_ = inside;
+  return true;
+}
+
+bool QuadBeam::outside_sides(const Vec3* corners, std::uint32_t count) const {
+  if (degenerate_) return false;
+  for (const SidePlane& p : sides_) {
+    bool out = true;
+    for (std::uint32_t v = 0; v < count && out; ++v) out = p.side(corners[v]) * p.inside <= 0;
+    if (out) return true;
+  }
+  return false;
+}
+
+int QuadBeam::beam_side_of_edge_plane(const SidePlane& p, int k) const {
+  int side = 0;
+  for (int j = 0; j < 4; ++j)
+    if (j != k) side = fold_side(side, perspective_ ? p.direction_side(directions_[j]) : p.side(origins_[j]));
+  return side == kBoth ? 0 : side;
+}
+
+int QuadBeam::beam_side_of(const FacePlane& plane) const {
+  int side = 0;
+  if (perspective_) side = fold_side(side, plane.side(apex()));
+  for (int k = 0; k < 4 && side != kBoth; ++k) {
+    if (!perspective_) side = fold_side(side, plane.side(origins_[k]));
+    // cap_point_side is the side times sign(n_C·d) = -cap_inside_.
+    side = fold_side(side, -cap_inside_ * cap_point_side(plane, *cap_, origins_[k], directions_[k]));
+  }
+  return side == kBoth ? 0 : side;
+}
+
+Separation QuadBeam::separate(const Vec3* corners, std::uint32_t count, const FacePlane* plane,
+                              bool touching_cap) const {
+  if (degenerate_) return Separation::none;
+  if (cap_) {
+    bool beyond = true, strictly = false;
+    for (std::uint32_t v = 0; v < count && beyond; ++v) {
+      const int s = cap_->side(corners[v]) * cap_inside_;
+      beyond = s <= 0;
+      strictly |= s < 0;
+    }
+    if (beyond && (strictly || touching_cap)) return Separation::cap;
+  }
+  const std::uint32_t edges = count == 2 ? 1 : count;
+  for (int k = 0; k < 4; ++k)
+    for (std::uint32_t i = 0; i < edges; ++i) {
+      const Vec3 e = corners[(i + 1) % count] - corners[i];
+      if (e == Vec3(0)) continue;
+      const SidePlane p = spanned(origins_[k], directions_[k], e);
+      const int beam = beam_side_of_edge_plane(p, k);
+      if (beam == 0) continue;
+      bool apart = true;
+      for (std::uint32_t v = 0; v < count && apart; ++v) apart = p.side(corners[v]) * beam <= 0;
+      if (apart) return Separation::edge;
+    }
+  if (plane && cap_) {
+    const int beam = beam_side_of(*plane);
+    if (beam != 0) {
+      bool apart = true;
+      for (std::uint32_t v = 0; v < count && apart; ++v) apart = plane->side(corners[v]) * beam <= 0;
+      if (apart) return Separation::face;
+    }
+  }
+  return Separation::none;
+}
+
+}  // namespace faisceau

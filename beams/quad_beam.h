@@ -1,0 +1,133 @@
+// The four-sided beams of the pyramidal beam tracer (SEED-NOTES section 2;
+// thesis ch. 3): the sight lines through the four corners of a screen
+// rectangle, or the lines from a light to the four corner hits of such a
+// beam on a face, closed at a face's plane; and Rule 1 — a plane with the
+// whole beam on one side and the whole face on the other shows the face
+// outside the beam — with the four plane families the thesis kept.
+//
+// A beam is given by doubles: four lateral lines in order around it, from
+// one apex along four directions (perspective) or from four origins along
+// one direction (orthographic). Every side decision is exact on those
+// doubles (FilteredPlane, then CGAL's exact predicates), with no
+// tolerance. A beam built on rounded sight directions or rounded hit
+// points is the beam of those doubles: it differs from the real-number
+// pyramid they approximate by that rounding (relative 2^-52), never by a
+// tolerance. No CGAL in this header.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "beams/filtered_plane.h"
+#include "gmap/scene.h"
+
+namespace faisceau {
+
+// A scene face's plane, through corner 0 and its spanning corners
+// (beams/beam.h), with exact sides against it.
+class FacePlane {
+ public:
+  FacePlane() = default;
+  FacePlane(const Scene& scene, const Face& face);
+
+  // The sign of orientation(a, b, c, q), exactly.
+  int side(const Vec3& q) const;
+  // The sign of d · ((b - a) × (c - a)), exactly.
+  int direction_side(const Vec3& d) const;
+  // +1 when side() is positive on the side the face's normal points to,
+  // -1 when negative (a concave face's spanning corners may turn the other way).
+  int normal_sign() const { return normal_sign_; }
+  const Vec3& a() const { return a_; }
+  const Vec3& b() const { return b_; }
+  const Vec3& c() const { return c_; }
+
+ private:
+  Vec3 a_{0, 0, 0}, b_{0, 0, 0}, c_{0, 0, 0};
+  FilteredPlane filter_;
+  int normal_sign_ = 1;
+};
+
+// Whether a planar polygon is convex: no two of its turns, seen along its
+// normal's largest axis, have opposite signs (exact on the projected doubles).
+bool convex_polygon(const Vec3* corners, std::uint32_t count, const Vec3& normal);
+
+// Whether the open segment from p to q crosses the interior of a convex
+// polygon in `plane`: p and q strictly on either side of the plane, and
+// the line pq strictly inside every edge's plane through it. Exact.
+bool segment_crosses(const Vec3& p, const Vec3& q, const Vec3* corners, std::uint32_t count, const FacePlane& plane);
+
+// Rule 1's plane families, in the order QuadBeam tries them (the thesis's
+// hit counts put the edge family first; its order changed run time by
+// under 8 %, and here the side planes also build the lists sub-beams
+// inherit, so they come first).
+enum class Separation : std::uint8_t {
+  none,  // no plane of the families shows the polygon apart
+  side,  // one of the beam's four side planes
+  cap,   // the plane the beam is closed at: the polygon beyond it
+  edge,  // through a lateral edge e of the beam, parallel to an edge E of the polygon (normal E × e)
+  face,  // the polygon's own plane: the whole beam on one side
+};
+constexpr int kSeparationFamilies = 4;  // side, cap, edge, face
+
+class QuadBeam {
+ public:
+  // Lines from `apex` along directions[k], in order around the beam.
+  static QuadBeam from_apex(const Vec3& apex, const std::array<Vec3, 4>& directions);
+  // Lines from origins[k] along `direction`, in order around the beam.
+  static QuadBeam parallel(const std::array<Vec3, 4>& origins, const Vec3& direction);
+
+  // The side planes do not bound a convex four-sided beam (directions in
+  // one plane, or their quad not convex once rounded): no plane of a
+  // degenerate beam rejects anything.
+  bool degenerate() const { return degenerate_; }
+  bool perspective() const { return perspective_; }
+  const Vec3& apex() const { return origins_[0]; }
+  const std::array<Vec3, 4>& origins() const { return origins_; }
+  const std::array<Vec3, 4>& directions() const { return directions_; }
+
+  // Closes the beam at a face's plane, keeping the apex's side (parallel:
+  // the side the lines come from). False, the beam left open, unless the
+  // apex (every origin) is strictly on one side and every lateral line
+  // meets the plane strictly ahead.
+  bool close_at(const FacePlane& plane);
+  bool closed() const { return cap_ != nullptr; }
+
+  // Rule 1 with the side planes: every corner outside one of them, or on it.
+  bool outside_sides(const Vec3* corners, std::uint32_t count) const;
+
+  // The first family among cap, edge and face with a plane that shows the
+  // polygon (or segment: count 2) apart from the closed beam, or none.
+  // `plane`: the polygon's own (the face family; nullptr skips it).
+  // `touching_cap`: a polygon lying in the cap's plane is apart (a shadow
+  // beam: the open segment to the light leaves the plane at once) or not
+  // (a sight beam: a face in the plane of the face hit may tie with it).
+  Separation separate(const Vec3* corners, std::uint32_t count, const FacePlane* plane, bool touching_cap) const;
+
+ private:
+  // The plane through o spanned by the doubles e1 and e2, with the beam on
+  // the side `inside` (+1 or -1).
+  struct SidePlane {
+    Vec3 o, e1, e2;
+    FilteredPlane filter;
+    int inside = 0;
+    int side(const Vec3& q) const;            // sign of det(e1, e2, q - o), exactly
+    int direction_side(const Vec3& d) const;  // sign of det(e1, e2, d), exactly
+  };
+  static SidePlane spanned(const Vec3& o, const Vec3& e1, const Vec3& e2);
+  void build_sides();
+  // The side of the beam's vertices against a plane through lateral line k
+  // spanned by its direction and `along` (+1, -1; 0: no one side).
+  int beam_side_of_edge_plane(const SidePlane& p, int k) const;
+  // The side of the beam's vertices against `plane` (the face family).
+  int beam_side_of(const FacePlane& plane) const;
+
+  bool perspective_ = true;
+  std::array<Vec3, 4> origins_{};     // perspective: the apex, four times
+  std::array<Vec3, 4> directions_{};  // parallel: the direction, four times
+  std::array<SidePlane, 4> sides_{};  // side k through lines k and k + 1
+  bool degenerate_ = false;
+  const FacePlane* cap_ = nullptr;  // the plane it is closed at (not owned)
+  int cap_inside_ = 0;
+};
+
+}  // namespace faisceau

@@ -1,0 +1,440 @@
+#include "render/beam_tracer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <glm/geometric.hpp>
+
+#include "beams/scene_grid.h"
+#include "gmap/diagnostics.h"
+#include "gmap/progress.h"
+#include "render/ray_lattice.h"
+#include "render/raytracer.h"
+
+namespace faisceau {
+namespace {
+
+constexpr int kTile = 16;    // pixels per tile side
+constexpr int kMaxSub = 16;  // the finest limit: 16 × 16 sub-pixels
+constexpr int kLevels = 12;  // windows nest at most 5 + 4 deep (16 px to 1 px, then 1/16)
+constexpr std::size_t kLitBits = 64;  // lights whose shadows beams judge (CornerRay::lit)
+constexpr std::uint64_t kCentreKey = std::uint64_t(1) << 63;
+constexpr int kUnknown = -2;  // no face proven seen over a window
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  std::uint64_t z = h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// A window: the lattice points [x0, x1] × [y0, y1] and the screen
+// rectangle they span; corners in order around it.
+struct Window {
+  int x0, y0, x1, y1;
+  std::array<std::array<int, 2>, 4> corners() const { return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}}; }
+};
+
+// What the tests need of a scene face.
+struct FaceInfo {
+  FacePlane plane;
+  bool convex = true;
+  bool unseen = false;  // culled, and the eye on or behind its plane: no primary sight line meets it
+};
+
+}  // namespace
+
+struct BeamTracer::Impl {
+  const Scene& scene;
+  ShadingMode mode;
+  RayTracer tracer;
+  SceneGrid grid;
+  ShadingCamera camera;
+  std::vector<FaceInfo> faces;
+  std::vector<Vec3> corner_points;  // every face's corners, contiguous from Face::first_corner
+  double sweep_reach = 1;           // tile sweeps: polygon corners at eye + reach·direction, beyond the grid
+
+  Impl(const Scene& s, ShadingMode m);
+
+  const Vec3* corners_of(std::uint32_t f) const { return &corner_points[scene.faces[f].first_corner]; }
+  std::uint32_t count_of(std::uint32_t f) const { return scene.faces[f].corner_count; }
+
+  // One render's shared state.
+  struct Job {
+    const BeamTraceSettings& settings;
+    int width, height, sub;
+    Image& image;
+    RayLattice lattice;
+  };
+
+  // What each thread keeps apart.
+  struct Worker {
+    RayTracer::Caster caster;
+    RayLattice::TileStore store;
+    FaceMailbox mailbox;
+    std::vector<PathVertex> path;
+    // Per window level: the faces its side planes keep; per light, its
+    // shadow pyramid's candidates, and whether they are for this window.
+    std::array<std::vector<std::uint32_t>, kLevels> lists;
+    std::array<std::vector<std::vector<std::uint32_t>>, kLevels> shadow;
+    std::array<std::vector<char>, kLevels> shadow_ready;
+    bool shadows;
+    BeamTraceStats stats;
+    std::vector<std::uint64_t> cast;
+    RayLattice::Cast cast_corner;
+
+    Worker(const Impl& impl, Job& job);
+  };
+
+  SightLine sight(const Job& job, int X, int Y) const {
+    return sight_line(camera, job.width, job.height, {double(X) / job.sub, double(Y) / job.sub});
+  }
+  void cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) const;
+  const CornerRay& corner(Job& job, Worker& w, int X, int Y) const {
+    return job.lattice.get(w.store, X, Y, w.cast_corner);
+  }
+  QuadBeam beam_of(const Job& job, const Window& win) const;
+
+  void tile(Job& job, Worker& w, int tx, int ty) const;
+  void window(Job& job, Worker& w, const Window& win, int level, int proven, bool inherit_shadows) const;
+  bool sight_uniform(Worker& w, QuadBeam& beam, int face, const std::vector<std::uint32_t>& list) const;
+  bool lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
+                      bool inherit) const;
+  void sweep(Worker& w, const ConvexBeam& convex, const QuadBeam& beam, int skip, bool sight,
+             std::vector<std::uint32_t>& out) const;
+  void keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam,
+                   std::vector<std::uint32_t>& out) const;
+  void paint(Job& job, Worker& w, const Window& win, const std::array<const CornerRay*, 4>& c) const;
+  void add(Job& job, const Window& win, const glm::dvec3& color) const;
+};
+
+BeamTracer::Impl::Impl(const Scene& s, ShadingMode m) : scene(s), mode(m), tracer(s, m), grid(s) {
+  camera = shading_camera(scene.camera);
+  corner_points.resize(scene.corners.size());
+  for (std::size_t i = 0; i < scene.corners.size(); ++i) corner_points[i] = scene.points[scene.corners[i]];
+  faces.resize(scene.faces.size());
+  for (std::size_t i = 0; i < scene.faces.size(); ++i) {
+    const Face& f = scene.faces[i];
+    FaceInfo& info = faces[i];
+    info.plane = FacePlane(scene, f);
+    info.convex = convex_polygon(corners_of(std::uint32_t(i)), f.corner_count, f.normal);
+    if (scene.objects[std::size_t(f.object)].backfaces == Backfaces::culled) {
+      const int front = camera.orthographic ? -info.plane.direction_side(camera.f) : info.plane.side(camera.eye);
+      info.unseen = front * info.plane.normal_sign() <= 0;
+    }
+  }
+  const GridBox box = grid.bounds();
+  sweep_reach = 1 + glm::length(box.hi - box.lo) + glm::length(camera.eye - box.lo);
+}
+
+BeamTracer::Impl::Worker::Worker(const Impl& impl, Job& job)
+    : caster(impl.tracer, job.settings.shadows), store(job.lattice.tile_store()),
+      mailbox(impl.scene.faces.size()), shadows(job.settings.shadows) {
+  for (int l = 0; l < kLevels; ++l) {
+    shadow[l].resize(impl.scene.lights.size());
+    shadow_ready[l].assign(impl.scene.lights.size(), 0);
+  }
+  cast_corner = [this, &impl, &job](int X, int Y, CornerRay& ray) { impl.cast(job, *this, X, Y, ray); };
+}
+
+void BeamTracer::Impl::cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) const {
+  ray.color = w.caster.sample(job.width, job.height, {double(X) / job.sub, double(Y) / job.sub}, &w.path);
+  const PathVertex& first = w.path.front();
+  ray.face = first.face;
+  ray.point = first.point;
+  ray.lit = first.lit;
+  // The rest of the path, and the lights beyond the 64 the beams judge.
+  std::uint64_t h = mix(0, first.lit_more);
+  for (std::size_t k = 1; k < w.path.size(); ++k) {
+    const PathVertex& v = w.path[k];
+    h = mix(mix(mix(mix(h, std::uint64_t(std::int64_t(v.face))), std::uint64_t(v.depth)), v.lit), v.lit_more);
+  }
+  ray.signature = h;
+  ++w.stats.corner_rays;
+  if (job.settings.record_rays)
+    w.cast.push_back(std::uint64_t(Y) * std::uint64_t(job.width * job.sub + 1) + std::uint64_t(X));
+}
+
+QuadBeam BeamTracer::Impl::beam_of(const Job& job, const Window& win) const {
+  std::array<Vec3, 4> v;
+  const auto corners = win.corners();
+  for (int k = 0; k < 4; ++k) {
+    const SightLine line = sight(job, corners[k][0], corners[k][1]);
+    v[k] = camera.orthographic ? line.origin : line.direction;
+  }
+  return camera.orthographic ? QuadBeam::parallel(v, camera.f) : QuadBeam::from_apex(camera.eye, v);
+}
+
+void BeamTracer::Impl::sweep(Worker& w, const ConvexBeam& convex, const QuadBeam& beam, int skip, bool sight,
+                             std::vector<std::uint32_t>& out) const {
+  ++w.stats.sweeps;
+  w.mailbox.clear();
+  grid.for_each_cell(convex, [&](std::uint32_t cell) {
+    ++w.stats.voxels;
+    grid.offer_faces(cell, w.mailbox, [&](std::uint32_t g) {
+      if (int(g) == skip) return;
+      if (sight && faces[g].unseen) {
+        ++w.stats.culled;
+        return;
+      }
+      if (beam.outside_sides(corners_of(g), count_of(g))) {
+        ++w.stats.rejections[0];
+        return;
+      }
+      out.push_back(g);
+    });
+  });
+}
+
+void BeamTracer::Impl::keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam,
+                                   std::vector<std::uint32_t>& out) const {
+  out.clear();
+  for (const std::uint32_t g : in) {
+    if (beam.outside_sides(corners_of(g), count_of(g))) ++w.stats.rejections[0];
+    else out.push_back(g);
+  }
+}
+
+void BeamTracer::Impl::tile(Job& job, Worker& w, int tx, int ty) const {
+  const int sub = job.sub;
+  const Window win{tx * kTile * sub, ty * kTile * sub, std::min((tx + 1) * kTile, job.width) * sub,
+                   std::min((ty + 1) * kTile, job.height) * sub};
+  job.lattice.begin_tile(w.store, win.x0, win.y0);
+  // The tile's beam to the grid's far end: the sweep's superset of what
+  // any of its windows may see.
+  const QuadBeam beam = beam_of(job, win);
+  std::vector<Vec3> polygon;
+  for (const auto& c : win.corners()) {
+    const SightLine line = sight(job, c[0], c[1]);
+    polygon.push_back(camera.orthographic ? line.origin : camera.eye + sweep_reach * line.direction);
+  }
+  const ConvexBeam convex = camera.orthographic ? ConvexBeam::along(camera.f, polygon, BeamExtent::whole)
+                                                : ConvexBeam::from_apex(camera.eye, polygon, BeamExtent::whole);
+  w.lists[0].clear();
+  sweep(w, convex, beam, -1, true, w.lists[0]);
+  window(job, w, win, 0, kUnknown, false);
+}
+
+bool BeamTracer::Impl::sight_uniform(Worker& w, QuadBeam& beam, int face, const std::vector<std::uint32_t>& list) const {
+  ++w.stats.beam_tests;
+  if (face >= 0) {
+    const FaceInfo& f = faces[std::size_t(face)];
+    if (!beam.close_at(f.plane)) return false;
+    if (!f.convex) {  // its own edges must stay out of the beam
+      const Vec3* c = corners_of(std::uint32_t(face));
+      const std::uint32_t n = count_of(std::uint32_t(face));
+      for (std::uint32_t k = 0; k < n; ++k) {
+        const Vec3 edge[2] = {c[k], c[(k + 1) % n]};
+        if (!beam.outside_sides(edge, 2) && beam.separate(edge, 2, nullptr, false) == Separation::none) return false;
+      }
+    }
+  }
+  for (const std::uint32_t g : list) {
+    if (int(g) == face) continue;
+    const Separation s = beam.separate(corners_of(g), count_of(g), &faces[g].plane, false);
+    if (s == Separation::none) return false;
+    ++w.stats.rejections[std::size_t(s) - 1];
+  }
+  return true;
+}
+
+bool BeamTracer::Impl::lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
+                                      bool inherit) const {
+  for (int k = 1; k < 4; ++k)
+    if (c[k]->lit != c[0]->lit) return false;
+  if (!w.shadows) return true;
+  if (scene.lights.size() > kLitBits) return false;  // beyond what CornerRay::lit holds: rays decide, at the limit
+  const FacePlane& plane = faces[std::size_t(face)].plane;
+  const int eye_side = camera.orthographic ? -plane.direction_side(camera.f) : plane.side(camera.eye);
+  for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+    const Vec3& light = scene.lights[l].position;
+    const bool lit = (c[0]->lit >> l) & 1;
+    const int light_side = plane.side(light);
+    if (light_side == 0 || light_side != eye_side) {  // behind the face: never lit
+      if (lit) return false;
+      continue;
+    }
+    ++w.stats.shadow_beams;
+    std::array<Vec3, 4> to;
+    std::vector<Vec3> base(4);
+    for (int k = 0; k < 4; ++k) to[k] = c[k]->point - light, base[k] = c[k]->point;
+    QuadBeam pyramid = QuadBeam::from_apex(light, to);
+    if (!pyramid.close_at(plane)) return false;
+    std::vector<std::uint32_t>& list = w.shadow[level][l];
+    list.clear();
+    if (inherit && w.shadow_ready[level - 1][l]) {
+      keep_inside(w, w.shadow[level - 1][l], pyramid, list);
+    } else {
+      sweep(w, ConvexBeam::from_apex(light, base, BeamExtent::front), pyramid, face, false, list);
+    }
+    w.shadow_ready[level][l] = 1;
+    if (lit) {  // nothing but the face in the pyramid
+      for (const std::uint32_t g : list) {
+        const Separation s = pyramid.separate(corners_of(g), count_of(g), &faces[g].plane, true);
+        if (s == Separation::none) return false;
+        ++w.stats.rejections[std::size_t(s) - 1];
+      }
+    } else {  // one convex face across all four lines to the light
+      const bool hidden = std::any_of(list.begin(), list.end(), [&](std::uint32_t g) {
+        if (!faces[g].convex) return false;
+        for (int k = 0; k < 4; ++k)
+          if (!segment_crosses(c[k]->point, light, corners_of(g), count_of(g), faces[g].plane)) return false;
+        return true;
+      });
+      if (!hidden) return false;
+    }
+  }
+  return true;
+}
+
+void BeamTracer::Impl::add(Job& job, const Window& win, const glm::dvec3& color) const {
+  const int sub = job.sub;
+  if (win.x1 - win.x0 <= sub && win.y1 - win.y0 <= sub) {  // within one pixel: its share of it
+    const double share = double((win.x1 - win.x0) * (win.y1 - win.y0)) / double(sub * sub);
+    job.image.at(win.x0 / sub, win.y0 / sub) += share * color;
+    return;
+  }
+  for (int y = win.y0 / sub; y < win.y1 / sub; ++y)
+    for (int x = win.x0 / sub; x < win.x1 / sub; ++x) job.image.at(x, y) = color;
+}
+
+void BeamTracer::Impl::paint(Job& job, Worker& w, const Window& win, const std::array<const CornerRay*, 4>& c) const {
+  const int sub = job.sub;
+  const bool within_pixel = win.x1 - win.x0 <= sub && win.y1 - win.y0 <= sub;
+  if (mode == ShadingMode::flat || within_pixel) {
+    add(job, win, (c[0]->color + c[1]->color + c[2]->color + c[3]->color) / 4.0);
+    return;
+  }
+  // Lit, several pixels: each from its own corner rays.
+  for (int y = win.y0; y < win.y1; y += sub)
+    for (int x = win.x0; x < win.x1; x += sub) {
+      const glm::dvec3 sum = corner(job, w, x, y).color + corner(job, w, x + sub, y).color +
+                             corner(job, w, x + sub, y + sub).color + corner(job, w, x, y + sub).color;
+      job.image.at(x / sub, y / sub) = sum / 4.0;
+    }
+}
+
+void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, int level, int proven,
+                              bool inherit_shadows) const {
+  ++w.stats.windows;
+  const int sub = job.sub;
+  std::array<const CornerRay*, 4> c;
+  const auto corners = win.corners();
+  for (int k = 0; k < 4; ++k) c[k] = &corner(job, w, corners[k][0], corners[k][1]);
+  QuadBeam beam = beam_of(job, win);
+  if (proven == kUnknown && level > 0) keep_inside(w, w.lists[level - 1], beam, w.lists[level]);
+  std::fill(w.shadow_ready[level].begin(), w.shadow_ready[level].end(), 0);
+
+  const int face = c[0]->face;
+  bool same_face = true, same_path = true;
+  for (int k = 1; k < 4; ++k) {
+    same_face &= c[k]->face == face;
+    same_path &= c[k]->signature == c[0]->signature;
+  }
+  // seen: every sight line of the window sees `face` first (proven by an
+  // enclosing window, or by this one's beam).
+  const bool seen = same_face && (proven == face || (proven == kUnknown && sight_uniform(w, beam, face, w.lists[level])));
+  const bool uniform = seen && same_path &&
+                       (mode == ShadingMode::flat || face < 0 || lights_uniform(w, c, face, level, inherit_shadows));
+  if (uniform) {
+    ++w.stats.uniform;
+    paint(job, w, win, c);
+    return;
+  }
+  if (win.x1 - win.x0 == 1 && win.y1 - win.y0 == 1) {  // the limit: four corners and the centre
+    ++w.stats.limit;
+    ++w.stats.centre_rays;
+    const glm::dvec3 centre =
+        w.caster.sample(job.width, job.height, {(win.x0 + 0.5) / sub, (win.y0 + 0.5) / sub}, nullptr);
+    if (job.settings.record_rays)
+      w.cast.push_back(kCentreKey + std::uint64_t(win.y0) * std::uint64_t(job.width * sub + 1) + std::uint64_t(win.x0));
+    add(job, win, (c[0]->color + c[1]->color + c[2]->color + c[3]->color) / 8.0 + centre / 2.0);
+    return;
+  }
+  // Split: whole pixels while the window is wider or taller than one, then quarters.
+  const auto cut = [&](int lo, int hi) {
+    const int length = hi - lo;
+    if (win.x1 - win.x0 > sub || win.y1 - win.y0 > sub) return length > sub ? lo + length / sub / 2 * sub : -1;
+    return lo + length / 2;
+  };
+  const int cx = cut(win.x0, win.x1), cy = cut(win.y0, win.y1);
+  std::array<Window, 4> children;
+  int n = 0;
+  for (int j = 0; j < (cy < 0 ? 1 : 2); ++j)
+    for (int i = 0; i < (cx < 0 ? 1 : 2); ++i)
+      children[n++] = {cx < 0 ? win.x0 : i == 0 ? win.x0 : cx, cy < 0 ? win.y0 : j == 0 ? win.y0 : cy,
+                       cx < 0 ? win.x1 : i == 0 ? cx : win.x1, cy < 0 ? win.y1 : j == 0 ? cy : win.y1};
+  // A proof holds for every part of the window, whatever its corner rays say.
+  const int child_proven = proven != kUnknown ? proven : seen ? face : kUnknown;
+  for (int k = 0; k < n; ++k) window(job, w, children[k], level + 1, child_proven, child_proven != kUnknown);
+}
+
+BeamTracer::BeamTracer(const Scene& scene, ShadingMode mode) : impl_(std::make_unique<Impl>(scene, mode)) {}
+BeamTracer::~BeamTracer() = default;
+
+void check_max_sub(int max_sub) {
+  if (max_sub < 1 || max_sub > kMaxSub || (max_sub & (max_sub - 1)) != 0)
+    throw InputError("--max-sub", "must be a power of two from 1 to " + std::to_string(kMaxSub) + ", got " +
+                                      std::to_string(max_sub));
+}
+
+int BeamTracer::tile_count(int width, int height) { return ((width + kTile - 1) / kTile) * ((height + kTile - 1) / kTile); }
+
+BeamTraceResult BeamTracer::render(const BeamTraceSettings& s) const {
+  check_max_sub(s.max_sub);
+  const Impl& impl = *impl_;
+  const int W = s.width > 0 ? s.width : impl.scene.camera.width;
+  const int H = s.height > 0 ? s.height : impl.scene.camera.height;
+  BeamTraceResult result;
+  result.image = Image(W, H);
+  Impl::Job job{s, W, H, s.max_sub, result.image, RayLattice(W, H, s.max_sub, kTile)};
+  const int tiles_x = (W + kTile - 1) / kTile, tiles = tiles_x * ((H + kTile - 1) / kTile);
+  const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int count = std::max(1, std::min(s.threads > 0 ? s.threads : hardware, tiles));
+  std::vector<std::unique_ptr<Impl::Worker>> workers;
+  for (int i = 0; i < count; ++i) workers.push_back(std::make_unique<Impl::Worker>(impl, job));
+  std::atomic<int> next{0};
+  std::mutex lock;
+  std::exception_ptr failure;
+  auto work = [&](Impl::Worker& w) {
+    try {
+      for (int t = next++; t < tiles; t = next++) {
+        impl.tile(job, w, t % tiles_x, t / tiles_x);
+        if (s.progress) {
+          const std::lock_guard<std::mutex> guard(lock);
+          s.progress->advance();
+        }
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> guard(lock);
+      if (!failure) failure = std::current_exception();
+      next = tiles;  // the others stop too
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 1; i < count; ++i) threads.emplace_back(work, std::ref(*workers[std::size_t(i)]));
+  work(*workers[0]);
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  BeamTraceStats& total = result.stats;
+  for (const auto& w : workers) {
+    const BeamTraceStats& a = w->stats;
+    total.corner_rays += a.corner_rays, total.centre_rays += a.centre_rays;
+    total.windows += a.windows, total.uniform += a.uniform, total.limit += a.limit;
+    total.beam_tests += a.beam_tests, total.shadow_beams += a.shadow_beams;
+    total.sweeps += a.sweeps, total.voxels += a.voxels, total.culled += a.culled;
+    for (int f = 0; f < kSeparationFamilies; ++f) total.rejections[f] += a.rejections[f];
+    const RaytraceCounts& rays = w->caster.rays();
+    total.shadow_rays += rays.shadow, total.secondary_rays += rays.secondary;
+    total.rays_per_thread.push_back(rays.primary);
+    result.cast.insert(result.cast.end(), w->cast.begin(), w->cast.end());
+  }
+  return result;
+}
+
+}  // namespace faisceau
