@@ -3,7 +3,7 @@
 // Why each family's test is exact and sound:
 // - A side plane, or an edge-family plane, is {x : det(e1, e2, x - o) = 0}
 //   with o, e1, e2 doubles; a point's side is that determinant's sign
-//   (FilteredPlane, else Epeck on the exact differences), a direction's
+//   (FilteredPlane, else exactly), a direction's
 //   the sign of det(e1, e2, d).
 // - The beam's vertices are its apex (or origins) and the points where its
 //   lateral lines meet the cap. Against a plane through lateral line k
@@ -13,7 +13,11 @@
 //   plane, the cap points are the quotients X = P + t·d with
 //   t = n_C·(a_C - P) / n_C·d: their sides are signs of polynomials in the
 //   doubles, evaluated in interval arithmetic and, if that cannot decide,
-//   in Epeck.
+//   exactly.
+// Exact evaluations are ring operations on doubles (no division), done in
+// CGAL's Mpzf: the cases the filters leave are mostly exact zeros (a
+// vertex on a neighbour's plane, an edge parallel to a screen row), which
+// no filter can certify and which a lazy kernel would pay dearly for.
 // - A plane with every beam vertex on its closed side s and every polygon
 //   corner on the closed side -s separates them but for points of the
 //   plane itself: at most a touching of zero area, which no pixel sees.
@@ -22,6 +26,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/FPU.h>
 #include <CGAL/Interval_nt.h>
+#include <CGAL/Mpzf.h>
 
 #include <cmath>
 #include <vector>
@@ -29,13 +34,9 @@
 #include <glm/geometric.hpp>
 
 #include "beams/beam.h"
-#include "gmap/exact.h"
 
 namespace faisceau {
 namespace {
-
-ExactVector3 exact_vec(const Vec3& v) { return ExactVector3(v.x, v.y, v.z); }
-ExactVector3 exact_difference(const Vec3& a, const Vec3& b) { return exact_vec(a) - exact_vec(b); }
 
 // A three-vector of any number type, for the cap points' sides.
 template <class NT>
@@ -56,6 +57,12 @@ V3<NT> v3(const Vec3& v) {
   return {NT(v.x), NT(v.y), NT(v.z)};
 }
 
+// The sign of det(u, v, w - o), exactly.
+int det_sign(const Vec3& u, const Vec3& v, const Vec3& w, const Vec3& o = Vec3(0)) {
+  using NT = CGAL::Mpzf;
+  return int(CGAL::sign(dot(cross(v3<NT>(u), v3<NT>(v)), v3<NT>(w) - v3<NT>(o))));
+}
+
 // n_G·(P - a_G)·(n_C·d) + n_C·(a_C - P)·(n_G·d): the side, against the
 // plane G, of the point where the line P + t·d meets the plane C, times
 // the sign of n_C·d.
@@ -74,7 +81,7 @@ int cap_point_side(const FacePlane& g, const FacePlane& c, const Vec3& p, const 
     if (v.inf() > 0) return 1;
     if (v.sup() < 0) return -1;
   }
-  return int(CGAL::sign(cap_point_value<ExactFT>(g, c, p, d)));
+  return int(CGAL::sign(cap_point_value<CGAL::Mpzf>(g, c, p, d)));
 }
 
 // Folds one more vertex side into the side a set of vertices is on:
@@ -104,13 +111,16 @@ FacePlane::FacePlane(const Scene& scene, const Face& face) {
 
 int FacePlane::side(const Vec3& q) const {
   if (const int s = filter_.sign(q)) return s;
+  if (q == a_ || q == b_ || q == c_) return 0;  // a neighbour's shared corner: common, and dear to prove
   using P = CGAL::Epick::Point_3;
   return int(CGAL::orientation(P(a_.x, a_.y, a_.z), P(b_.x, b_.y, b_.z), P(c_.x, c_.y, c_.z), P(q.x, q.y, q.z)));
 }
 
 int FacePlane::direction_side(const Vec3& d) const {
   if (const int s = filter_.direction_sign(d)) return s;
-  return int(CGAL::sign(CGAL::determinant(exact_difference(b_, a_), exact_difference(c_, a_), exact_vec(d))));
+  using NT = CGAL::Mpzf;
+  const V3<NT> a = v3<NT>(a_);
+  return int(CGAL::sign(dot(cross(v3<NT>(b_) - a, v3<NT>(c_) - a), v3<NT>(d))));
 }
 
 bool convex_polygon(const Vec3* corners, std::uint32_t count, const Vec3& normal) {
@@ -149,12 +159,12 @@ bool segment_crosses(const Vec3& p, const Vec3& q, const Vec3* corners, std::uin
 
 int QuadBeam::SidePlane::side(const Vec3& q) const {
   if (const int s = filter.sign(q)) return s;
-  return int(CGAL::sign(CGAL::determinant(exact_vec(e1), exact_vec(e2), exact_difference(q, o))));
+  return det_sign(e1, e2, q, o);
 }
 
 int QuadBeam::SidePlane::direction_side(const Vec3& d) const {
   if (const int s = filter.direction_sign(d)) return s;
-  return int(CGAL::sign(CGAL::determinant(exact_vec(e1), exact_vec(e2), exact_vec(d))));
+  return det_sign(e1, e2, d);
 }
 
 QuadBeam::SidePlane QuadBeam::spanned(const Vec3& o, const Vec3& e1, const Vec3& e2) {
