@@ -20,7 +20,9 @@
 // no filter can certify and which a lazy kernel would pay dearly for.
 // - A plane with every beam vertex on its closed side s and every polygon
 //   corner on the closed side -s separates them but for points of the
-//   plane itself: at most a touching of zero area, which no pixel sees.
+//   plane in a face of the beam: a side face, which no sight line crosses,
+//   or the cap, which every sight line ends on (a polygon in the cap's
+//   plane is apart only where the caller says a touching is).
 #include "beams/quad_beam.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -238,13 +240,16 @@ int QuadBeam::beam_side_of_edge_plane(const SidePlane& p, int k) const {
   return side == kBoth ? 0 : side;
 }
 
-int QuadBeam::beam_side_of(const FacePlane& plane) const {
+int QuadBeam::beam_side_of(const FacePlane& plane, bool& cap_in_plane) const {
   int side = 0;
+  cap_in_plane = true;
   if (perspective_) side = fold_side(side, plane.side(apex()));
   for (int k = 0; k < 4 && side != kBoth; ++k) {
     if (!perspective_) side = fold_side(side, plane.side(origins_[k]));
     // cap_point_side is the side times sign(n_C·d) = -cap_inside_.
-    side = fold_side(side, -cap_inside_ * cap_point_side(plane, *cap_, origins_[k], directions_[k]));
+    const int s = -cap_inside_ * cap_point_side(plane, *cap_, origins_[k], directions_[k]);
+    cap_in_plane &= s == 0;
+    side = fold_side(side, s);
   }
   return side == kBoth ? 0 : side;
 }
@@ -274,8 +279,11 @@ Separation QuadBeam::separate(const Vec3* corners, std::uint32_t count, const Fa
       if (apart) return Separation::edge;
     }
   if (plane && cap_) {
-    const int beam = beam_side_of(*plane);
-    if (beam != 0) {
+    // The plane touches the beam in a face of it: a side face, which no
+    // sight line crosses, or the cap itself, which they all end on.
+    bool cap_in_plane = false;
+    const int beam = beam_side_of(*plane, cap_in_plane);
+    if (beam != 0 && (touching_cap || !cap_in_plane)) {
       bool apart = true;
       for (std::uint32_t v = 0; v < count && apart; ++v) apart = plane->side(corners[v]) * beam <= 0;
       if (apart) return Separation::face;

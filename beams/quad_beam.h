@@ -118,8 +118,9 @@ class QuadBeam {
   // The side of the beam's vertices against a plane through lateral line k
   // spanned by its direction and `along` (+1, -1; 0: no one side).
   int beam_side_of_edge_plane(const SidePlane& p, int k) const;
-  // The side of the beam's vertices against `plane` (the face family).
-  int beam_side_of(const FacePlane& plane) const;
+  // The side of the beam's vertices against `plane` (the face family), and
+  // whether its four cap points are all in it.
+  int beam_side_of(const FacePlane& plane, bool& cap_in_plane) const;
 
   bool perspective_ = true;
   std::array<Vec3, 4> origins_{};     // perspective: the apex, four times
