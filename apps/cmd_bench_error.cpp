@@ -19,6 +19,7 @@
 #include "apps/scene_map_job.h"
 #include "gmap/atomic_file.h"
 #include "gmap/progress.h"
+#include "render/beam_tracer.h"
 #include "render/plot.h"
 #include "render/raster.h"
 #include "render/raytracer.h"
@@ -28,7 +29,7 @@ namespace faisceau::app {
 namespace {
 
 const char* const kHelp =
-    "usage: faisceau bench-error SCENE.json... [--spp 1,4,16,64,256] [--kernel exact,fast]\n"
+    "usage: faisceau bench-error SCENE.json... [--spp 1,4,16,64,256] [--max-sub 4,8] [--kernel exact,fast]\n"
     "                           [--csv OUT.csv] [--plot PREFIX] [--size WxH] [--runs N]\n"
     "                           [--threads T] [--seed S] [--quiet]\n"
     "Speed against error, per scene. The reference is the exact flat image: the\n"
@@ -36,7 +37,9 @@ const char* const kHelp =
     "Then, if --kernel lists fast (the default list is exact,fast; the exact kernel\n"
     "always runs, as the reference), the same with the fast kernel's map, which is\n"
     "OUTSIDE THE CONTRACT (constructions rounded to doubles: `faisceau map --help`).\n"
-    "Then the ray tracer (--shading flat, BVH build included) at each spp. For\n"
+    "Then the ray tracer (--shading flat, BVH build included) at each spp, and\n"
+    "the beam tracer (flat, BVH and grid included) at each --max-sub (default none;\n"
+    "e.g. 4,8: points labelled bt4, bt8 in the plot). For\n"
     "each: the wall time and the process CPU time (medians of --runs, default 1),\n"
     "and against the exact image the RMSE over all channels, the max abs error,\n"
     "the pixels off by more than 1/255 in some channel, and the visible faces\n"
@@ -45,28 +48,32 @@ const char* const kHelp =
     "(Markdown), --csv writes it as CSV, --plot PREFIX draws wall time against\n"
     "RMSE, log-log, one series per scene (and a point per scene for the fast\n"
     "kernel), to PREFIX.svg and PREFIX.png.\n"
-    "--threads is the ray tracer's (default: every core; the map runs on one, with its\n"
+    "--threads is the tracers' (default: every core; the map runs on one, with its\n"
     "scene's 3-G-map topology found on a second thread beside it).\n";
 
 constexpr double kOff = 1.0 / 255;  // one step of an 8-bit channel
 
 struct Row {
   std::string scene, method;
-  int spp = 0;  // 0: a map method
+  int spp = 0;      // 0: not the ray tracer
+  int max_sub = 0;  // the beam tracer's limit; 0: not the beam tracer
   double seconds = 0, cpu_seconds = 0, rmse = 0, max_abs = 0;
   long pixels_off = 0, faces_missed = 0, visible_faces = 0;
 };
 
-std::vector<int> spp_list(const Options& options) {
-  const std::string text = options.value("--spp").value_or("1,4,16,64,256");
+// A comma-separated list of integers from 1 to `most` (empty when the
+// option is absent and `fallback` is empty).
+std::vector<int> int_list(const Options& options, const std::string& name, const std::string& fallback, int most) {
+  const std::string text = options.value(name).value_or(fallback);
   std::vector<int> out;
   std::size_t start = 0;
-  while (start <= text.size()) {
+  while (!text.empty() && start <= text.size()) {
     const std::size_t end = std::min(text.find(',', start), text.size());
     int n = 0;
     const auto [ptr, error] = std::from_chars(text.data() + start, text.data() + end, n);
-    if (error != std::errc() || ptr != text.data() + end || n < 1 || n > (1 << 20))
-      throw InputError("--spp", "expected a comma-separated list of integers from 1 to 1048576, got '" + text + "'");
+    if (error != std::errc() || ptr != text.data() + end || n < 1 || n > most)
+      throw InputError(name, "expected a comma-separated list of integers from 1 to " + std::to_string(most) +
+                                 ", got '" + text + "'");
     out.push_back(n);
     start = end + 1;
   }
@@ -154,8 +161,9 @@ std::string number(double x) {
 
 // The rows of one scene: the exact method, the fast kernel's (if `fast`),
 // then the ray tracer at each spp.
-std::vector<Row> bench_scene(const Options& options, const std::string& path, const std::vector<int>& spps, bool fast,
-                             int runs, RaytraceSettings settings, bool quiet) {
+std::vector<Row> bench_scene(const Options& options, const std::string& path, const std::vector<int>& spps,
+                             const std::vector<int>& max_subs, bool fast, int runs, RaytraceSettings settings,
+                             bool quiet) {
   int width = 0, height = 0;
   const Scene loaded = load_scene_option(options, path, width, height);
   settings.width = width, settings.height = height;
@@ -198,6 +206,24 @@ std::vector<Row> bench_scene(const Options& options, const std::string& path, co
       if (area[f] > 0 && !result.seen[f]) ++row.faces_missed;
     rows.push_back(row);
   }
+  for (const int max_sub : max_subs) {
+    BeamTraceSettings beam;
+    beam.width = width, beam.height = height, beam.max_sub = max_sub, beam.threads = settings.threads;
+    BeamTraceResult result;
+    Row row = exact_row;
+    row.method = "beam tracing", row.max_sub = max_sub;
+    time_runs(runs, row, [&] {
+      Progress progress(exact_row.scene + ": beamtrace --max-sub " + std::to_string(max_sub), "tiles",
+                        std::size_t(BeamTracer::tile_count(width, height)), quiet);
+      beam.progress = &progress;
+      const BeamTracer tracer(loaded, ShadingMode::flat);
+      result = tracer.render(beam);
+    });
+    compare(result.image, exact, row);
+    for (std::size_t f = 0; f < area.size(); ++f)
+      if (area[f] > 0 && !result.seen[f]) ++row.faces_missed;
+    rows.push_back(row);
+  }
   return rows;
 }
 
@@ -210,14 +236,16 @@ glm::dvec3 palette(std::size_t i) {
 
 int run_bench_error(const Args& args) {
   const Options options(
-      args, {"--size", "--max-depth", "--spp", "--kernel", "--csv", "--plot", "--runs", "--threads", "--seed"},
+      args, {"--size", "--max-depth", "--spp", "--max-sub", "--kernel", "--csv", "--plot", "--runs", "--threads", "--seed"},
       {"--help", "--quiet"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
     return 0;
   }
   if (options.positional().empty()) throw InputError("SCENE", "missing argument");
-  const std::vector<int> spps = spp_list(options);
+  const std::vector<int> spps = int_list(options, "--spp", "1,4,16,64,256", 1 << 20);
+  const std::vector<int> max_subs = int_list(options, "--max-sub", "", 16);
+  for (const int max_sub : max_subs) check_max_sub(max_sub);
   const bool fast = fast_listed(options);
   const int runs = options.int_value("--runs", 1);
   if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
@@ -231,7 +259,7 @@ int run_bench_error(const Args& args) {
 
   std::vector<std::vector<Row>> scenes;
   for (const std::string& path : options.positional())
-    scenes.push_back(bench_scene(options, path, spps, fast, runs, settings, quiet));
+    scenes.push_back(bench_scene(options, path, spps, max_subs, fast, runs, settings, quiet));
 
   std::printf("\n| scene | method | spp | seconds | CPU seconds | RMSE | max abs error | pixels off > 1/255 | visible "
               "faces missed |\n");
@@ -242,10 +270,11 @@ int run_bench_error(const Args& args) {
   for (const auto& rows : scenes)
     for (const Row& r : rows) {
       const std::string spp = r.spp ? std::to_string(r.spp) : "";
-      std::printf("| %s | %s | %s | %.3f | %.3f | %s | %s | %ld | %ld |\n", r.scene.c_str(), r.method.c_str(),
+      const std::string method = r.max_sub ? r.method + " (max-sub " + std::to_string(r.max_sub) + ")" : r.method;
+      std::printf("| %s | %s | %s | %.3f | %.3f | %s | %s | %ld | %ld |\n", r.scene.c_str(), method.c_str(),
                   r.spp ? spp.c_str() : "—", r.seconds, r.cpu_seconds, number(r.rmse).c_str(),
                   number(r.max_abs).c_str(), r.pixels_off, r.faces_missed);
-      csv << r.scene << "," << r.method << "," << spp << "," << r.seconds << "," << r.cpu_seconds << "," << r.rmse
+      csv << r.scene << "," << method << "," << spp << "," << r.seconds << "," << r.cpu_seconds << "," << r.rmse
           << "," << r.max_abs << "," << r.pixels_off << "," << r.faces_missed << "," << r.visible_faces << "\n";
     }
   if (const auto path = options.value("--csv"))
@@ -256,6 +285,7 @@ int run_bench_error(const Args& args) {
                       : "speed against error: ray tracing (flat, Embree) against the exact image";
     plot.x_label = fast ? "wall time (s); points labelled with samples per pixel, or \"fast\" for the fast kernel"
                         : "wall time (s); points labelled with samples per pixel";
+    if (!max_subs.empty()) plot.x_label += "; btN: the beam tracer at max-sub N";
     plot.y_label = "RMSE against the exact flat image";
     plot.marker_legend = "exact (error 0)";
     for (std::size_t i = 0; i < scenes.size(); ++i) {
@@ -263,6 +293,11 @@ int run_bench_error(const Args& args) {
       for (const Row& r : scenes[i])
         if (r.spp) traced.points.push_back({r.seconds, r.rmse, std::to_string(r.spp)});
       plot.series.push_back(traced);
+      // The beam tracer: its own line in the scene's colour, labelled by max-sub.
+      PlotSeries beams{"", palette(i), {}};
+      for (const Row& r : scenes[i])
+        if (r.max_sub) beams.points.push_back({r.seconds, r.rmse, "bt" + std::to_string(r.max_sub)});
+      if (!beams.points.empty()) plot.series.push_back(beams);
       plot.markers.push_back({scenes[i].front().seconds, "", palette(i)});
       // The fast kernel: a point labelled "fast" in the scene's colour (no
       // legend entry of its own), or a labelled line when it made no error.

@@ -422,7 +422,10 @@ BeamTraceResult BeamTracer::render(const BeamTraceSettings& s) const {
   if (failure) std::rethrow_exception(failure);
 
   BeamTraceStats& total = result.stats;
+  result.seen.assign(std::size_t(impl.scene.source_count), false);
   for (const auto& w : workers) {
+    for (std::size_t f = 0; f < result.seen.size(); ++f)
+      if (w->caster.seen()[f]) result.seen[f] = true;
     const BeamTraceStats& a = w->stats;
     total.corner_rays += a.corner_rays, total.centre_rays += a.centre_rays;
     total.windows += a.windows, total.uniform += a.uniform, total.limit += a.limit;

@@ -81,6 +81,7 @@ struct BeamTraceStats {
 struct BeamTraceResult {
   Image image;
   BeamTraceStats stats;
+  std::vector<bool> seen;  // per source face index: the first hit of some corner or centre ray
   // With record_rays, a key per primary sight line cast, in no order: a
   // corner ray at lattice point (X, Y) (screen point (X, Y) / max_sub) has
   // Y·(W·max_sub + 1) + X; the centre ray of the limit window whose first

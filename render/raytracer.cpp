@@ -437,6 +437,7 @@ glm::dvec3 RayTracer::Caster::sample(int width, int height, const glm::dvec2& s,
 }
 
 const RaytraceCounts& RayTracer::Caster::rays() const { return state_->worker.rays; }
+const std::vector<bool>& RayTracer::Caster::seen() const { return state_->worker.seen; }
 
 RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   if (s.spp < 1 || s.spp > kMaxSpp)

@@ -101,6 +101,7 @@ class RayTracer {
     // (as render() samples it); `path`, if given, gets what the line met.
     glm::dvec3 sample(int width, int height, const glm::dvec2& s, std::vector<PathVertex>* path);
     const RaytraceCounts& rays() const;
+    const std::vector<bool>& seen() const;  // per source face index: the first hit of some sample
 
    private:
     struct State;

@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "render/image.h"
 #include "support/test_support.h"
@@ -101,6 +103,31 @@ TEST(CliBeamtrace, BadInputExitsWithTwoAndLeavesNoFile) {
   EXPECT_EQ(linear.exit_code, 2);
   EXPECT_NE(linear.err.find("--linear"), std::string::npos) << linear.err;
   EXPECT_FALSE(fs::exists(dir + "/x.pfm"));
+}
+
+TEST(CliBeamtrace, BenchErrorHasItsRows) {
+  const std::string dir = test::scratch_dir();
+  const auto r = run_faisceau("bench-error " + cornell() + " --size 48x48 --spp 16 --max-sub 2,8 --kernel exact --quiet "
+                              "--csv " + dir + "/e.csv --plot " + dir + "/e");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| cornell-box | beam tracing (max-sub 8) | — |"), std::string::npos) << r.out;
+  const auto lines = test::lines_of(test::read_file(dir + "/e.csv"));
+  ASSERT_EQ(lines.size(), 5u);  // header, exact, spp 16, max-sub 2 and 8
+  EXPECT_EQ(lines[3].rfind("cornell-box,beam tracing (max-sub 2),,", 0), 0u) << lines[3];
+  // Finer windows, less error; every visible face met by some ray.
+  std::vector<std::string> two, eight;
+  for (const auto& [line, fields] : {std::pair{lines[3], &two}, std::pair{lines[4], &eight}}) {
+    std::istringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) fields->push_back(f);
+  }
+  ASSERT_EQ(eight.size(), 10u);
+  EXPECT_LT(std::stod(eight[5]), std::stod(two[5]));
+  EXPECT_EQ(eight[8], "0");
+  EXPECT_NE(test::read_file(dir + "/e.svg").find("<svg"), std::string::npos);
+  const auto bad = run_faisceau("bench-error " + cornell() + " --size 8x8 --max-sub 3 --csv " + dir + "/b.csv");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--max-sub"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/b.csv"));
 }
 
 TEST(CliBeamtrace, HelpNamesItsOptions) {
