@@ -76,14 +76,10 @@ NT cap_point_value(const FacePlane& g, const FacePlane& c, const Vec3& p, const 
   return dot(ng, P - ag) * dot(D, nc) + dot(ac - P, nc) * dot(ng, D);
 }
 
-int cap_point_side(const FacePlane& g, const FacePlane& c, const Vec3& p, const Vec3& d) {
-  {
-    CGAL::Protect_FPU_rounding<true> upward;
-    const CGAL::Interval_nt<false> v = cap_point_value<CGAL::Interval_nt<false>>(g, c, p, d);
-    if (v.inf() > 0) return 1;
-    if (v.sup() < 0) return -1;
-  }
-  return int(CGAL::sign(cap_point_value<CGAL::Mpzf>(g, c, p, d)));
+using Interval = CGAL::Interval_nt<false>;  // only inside a Protect_FPU_rounding<true> scope
+
+V3<Interval> interval_box(const Vec3& lo, const Vec3& hi) {
+  return {Interval(lo.x, hi.x), Interval(lo.y, hi.y), Interval(lo.z, hi.z)};
 }
 
 // Folds one more vertex side into the side a set of vertices is on:
@@ -106,6 +102,12 @@ FacePlane::FacePlane(const Scene& scene, const Face& face) {
   spanning_corners(corners, b, c);
   a_ = corners[0], b_ = corners[b], c_ = corners[c];
   filter_ = FilteredPlane(a_, b_, c_);
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    const V3<Interval> a = v3<Interval>(a_), n = cross(v3<Interval>(b_) - a, v3<Interval>(c_) - a);
+    normal_lo_ = {n.x.inf(), n.y.inf(), n.z.inf()};
+    normal_hi_ = {n.x.sup(), n.y.sup(), n.z.sup()};
+  }
   // A sign, not a decision near zero: the spanning triangle's normal is
   // within a small angle of the face's, or of its opposite.
   normal_sign_ = glm::dot(glm::cross(b_ - a_, c_ - a_), face.normal) >= 0 ? 1 : -1;
@@ -208,6 +210,8 @@ void QuadBeam::build_sides() {
     degenerate_ = s2 == 0 || s3 != s2;
     p.inside = s2;
   }
+  if (perspective_)
+    for (int k = 0; k < 2; ++k) diagonals_[k] = spanned(apex(), directions_[k], directions_[k + 2]);
 }
 
 bool QuadBeam::close_at(const FacePlane& plane) {
@@ -220,12 +224,29 @@ bool QuadBeam::close_at(const FacePlane& plane) {
   }
   cap_ = &plane;
   cap_inside_ = inside;
+  // X_k = P_k + t_k·d_k, t_k = n·(a - P_k) / n·d_k, enclosed once for every face tested.
+  CGAL::Protect_FPU_rounding<true> upward;
+  const V3<Interval> n = interval_box(plane.normal_lo(), plane.normal_hi()), a = v3<Interval>(plane.a());
+  for (int k = 0; k < 4; ++k) {
+    const V3<Interval> p = v3<Interval>(origins_[k]), d = v3<Interval>(directions_[k]);
+    const Interval along = dot(n, d);
+    if (along.inf() <= 0 && along.sup() >= 0) {  // no bound: every face falls back to exact
+      cap_lo_[k] = Vec3(-HUGE_VAL), cap_hi_[k] = Vec3(HUGE_VAL);
+      continue;
+    }
+    const Interval t = dot(n, a - p) / along;
+    const V3<Interval> x = {p.x + t * d.x, p.y + t * d.y, p.z + t * d.z};
+    cap_lo_[k] = {x.x.inf(), x.y.inf(), x.z.inf()};
+    cap_hi_[k] = {x.x.sup(), x.y.sup(), x.z.sup()};
+  }
   return true;
 }
 
-bool QuadBeam::outside_sides(const Vec3* corners, std::uint32_t count) const {
+bool QuadBeam::outside_sides(const Vec3* corners, std::uint32_t count, unsigned sides) const {
   if (degenerate_) return false;
-  for (const SidePlane& p : sides_) {
+  for (int k = 0; k < 4; ++k) {
+    if (!(sides >> k & 1)) continue;
+    const SidePlane& p = sides_[k];
     bool out = true;
     for (std::uint32_t v = 0; v < count && out; ++v) out = p.side(corners[v]) * p.inside <= 0;
     if (out) return true;
@@ -233,21 +254,53 @@ bool QuadBeam::outside_sides(const Vec3* corners, std::uint32_t count) const {
   return false;
 }
 
-int QuadBeam::beam_side_of_edge_plane(const SidePlane& p, int k) const {
-  int side = 0;
-  for (int j = 0; j < 4; ++j)
-    if (j != k) side = fold_side(side, perspective_ ? p.direction_side(directions_[j]) : p.side(origins_[j]));
-  return side == kBoth ? 0 : side;
+std::array<int, 4> QuadBeam::beam_sides_of_edge_planes(const Vec3& e) const {
+  std::array<int, 4> out;
+  if (perspective_) {
+    // Against the plane through the apex spanned by d_k and e, line j is on
+    // the side sign det(d_k, e, d_j): for j = k ± 1 a side plane's
+    // direction_side(e), for j = k + 2 a diagonal's.
+    std::array<int, 4> side;
+    for (int k = 0; k < 4; ++k) side[k] = sides_[k].direction_side(e);
+    const std::array<int, 2> diagonal = {diagonals_[0].direction_side(e), diagonals_[1].direction_side(e)};
+    for (int k = 0; k < 4; ++k) {
+      const int across = (k < 2 ? -1 : 1) * diagonal[k % 2];
+      const int folded = fold_side(fold_side(fold_side(0, -side[k]), side[(k + 3) % 4]), across);
+      out[k] = folded == kBoth ? 0 : folded;
+    }
+    return out;
+  }
+  for (int k = 0; k < 4; ++k) {  // parallel: line j is on the side of its origin
+    const SidePlane p = spanned(origins_[k], directions_[k], e);
+    int folded = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != k) folded = fold_side(folded, p.side(origins_[j]));
+    out[k] = folded == kBoth ? 0 : folded;
+  }
+  return out;
 }
 
 int QuadBeam::beam_side_of(const FacePlane& plane, bool& cap_in_plane) const {
   int side = 0;
   cap_in_plane = true;
   if (perspective_) side = fold_side(side, plane.side(apex()));
-  for (int k = 0; k < 4 && side != kBoth; ++k) {
+  for (int k = 0; k < 4; ++k)
     if (!perspective_) side = fold_side(side, plane.side(origins_[k]));
-    // cap_point_side is the side times sign(n_C·d) = -cap_inside_.
-    const int s = -cap_inside_ * cap_point_side(plane, *cap_, origins_[k], directions_[k]);
+  // The cap points: their boxes first, exactly when a box meets the plane.
+  std::array<int, 4> cap_side{};
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    const V3<Interval> n = interval_box(plane.normal_lo(), plane.normal_hi()), a = v3<Interval>(plane.a());
+    for (int k = 0; k < 4; ++k) {
+      const Interval v = dot(n, interval_box(cap_lo_[k], cap_hi_[k]) - a);
+      cap_side[k] = v.inf() > 0 ? 1 : v.sup() < 0 ? -1 : 2;
+    }
+  }
+  for (int k = 0; k < 4 && side != kBoth; ++k) {
+    // cap_point_value is the side times sign(n_C·d) = -cap_inside_.
+    const int s = cap_side[k] != 2
+                      ? cap_side[k]
+                      : -cap_inside_ * int(CGAL::sign(cap_point_value<CGAL::Mpzf>(plane, *cap_, origins_[k], directions_[k])));
     cap_in_plane &= s == 0;
     side = fold_side(side, s);
   }
@@ -267,17 +320,18 @@ Separation QuadBeam::separate(const Vec3* corners, std::uint32_t count, const Fa
     if (beyond && (strictly || touching_cap)) return Separation::cap;
   }
   const std::uint32_t edges = count == 2 ? 1 : count;
-  for (int k = 0; k < 4; ++k)
-    for (std::uint32_t i = 0; i < edges; ++i) {
-      const Vec3 e = corners[(i + 1) % count] - corners[i];
-      if (e == Vec3(0)) continue;
+  for (std::uint32_t i = 0; i < edges; ++i) {
+    const Vec3 e = corners[(i + 1) % count] - corners[i];
+    if (e == Vec3(0)) continue;
+    const std::array<int, 4> beam = beam_sides_of_edge_planes(e);
+    for (int k = 0; k < 4; ++k) {
+      if (beam[k] == 0) continue;
       const SidePlane p = spanned(origins_[k], directions_[k], e);
-      const int beam = beam_side_of_edge_plane(p, k);
-      if (beam == 0) continue;
       bool apart = true;
-      for (std::uint32_t v = 0; v < count && apart; ++v) apart = p.side(corners[v]) * beam <= 0;
+      for (std::uint32_t v = 0; v < count && apart; ++v) apart = p.side(corners[v]) * beam[k] <= 0;
       if (apart) return Separation::edge;
     }
+  }
   if (plane && cap_) {
     // The plane touches the beam in a face of it: a side face, which no
     // sight line crosses, or the cap itself, which they all end on.

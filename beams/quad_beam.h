@@ -40,9 +40,13 @@ class FacePlane {
   const Vec3& a() const { return a_; }
   const Vec3& b() const { return b_; }
   const Vec3& c() const { return c_; }
+  // (b - a) × (c - a) lies in the box [normal_lo, normal_hi] (interval arithmetic).
+  const Vec3& normal_lo() const { return normal_lo_; }
+  const Vec3& normal_hi() const { return normal_hi_; }
 
  private:
   Vec3 a_{0, 0, 0}, b_{0, 0, 0}, c_{0, 0, 0};
+  Vec3 normal_lo_{0, 0, 0}, normal_hi_{0, 0, 0};
   FilteredPlane filter_;
   int normal_sign_ = 1;
 };
@@ -92,8 +96,9 @@ class QuadBeam {
   bool close_at(const FacePlane& plane);
   bool closed() const { return cap_ != nullptr; }
 
-  // Rule 1 with the side planes: every corner outside one of them, or on it.
-  bool outside_sides(const Vec3* corners, std::uint32_t count) const;
+  // Rule 1 with the side planes: every corner outside one of them, or on
+  // it; only the sides k whose bit is set in `sides` are tried.
+  bool outside_sides(const Vec3* corners, std::uint32_t count, unsigned sides = 0xF) const;
 
   // The first family among cap, edge and face with a plane that shows the
   // polygon (or segment: count 2) apart from the closed beam, or none.
@@ -115,9 +120,9 @@ class QuadBeam {
   };
   static SidePlane spanned(const Vec3& o, const Vec3& e1, const Vec3& e2);
   void build_sides();
-  // The side of the beam's vertices against a plane through lateral line k
-  // spanned by its direction and `along` (+1, -1; 0: no one side).
-  int beam_side_of_edge_plane(const SidePlane& p, int k) const;
+  // The sides of the beam's vertices against the planes through each
+  // lateral line k parallel to e (+1, -1; 0: no one side).
+  std::array<int, 4> beam_sides_of_edge_planes(const Vec3& e) const;
   // The side of the beam's vertices against `plane` (the face family), and
   // whether its four cap points are all in it.
   int beam_side_of(const FacePlane& plane, bool& cap_in_plane) const;
@@ -125,10 +130,12 @@ class QuadBeam {
   bool perspective_ = true;
   std::array<Vec3, 4> origins_{};     // perspective: the apex, four times
   std::array<Vec3, 4> directions_{};  // parallel: the direction, four times
-  std::array<SidePlane, 4> sides_{};  // side k through lines k and k + 1
+  std::array<SidePlane, 4> sides_{};      // side k through lines k and k + 1
+  std::array<SidePlane, 2> diagonals_{};  // perspective: through lines 0 and 2, 1 and 3
   bool degenerate_ = false;
   const FacePlane* cap_ = nullptr;  // the plane it is closed at (not owned)
   int cap_inside_ = 0;
+  std::array<Vec3, 4> cap_lo_{}, cap_hi_{};  // boxes holding where the lateral lines meet the cap
 };
 
 }  // namespace faisceau

@@ -97,16 +97,18 @@ struct BeamTracer::Impl {
   const CornerRay& corner(Job& job, Worker& w, int X, int Y) const {
     return job.lattice.get(w.store, X, Y, w.cast_corner);
   }
-  QuadBeam beam_of(const Job& job, const Window& win) const;
+  QuadBeam beam_of(const std::array<const CornerRay*, 4>& c) const;
 
   void tile(Job& job, Worker& w, int tx, int ty) const;
-  void window(Job& job, Worker& w, const Window& win, int level, int proven, bool inherit_shadows) const;
+  // `parent`: the window this one is part of (the tile's: itself).
+  void window(Job& job, Worker& w, const Window& win, const Window& parent, int level, int proven,
+              bool inherit_shadows) const;
   bool sight_uniform(Worker& w, QuadBeam& beam, int face, const std::vector<std::uint32_t>& list) const;
-  bool lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
-                      bool inherit) const;
+  bool lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level, bool inherit,
+                      unsigned new_sides) const;
   void sweep(Worker& w, const ConvexBeam& convex, const QuadBeam& beam, int skip, bool sight,
              std::vector<std::uint32_t>& out) const;
-  void keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam,
+  void keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam, unsigned sides,
                    std::vector<std::uint32_t>& out) const;
   void paint(Job& job, Worker& w, const Window& win, const std::array<const CornerRay*, 4>& c) const;
   void add(Job& job, const Window& win, const glm::dvec3& color) const;
@@ -142,6 +144,8 @@ BeamTracer::Impl::Worker::Worker(const Impl& impl, Job& job)
 }
 
 void BeamTracer::Impl::cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) const {
+  const SightLine line = sight(job, X, Y);
+  ray.sight = camera.orthographic ? line.origin : line.direction;
   ray.color = w.caster.sample(job.width, job.height, {double(X) / job.sub, double(Y) / job.sub}, &w.path);
   const PathVertex& first = w.path.front();
   ray.face = first.face;
@@ -159,13 +163,8 @@ void BeamTracer::Impl::cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) c
     w.cast.push_back(std::uint64_t(Y) * std::uint64_t(job.width * job.sub + 1) + std::uint64_t(X));
 }
 
-QuadBeam BeamTracer::Impl::beam_of(const Job& job, const Window& win) const {
-  std::array<Vec3, 4> v;
-  const auto corners = win.corners();
-  for (int k = 0; k < 4; ++k) {
-    const SightLine line = sight(job, corners[k][0], corners[k][1]);
-    v[k] = camera.orthographic ? line.origin : line.direction;
-  }
+QuadBeam BeamTracer::Impl::beam_of(const std::array<const CornerRay*, 4>& c) const {
+  const std::array<Vec3, 4> v = {c[0]->sight, c[1]->sight, c[2]->sight, c[3]->sight};
   return camera.orthographic ? QuadBeam::parallel(v, camera.f) : QuadBeam::from_apex(camera.eye, v);
 }
 
@@ -191,10 +190,10 @@ void BeamTracer::Impl::sweep(Worker& w, const ConvexBeam& convex, const QuadBeam
 }
 
 void BeamTracer::Impl::keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam,
-                                   std::vector<std::uint32_t>& out) const {
+                                   unsigned sides, std::vector<std::uint32_t>& out) const {
   out.clear();
   for (const std::uint32_t g : in) {
-    if (beam.outside_sides(corners_of(g), count_of(g))) ++w.stats.rejections[0];
+    if (beam.outside_sides(corners_of(g), count_of(g), sides)) ++w.stats.rejections[0];
     else out.push_back(g);
   }
 }
@@ -206,17 +205,17 @@ void BeamTracer::Impl::tile(Job& job, Worker& w, int tx, int ty) const {
   job.lattice.begin_tile(w.store, win.x0, win.y0);
   // The tile's beam to the grid's far end: the sweep's superset of what
   // any of its windows may see.
-  const QuadBeam beam = beam_of(job, win);
+  std::array<const CornerRay*, 4> c;
+  const auto corners = win.corners();
+  for (int k = 0; k < 4; ++k) c[k] = &corner(job, w, corners[k][0], corners[k][1]);
+  const QuadBeam beam = beam_of(c);
   std::vector<Vec3> polygon;
-  for (const auto& c : win.corners()) {
-    const SightLine line = sight(job, c[0], c[1]);
-    polygon.push_back(camera.orthographic ? line.origin : camera.eye + sweep_reach * line.direction);
-  }
+  for (int k = 0; k < 4; ++k) polygon.push_back(camera.orthographic ? c[k]->sight : camera.eye + sweep_reach * c[k]->sight);
   const ConvexBeam convex = camera.orthographic ? ConvexBeam::along(camera.f, polygon, BeamExtent::whole)
                                                 : ConvexBeam::from_apex(camera.eye, polygon, BeamExtent::whole);
   w.lists[0].clear();
   sweep(w, convex, beam, -1, true, w.lists[0]);
-  window(job, w, win, 0, kUnknown, false);
+  window(job, w, win, win, 0, kUnknown, false);
 }
 
 bool BeamTracer::Impl::sight_uniform(Worker& w, QuadBeam& beam, int face, const std::vector<std::uint32_t>& list) const {
@@ -243,7 +242,7 @@ bool BeamTracer::Impl::sight_uniform(Worker& w, QuadBeam& beam, int face, const 
 }
 
 bool BeamTracer::Impl::lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
-                                      bool inherit) const {
+                                      bool inherit, unsigned new_sides) const {
   for (int k = 1; k < 4; ++k)
     if (c[k]->lit != c[0]->lit) return false;
   if (!w.shadows) return true;
@@ -267,7 +266,7 @@ bool BeamTracer::Impl::lights_uniform(Worker& w, const std::array<const CornerRa
     std::vector<std::uint32_t>& list = w.shadow[level][l];
     list.clear();
     if (inherit && w.shadow_ready[level - 1][l]) {
-      keep_inside(w, w.shadow[level - 1][l], pyramid, list);
+      keep_inside(w, w.shadow[level - 1][l], pyramid, new_sides, list);
     } else {
       sweep(w, ConvexBeam::from_apex(light, base, BeamExtent::front), pyramid, face, false, list);
     }
@@ -318,15 +317,20 @@ void BeamTracer::Impl::paint(Job& job, Worker& w, const Window& win, const std::
     }
 }
 
-void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, int level, int proven,
+void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, const Window& parent, int level, int proven,
                               bool inherit_shadows) const {
   ++w.stats.windows;
   const int sub = job.sub;
   std::array<const CornerRay*, 4> c;
   const auto corners = win.corners();
   for (int k = 0; k < 4; ++k) c[k] = &corner(job, w, corners[k][0], corners[k][1]);
-  QuadBeam beam = beam_of(job, win);
-  if (proven == kUnknown && level > 0) keep_inside(w, w.lists[level - 1], beam, w.lists[level]);
+  QuadBeam beam = beam_of(c);
+  // Side k (from corner k to k + 1: top, right, bottom, left) along the
+  // parent's is the parent's plane but for rounding: only the new ones are
+  // tried (the lists may keep more faces than they must, never fewer).
+  const unsigned new_sides = unsigned(win.y0 != parent.y0) | unsigned(win.x1 != parent.x1) << 1 |
+                             unsigned(win.y1 != parent.y1) << 2 | unsigned(win.x0 != parent.x0) << 3;
+  if (proven == kUnknown && level > 0) keep_inside(w, w.lists[level - 1], beam, new_sides, w.lists[level]);
   std::fill(w.shadow_ready[level].begin(), w.shadow_ready[level].end(), 0);
 
   const int face = c[0]->face;
@@ -339,7 +343,8 @@ void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, int level,
   // enclosing window, or by this one's beam).
   const bool seen = same_face && (proven == face || (proven == kUnknown && sight_uniform(w, beam, face, w.lists[level])));
   const bool uniform = seen && same_path &&
-                       (mode == ShadingMode::flat || face < 0 || lights_uniform(w, c, face, level, inherit_shadows));
+                       (mode == ShadingMode::flat || face < 0 ||
+                        lights_uniform(w, c, face, level, inherit_shadows, new_sides));
   if (uniform) {
     ++w.stats.uniform;
     paint(job, w, win, c);
@@ -370,7 +375,7 @@ void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, int level,
                        cx < 0 ? win.x1 : i == 0 ? cx : win.x1, cy < 0 ? win.y1 : j == 0 ? cy : win.y1};
   // A proof holds for every part of the window, whatever its corner rays say.
   const int child_proven = proven != kUnknown ? proven : seen ? face : kUnknown;
-  for (int k = 0; k < n; ++k) window(job, w, children[k], level + 1, child_proven, child_proven != kUnknown);
+  for (int k = 0; k < n; ++k) window(job, w, children[k], win, level + 1, child_proven, child_proven != kUnknown);
 }
 
 BeamTracer::BeamTracer(const Scene& scene, ShadingMode mode) : impl_(std::make_unique<Impl>(scene, mode)) {}

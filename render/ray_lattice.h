@@ -27,6 +27,7 @@ namespace faisceau {
 
 // What the beam tracer keeps of one sight line.
 struct CornerRay {
+  glm::dvec3 sight{0};  // the sight line's direction (perspective) or origin (orthographic)
   glm::dvec3 color{0};
   glm::dvec3 point{0};          // the first hit
   std::uint64_t signature = 0;  // of the whole path (faces, depths, lights): equal paths, equal signatures
