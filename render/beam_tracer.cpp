@@ -6,9 +6,11 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
+#include "beams/beam.h"
 #include "beams/scene_grid.h"
 #include "gmap/diagnostics.h"
 #include "gmap/progress.h"
@@ -24,6 +26,10 @@ constexpr int kLevels = 12;  // windows nest at most 5 + 4 deep (16 px to 1 px, 
 constexpr std::size_t kLitBits = 64;  // lights whose shadows beams judge (CornerRay::lit)
 constexpr std::uint64_t kCentreKey = std::uint64_t(1) << 63;
 constexpr int kUnknown = -2;  // no face proven seen over a window
+// A shadow pyramid's candidates come from those of its whole face when
+// they are at most this many (filtering them costs about what a sweep
+// does at a few hundred), else from a sweep of its own.
+constexpr std::size_t kFaceShadowList = 256;
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   std::uint64_t z = h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
@@ -86,6 +92,17 @@ struct BeamTracer::Impl {
     BeamTraceStats stats;
     std::vector<std::uint64_t> cast;
     RayLattice::Cast cast_corner;
+    // Per face and light (face · lights + light): what may shadow some point
+    // of the face, if at most kFaceShadowList faces (else marked `large`).
+    struct FaceShadow {
+      bool large = false;
+      std::vector<std::uint32_t> faces;
+    };
+    std::unordered_map<std::uint64_t, FaceShadow> face_shadows;
+    // The same for the part of the face the current tile sees (large faces);
+    // `large` here: the tile's view of the face's plane is unbounded.
+    std::unordered_map<std::uint64_t, FaceShadow> tile_shadows;
+    Window tile{0, 0, 0, 0};
 
     Worker(const Impl& impl, Job& job);
   };
@@ -104,12 +121,14 @@ struct BeamTracer::Impl {
   void window(Job& job, Worker& w, const Window& win, const Window& parent, int level, int proven,
               bool inherit_shadows) const;
   bool sight_uniform(Worker& w, QuadBeam& beam, int face, const std::vector<std::uint32_t>& list) const;
-  bool lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level, bool inherit,
-                      unsigned new_sides) const;
+  bool lights_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
+                      bool inherit, unsigned new_sides) const;
   void sweep(Worker& w, const ConvexBeam& convex, const QuadBeam& beam, int skip, bool sight,
              std::vector<std::uint32_t>& out) const;
   void keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam, unsigned sides,
                    std::vector<std::uint32_t>& out) const;
+  const Worker::FaceShadow& face_shadow(Worker& w, int face, std::size_t light) const;
+  const Worker::FaceShadow& tile_shadow(Job& job, Worker& w, int face, std::size_t light) const;
   void paint(Job& job, Worker& w, const Window& win, const std::array<const CornerRay*, 4>& c) const;
   void add(Job& job, const Window& win, const glm::dvec3& color) const;
 };
@@ -198,11 +217,77 @@ void BeamTracer::Impl::keep_inside(Worker& w, const std::vector<std::uint32_t>& 
   }
 }
 
+const BeamTracer::Impl::Worker::FaceShadow& BeamTracer::Impl::face_shadow(Worker& w, int face,
+                                                                           std::size_t light) const {
+  const std::uint64_t key = std::uint64_t(face) * scene.lights.size() + light;
+  const auto found = w.face_shadows.find(key);
+  if (found != w.face_shadows.end()) return found->second;
+  Worker::FaceShadow& out = w.face_shadows[key];
+  const Vec3& apex = scene.lights[light].position;
+  const std::vector<Vec3> polygon(corners_of(std::uint32_t(face)), corners_of(std::uint32_t(face)) + count_of(std::uint32_t(face)));
+  // Exact, for a convex face: the faces between the light and it (beams/beam.h).
+  const Beam beam(Apex::at(apex), polygon);
+  const bool exact = faces[std::size_t(face)].convex && !beam.degenerate();
+  ++w.stats.sweeps;
+  w.mailbox.clear();
+  grid.for_each_cell(ConvexBeam::from_apex(apex, polygon, BeamExtent::front), [&](std::uint32_t cell) {
+    ++w.stats.voxels;
+    return grid.offer_faces(cell, w.mailbox, [&](std::uint32_t g) {
+      if (int(g) == face) return true;
+      if (exact) {
+        const BeamClass c = beam.classify(corners_of(g), count_of(g));
+        if (c.beam == BeamSide::outside || c.depth == DepthSide::back || c.depth == DepthSide::on) return true;
+      }
+      out.faces.push_back(g);
+      out.large = out.faces.size() > kFaceShadowList;
+      return !out.large;
+    });
+  });
+  if (out.large) out.faces = {};
+  return out;
+}
+
+const BeamTracer::Impl::Worker::FaceShadow& BeamTracer::Impl::tile_shadow(Job& job, Worker& w, int face,
+                                                                           std::size_t light) const {
+  const std::uint64_t key = std::uint64_t(face) * scene.lights.size() + light;
+  const auto found = w.tile_shadows.find(key);
+  if (found != w.tile_shadows.end()) return found->second;
+  Worker::FaceShadow& out = w.tile_shadows[key];
+  // Where the tile's corner sight lines, widened by 2^-10 px (more than any
+  // rounding of a window's hits), meet the face's plane, as the caster
+  // finds hits; the pyramid from the light through there holds each
+  // window's pyramid of the tile on that face.
+  const Face& f = scene.faces[std::size_t(face)];
+  const double margin = 0x1p-10 * job.sub;
+  const Window& t = w.tile;
+  const std::array<glm::dvec2, 4> corners = {glm::dvec2(t.x0 - margin, t.y0 - margin), glm::dvec2(t.x1 + margin, t.y0 - margin),
+                                             glm::dvec2(t.x1 + margin, t.y1 + margin), glm::dvec2(t.x0 - margin, t.y1 + margin)};
+  std::array<Vec3, 4> to;
+  std::vector<Vec3> base;
+  const Vec3& apex = scene.lights[light].position;
+  for (int k = 0; k < 4; ++k) {
+    const SightLine line = sight_line(camera, job.width, job.height, corners[k] / double(job.sub));
+    const double along = glm::dot(f.normal, line.direction);
+    const double hit = along == 0 ? -1 : (f.offset - glm::dot(f.normal, line.origin)) / along;
+    if (!(hit > 0)) {  // the plane's horizon crosses the tile
+      out.large = true;
+      return out;
+    }
+    base.push_back(line.origin + hit * line.direction);
+    to[k] = base.back() - apex;
+  }
+  sweep(w, ConvexBeam::from_apex(apex, base, BeamExtent::front), QuadBeam::from_apex(apex, to), face, false,
+        out.faces);
+  return out;
+}
+
 void BeamTracer::Impl::tile(Job& job, Worker& w, int tx, int ty) const {
   const int sub = job.sub;
   const Window win{tx * kTile * sub, ty * kTile * sub, std::min((tx + 1) * kTile, job.width) * sub,
                    std::min((ty + 1) * kTile, job.height) * sub};
   job.lattice.begin_tile(w.store, win.x0, win.y0);
+  w.tile = win;
+  w.tile_shadows.clear();
   // The tile's beam to the grid's far end: the sweep's superset of what
   // any of its windows may see.
   std::array<const CornerRay*, 4> c;
@@ -241,8 +326,8 @@ bool BeamTracer::Impl::sight_uniform(Worker& w, QuadBeam& beam, int face, const 
   return true;
 }
 
-bool BeamTracer::Impl::lights_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
-                                      bool inherit, unsigned new_sides) const {
+bool BeamTracer::Impl::lights_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int face,
+                                      int level, bool inherit, unsigned new_sides) const {
   for (int k = 1; k < 4; ++k)
     if (c[k]->lit != c[0]->lit) return false;
   if (!w.shadows) return true;
@@ -267,6 +352,10 @@ bool BeamTracer::Impl::lights_uniform(Worker& w, const std::array<const CornerRa
     list.clear();
     if (inherit && w.shadow_ready[level - 1][l]) {
       keep_inside(w, w.shadow[level - 1][l], pyramid, new_sides, list);
+    } else if (const Worker::FaceShadow& whole = face_shadow(w, face, l); !whole.large) {
+      keep_inside(w, whole.faces, pyramid, 0xF, list);
+    } else if (const Worker::FaceShadow& part = tile_shadow(job, w, face, l); !part.large) {
+      keep_inside(w, part.faces, pyramid, 0xF, list);
     } else {
       sweep(w, ConvexBeam::from_apex(light, base, BeamExtent::front), pyramid, face, false, list);
     }
@@ -344,7 +433,7 @@ void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, const Wind
   const bool seen = same_face && (proven == face || (proven == kUnknown && sight_uniform(w, beam, face, w.lists[level])));
   const bool uniform = seen && same_path &&
                        (mode == ShadingMode::flat || face < 0 ||
-                        lights_uniform(w, c, face, level, inherit_shadows, new_sides));
+                        lights_uniform(job, w, c, face, level, inherit_shadows, new_sides));
   if (uniform) {
     ++w.stats.uniform;
     paint(job, w, win, c);
