@@ -214,16 +214,10 @@ void QuadBeam::build_sides() {
     for (int k = 0; k < 2; ++k) diagonals_[k] = spanned(apex(), directions_[k], directions_[k + 2]);
 }
 
-bool QuadBeam::close_at(const FacePlane& plane) {
-  if (degenerate_) return false;
-  const int inside = perspective_ ? plane.side(apex()) : -plane.direction_side(directions_[0]);
+bool QuadBeam::set_cap(Cap& cap, const FacePlane& plane, int inside) {
   if (inside == 0) return false;
-  for (int k = 0; k < 4; ++k) {
-    if (plane.direction_side(directions_[k]) != -inside) return false;
-    if (!perspective_ && plane.side(origins_[k]) != inside) return false;
-  }
-  cap_ = &plane;
-  cap_inside_ = inside;
+  cap.plane = &plane;
+  cap.inside = inside;
   // X_k = P_k + t_k·d_k, t_k = n·(a - P_k) / n·d_k, enclosed once for every face tested.
   CGAL::Protect_FPU_rounding<true> upward;
   const V3<Interval> n = interval_box(plane.normal_lo(), plane.normal_hi()), a = v3<Interval>(plane.a());
@@ -231,15 +225,34 @@ bool QuadBeam::close_at(const FacePlane& plane) {
     const V3<Interval> p = v3<Interval>(origins_[k]), d = v3<Interval>(directions_[k]);
     const Interval along = dot(n, d);
     if (along.inf() <= 0 && along.sup() >= 0) {  // no bound: every face falls back to exact
-      cap_lo_[k] = Vec3(-HUGE_VAL), cap_hi_[k] = Vec3(HUGE_VAL);
+      cap.lo[k] = Vec3(-HUGE_VAL), cap.hi[k] = Vec3(HUGE_VAL);
       continue;
     }
     const Interval t = dot(n, a - p) / along;
     const V3<Interval> x = {p.x + t * d.x, p.y + t * d.y, p.z + t * d.z};
-    cap_lo_[k] = {x.x.inf(), x.y.inf(), x.z.inf()};
-    cap_hi_[k] = {x.x.sup(), x.y.sup(), x.z.sup()};
+    cap.lo[k] = {x.x.inf(), x.y.inf(), x.z.inf()};
+    cap.hi[k] = {x.x.sup(), x.y.sup(), x.z.sup()};
   }
   return true;
+}
+
+bool QuadBeam::close_at(const FacePlane& plane) {
+  if (degenerate_) return false;
+  const int inside = perspective_ ? plane.side(apex()) : -plane.direction_side(directions_[0]);
+  for (int k = 0; k < 4; ++k) {
+    if (plane.direction_side(directions_[k]) != -inside) return false;
+    if (!perspective_ && plane.side(origins_[k]) != inside) return false;
+  }
+  return set_cap(far_, plane, inside);
+}
+
+bool QuadBeam::open_at(const FacePlane& plane) {
+  if (degenerate_) return false;
+  const int beyond = plane.direction_side(directions_[0]);
+  for (int k = 1; k < 4; ++k)
+    if (plane.direction_side(directions_[k]) != beyond) return false;
+  if (perspective_ && plane.side(apex()) != -beyond) return false;
+  return set_cap(near_, plane, beyond);
 }
 
 bool QuadBeam::outside_sides(const Vec3* corners, std::uint32_t count, unsigned sides) const {
@@ -280,44 +293,58 @@ std::array<int, 4> QuadBeam::beam_sides_of_edge_planes(const Vec3& e) const {
   return out;
 }
 
-int QuadBeam::beam_side_of(const FacePlane& plane, bool& cap_in_plane) const {
-  int side = 0;
-  cap_in_plane = true;
-  if (perspective_) side = fold_side(side, plane.side(apex()));
-  for (int k = 0; k < 4; ++k)
-    if (!perspective_) side = fold_side(side, plane.side(origins_[k]));
-  // The cap points: their boxes first, exactly when a box meets the plane.
-  std::array<int, 4> cap_side{};
+int QuadBeam::cap_points_side(const FacePlane& plane, const Cap& cap, bool& all_in_plane) const {
+  // The boxes first, exactly where a box meets the plane.
+  std::array<int, 4> box_side{};
   {
     CGAL::Protect_FPU_rounding<true> upward;
     const V3<Interval> n = interval_box(plane.normal_lo(), plane.normal_hi()), a = v3<Interval>(plane.a());
     for (int k = 0; k < 4; ++k) {
-      const Interval v = dot(n, interval_box(cap_lo_[k], cap_hi_[k]) - a);
-      cap_side[k] = v.inf() > 0 ? 1 : v.sup() < 0 ? -1 : 2;
+      const Interval v = dot(n, interval_box(cap.lo[k], cap.hi[k]) - a);
+      box_side[k] = v.inf() > 0 ? 1 : v.sup() < 0 ? -1 : kBoth;
     }
   }
+  int side = 0;
+  all_in_plane = true;
   for (int k = 0; k < 4 && side != kBoth; ++k) {
-    // cap_point_value is the side times sign(n_C·d) = -cap_inside_.
-    const int s = cap_side[k] != 2
-                      ? cap_side[k]
-                      : -cap_inside_ * int(CGAL::sign(cap_point_value<CGAL::Mpzf>(plane, *cap_, origins_[k], directions_[k])));
-    cap_in_plane &= s == 0;
+    // cap_point_value is the side times sign(n_C·d), and n_C·d has the
+    // sign the lines cross the cap with: -inside for the far cap, inside
+    // for the near one.
+    const int crossing = &cap == &far_ ? -cap.inside : cap.inside;
+    const int s = box_side[k] != kBoth ? box_side[k]
+                                       : crossing * int(CGAL::sign(cap_point_value<CGAL::Mpzf>(
+                                                        plane, *cap.plane, origins_[k], directions_[k])));
+    all_in_plane &= s == 0;
     side = fold_side(side, s);
   }
+  return side;
+}
+
+int QuadBeam::beam_side_of(const FacePlane& plane, bool& cap_in_plane) const {
+  // The beam's vertices: where the lines start (the near cap's points, or
+  // the apex, or the origins), and the far cap's points.
+  bool near_in_plane = false;
+  int side = near_.plane ? cap_points_side(plane, near_, near_in_plane) : 0;
+  if (!near_.plane && perspective_) side = fold_side(side, plane.side(apex()));
+  for (int k = 0; k < 4 && !near_.plane && !perspective_; ++k) side = fold_side(side, plane.side(origins_[k]));
+  if (side != kBoth) side = fold_side(side, cap_points_side(plane, far_, cap_in_plane));
   return side == kBoth ? 0 : side;
 }
 
 Separation QuadBeam::separate(const Vec3* corners, std::uint32_t count, const FacePlane* plane,
                               bool touching_cap) const {
   if (degenerate_) return Separation::none;
-  if (cap_) {
+  // Beyond a cap; a polygon in the near cap's plane is apart too (the
+  // lines leave that plane).
+  for (const Cap* cap : {&far_, &near_}) {
+    if (!cap->plane) continue;
     bool beyond = true, strictly = false;
     for (std::uint32_t v = 0; v < count && beyond; ++v) {
-      const int s = cap_->side(corners[v]) * cap_inside_;
+      const int s = cap->plane->side(corners[v]) * cap->inside;
       beyond = s <= 0;
       strictly |= s < 0;
     }
-    if (beyond && (strictly || touching_cap)) return Separation::cap;
+    if (beyond && (strictly || touching_cap || cap == &near_)) return Separation::cap;
   }
   const std::uint32_t edges = count == 2 ? 1 : count;
   for (std::uint32_t i = 0; i < edges; ++i) {
@@ -332,7 +359,7 @@ Separation QuadBeam::separate(const Vec3* corners, std::uint32_t count, const Fa
       if (apart) return Separation::edge;
     }
   }
-  if (plane && cap_) {
+  if (plane && far_.plane) {
     // The plane touches the beam in a face of it: a side face, which no
     // sight line crosses, or the cap itself, which they all end on.
     bool cap_in_plane = false;

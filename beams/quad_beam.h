@@ -94,14 +94,20 @@ class QuadBeam {
   // apex (every origin) is strictly on one side and every lateral line
   // meets the plane strictly ahead.
   bool close_at(const FacePlane& plane);
-  bool closed() const { return cap_ != nullptr; }
+  bool closed() const { return far_.plane != nullptr; }
+  // Starts the beam at a face's plane (a reflection beam at its mirror),
+  // keeping the side away from the apex (parallel: the side the lines go
+  // to). False, the beam left as it was, unless every lateral line crosses
+  // the plane the same way and (perspective) the apex is strictly before it.
+  bool open_at(const FacePlane& plane);
 
   // Rule 1 with the side planes: every corner outside one of them, or on
   // it; only the sides k whose bit is set in `sides` are tried.
   bool outside_sides(const Vec3* corners, std::uint32_t count, unsigned sides = 0xF) const;
 
-  // The first family among cap, edge and face with a plane that shows the
-  // polygon (or segment: count 2) apart from the closed beam, or none.
+  // The first family among cap (either cap), edge and face with a plane
+  // that shows the polygon (or segment: count 2) apart from the beam, or
+  // none; the face family needs a closed beam.
   // `plane`: the polygon's own (the face family; nullptr skips it).
   // `touching_cap`: a polygon lying in the cap's plane is apart (a shadow
   // beam: the open segment to the light leaves the plane at once) or not
@@ -123,8 +129,19 @@ class QuadBeam {
   // The sides of the beam's vertices against the planes through each
   // lateral line k parallel to e (+1, -1; 0: no one side).
   std::array<int, 4> beam_sides_of_edge_planes(const Vec3& e) const;
+  // A plane the beam starts or ends at, the side it keeps, and boxes
+  // holding where the four lateral lines meet it.
+  struct Cap {
+    const FacePlane* plane = nullptr;  // not owned
+    int inside = 0;
+    std::array<Vec3, 4> lo{}, hi{};
+  };
+  bool set_cap(Cap& cap, const FacePlane& plane, int inside);
+  // The side of a cap's four points against `plane` (+1, -1, 0 all in it,
+  // kBoth), and whether they are all in it.
+  int cap_points_side(const FacePlane& plane, const Cap& cap, bool& all_in_plane) const;
   // The side of the beam's vertices against `plane` (the face family), and
-  // whether its four cap points are all in it.
+  // whether its far cap's four points are all in it.
   int beam_side_of(const FacePlane& plane, bool& cap_in_plane) const;
 
   bool perspective_ = true;
@@ -133,9 +150,7 @@ class QuadBeam {
   std::array<SidePlane, 4> sides_{};      // side k through lines k and k + 1
   std::array<SidePlane, 2> diagonals_{};  // perspective: through lines 0 and 2, 1 and 3
   bool degenerate_ = false;
-  const FacePlane* cap_ = nullptr;  // the plane it is closed at (not owned)
-  int cap_inside_ = 0;
-  std::array<Vec3, 4> cap_lo_{}, cap_hi_{};  // boxes holding where the lateral lines meet the cap
+  Cap far_, near_;  // closed at, opened at
 };
 
 }  // namespace faisceau

@@ -72,6 +72,30 @@ TEST(QuadBeam, EachFamilyDecidesItsCase) {
   EXPECT_EQ(p.of({{-0.5, 0, 4}, {0.5, 0, 6}, {0, 0.5, 6}}), Separation::none);
 }
 
+TEST(QuadBeam, OpenedAtANearPlane) {
+  // The pyramid of EachFamilyDecidesItsCase cut to z in [2, 5], as a
+  // reflection beam starts at its mirror.
+  Pyramid p;
+  const Scene near_scene = polygon_scene({{-9, -9, 2}, {9, -9, 2}, {9, 9, 2}, {-9, 9, 2}});
+  const FacePlane near(near_scene, near_scene.faces[0]);
+  ASSERT_TRUE(p.beam.open_at(near));
+  // Before the near plane, and in it (the lines leave it): apart.
+  EXPECT_EQ(p.of({{0, 0, 1}, {0.5, 0, 1}, {0, 0.5, 1.5}}), Separation::cap);
+  EXPECT_EQ(p.of({{-1, -1, 2}, {1, -1, 2}, {0, 1, 2}}), Separation::cap);
+  // Across the whole pyramid at z = 1.5 + x/4, before the near plane on
+  // the axis: its plane leaves the cut beam on one side (one near corner
+  // on it), not the whole pyramid.
+  EXPECT_EQ(p.of({{-20, 0, -3.5}, {10, -20, 4}, {10, 20, 4}}), Separation::face);
+  // Between the planes: inside.
+  EXPECT_EQ(p.of({{0, 0, 3}, {0.5, 0, 3}, {0, 0.5, 3.5}}), Separation::none);
+  // The same beam without the near plane does not show the tilted one apart.
+  const Pyramid whole;
+  EXPECT_EQ(whole.of({{-20, 0, -3.5}, {10, -20, 4}, {10, 20, 4}}), Separation::none);
+  // A plane the lines do not all cross the same way cannot open it.
+  const Scene tilted = polygon_scene({{0, -9, -9}, {0, 9, -9}, {0, 9, 9}, {0, -9, 9}});
+  EXPECT_FALSE(p.beam.open_at(FacePlane(tilted, tilted.faces[0])));
+}
+
 TEST(QuadBeam, SidesAreExactFarFromTheOrigin) {
   // Apex 2^50 along x: coordinates there are multiples of 1/4. A triangle
   // touching the side plane x - 2^50 = z from outside is outside; moved one
