@@ -49,7 +49,20 @@ struct Window {
 struct FaceInfo {
   FacePlane plane;
   bool convex = true;
-  bool unseen = false;  // culled, and the eye on or behind its plane: no primary sight line meets it
+  bool unseen = false;   // culled, and the eye on or behind its plane: no primary sight line meets it
+  bool reflects = false;  // a mirror (reflect > 0)
+};
+
+// Where sight lines come from at a hit of a mirror chain: the eye (a
+// point, or orthographic a direction), then its images in the mirrors.
+struct Viewer {
+  bool parallel = false;
+  Vec3 v{0, 0, 0};  // the point, or the direction the lines go
+  Viewer mirrored(const Face& mirror) const {
+    const double along = glm::dot(mirror.normal, v) - (parallel ? 0 : mirror.offset);
+    return {parallel, v - 2 * along * mirror.normal};
+  }
+  int side(const FacePlane& plane) const { return parallel ? -plane.direction_side(v) : plane.side(v); }
 };
 
 }  // namespace
@@ -103,6 +116,7 @@ struct BeamTracer::Impl {
     // `large` here: the tile's view of the face's plane is unbounded.
     std::unordered_map<std::uint64_t, FaceShadow> tile_shadows;
     Window tile{0, 0, 0, 0};
+    std::vector<std::uint32_t> mirror_list, mirror_shadow;  // beyond the first hit: not inherited
 
     Worker(const Impl& impl, Job& job);
   };
@@ -121,8 +135,13 @@ struct BeamTracer::Impl {
   void window(Job& job, Worker& w, const Window& win, const Window& parent, int level, int proven,
               bool inherit_shadows) const;
   bool sight_uniform(Worker& w, QuadBeam& beam, int face, const std::vector<std::uint32_t>& list) const;
-  bool lights_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int face, int level,
-                      bool inherit, unsigned new_sides) const;
+  // Lit: the shadow pyramids at hit j of the corners' chains, then the
+  // reflection beams and shadow pyramids along the rest of it.
+  bool path_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int level, bool inherit,
+                    unsigned new_sides) const;
+  bool lights_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int j, const Viewer& viewer,
+                      int level, bool inherit, unsigned new_sides) const;
+  bool mirror_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int j, const Viewer& viewer) const;
   void sweep(Worker& w, const ConvexBeam& convex, const QuadBeam& beam, int skip, bool sight,
              std::vector<std::uint32_t>& out) const;
   void keep_inside(Worker& w, const std::vector<std::uint32_t>& in, const QuadBeam& beam, unsigned sides,
@@ -143,6 +162,7 @@ BeamTracer::Impl::Impl(const Scene& s, ShadingMode m) : scene(s), mode(m), trace
     FaceInfo& info = faces[i];
     info.plane = FacePlane(scene, f);
     info.convex = convex_polygon(corners_of(std::uint32_t(i)), f.corner_count, f.normal);
+    info.reflects = scene.materials[std::size_t(scene.objects[std::size_t(f.object)].material)].reflect > 0;
     if (scene.objects[std::size_t(f.object)].backfaces == Backfaces::culled) {
       const int front = camera.orthographic ? -info.plane.direction_side(camera.f) : info.plane.side(camera.eye);
       info.unseen = front * info.plane.normal_sign() <= 0;
@@ -167,9 +187,14 @@ void BeamTracer::Impl::cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) c
   ray.sight = camera.orthographic ? line.origin : line.direction;
   ray.color = w.caster.sample(job.width, job.height, {double(X) / job.sub, double(Y) / job.sub}, &w.path);
   const PathVertex& first = w.path.front();
-  ray.face = first.face;
-  ray.point = first.point;
-  ray.lit = first.lit;
+  // The tracer records a reflected branch right after its mirror's hit.
+  ray.chain_length = 0;
+  for (std::size_t k = 0; k < w.path.size() && ray.chain_length < kMirrorChain; ++k) {
+    const PathVertex& v = w.path[k];
+    if (v.depth != ray.chain_length) break;
+    ray.chain[std::size_t(ray.chain_length++)] = {v.point, v.face, v.lit};
+    if (v.face < 0 || !faces[std::size_t(v.face)].reflects) break;
+  }
   // The rest of the path, and the lights beyond the 64 the beams judge.
   std::uint64_t h = mix(0, first.lit_more);
   for (std::size_t k = 1; k < w.path.size(); ++k) {
@@ -326,17 +351,58 @@ bool BeamTracer::Impl::sight_uniform(Worker& w, QuadBeam& beam, int face, const 
   return true;
 }
 
-bool BeamTracer::Impl::lights_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int face,
-                                      int level, bool inherit, unsigned new_sides) const {
+bool BeamTracer::Impl::path_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int level,
+                                    bool inherit, unsigned new_sides) const {
+  Viewer viewer{camera.orthographic, camera.orthographic ? camera.f : camera.eye};
+  for (int j = 0; j < c[0]->chain_length; ++j) {
+    for (int k = 1; k < 4; ++k)
+      if (c[k]->chain_length != c[0]->chain_length || c[k]->chain[j].face != c[0]->chain[j].face) return false;
+    const int face = c[0]->chain[j].face;
+    if (j > 0) {
+      if (!mirror_uniform(w, c, j, viewer)) return false;
+      if (face < 0) return true;  // the reflections leave the scene
+    }
+    if (!lights_uniform(job, w, c, j, viewer, level, inherit && j == 0, new_sides)) return false;
+    if (j + 1 < c[0]->chain_length) viewer = viewer.mirrored(scene.faces[std::size_t(face)]);
+  }
+  return true;
+}
+
+bool BeamTracer::Impl::mirror_uniform(Worker& w, const std::array<const CornerRay*, 4>& c, int j,
+                                      const Viewer& viewer) const {
+  // From the viewer's image through the corners' points on the mirror,
+  // opened at the mirror's plane, to the next hits or the grid's end.
+  const int mirror = c[0]->chain[j - 1].face, face = c[0]->chain[j].face;
+  std::array<Vec3, 4> from, to;
+  std::vector<Vec3> polygon(4);
+  for (int k = 0; k < 4; ++k) {
+    from[k] = c[k]->chain[j - 1].point;
+    to[k] = from[k] - viewer.v;
+    polygon[k] = face >= 0 ? c[k]->chain[j].point : from[k];
+  }
+  QuadBeam beam = viewer.parallel ? QuadBeam::parallel(from, viewer.v) : QuadBeam::from_apex(viewer.v, to);
+  if (!beam.open_at(faces[std::size_t(mirror)].plane)) return false;
+  const BeamExtent extent = face >= 0 ? BeamExtent::front : BeamExtent::whole;
+  w.mirror_list.clear();
+  sweep(w,
+        viewer.parallel ? ConvexBeam::along(viewer.v, polygon, extent) : ConvexBeam::from_apex(viewer.v, polygon, extent),
+        beam, -1, false, w.mirror_list);
+  return sight_uniform(w, beam, face, w.mirror_list);
+}
+
+bool BeamTracer::Impl::lights_uniform(Job& job, Worker& w, const std::array<const CornerRay*, 4>& c, int j,
+                                      const Viewer& viewer, int level, bool inherit, unsigned new_sides) const {
+  const std::uint64_t lit_bits = c[0]->chain[j].lit;
   for (int k = 1; k < 4; ++k)
-    if (c[k]->lit != c[0]->lit) return false;
+    if (c[k]->chain[j].lit != lit_bits) return false;
   if (!w.shadows) return true;
-  if (scene.lights.size() > kLitBits) return false;  // beyond what CornerRay::lit holds: rays decide, at the limit
+  if (scene.lights.size() > kLitBits) return false;  // beyond what ChainHit::lit holds: rays decide, at the limit
+  const int face = c[0]->chain[j].face;
   const FacePlane& plane = faces[std::size_t(face)].plane;
-  const int eye_side = camera.orthographic ? -plane.direction_side(camera.f) : plane.side(camera.eye);
+  const int eye_side = viewer.side(plane);
   for (std::size_t l = 0; l < scene.lights.size(); ++l) {
     const Vec3& light = scene.lights[l].position;
-    const bool lit = (c[0]->lit >> l) & 1;
+    const bool lit = (lit_bits >> l) & 1;
     const int light_side = plane.side(light);
     if (light_side == 0 || light_side != eye_side) {  // behind the face: never lit
       if (lit) return false;
@@ -345,21 +411,24 @@ bool BeamTracer::Impl::lights_uniform(Job& job, Worker& w, const std::array<cons
     ++w.stats.shadow_beams;
     std::array<Vec3, 4> to;
     std::vector<Vec3> base(4);
-    for (int k = 0; k < 4; ++k) to[k] = c[k]->point - light, base[k] = c[k]->point;
+    for (int k = 0; k < 4; ++k) base[k] = c[k]->chain[j].point, to[k] = base[k] - light;
     QuadBeam pyramid = QuadBeam::from_apex(light, to);
     if (!pyramid.close_at(plane)) return false;
-    std::vector<std::uint32_t>& list = w.shadow[level][l];
+    // The first hit's candidates are kept for the windows inside this one;
+    // a tile's view of a plane is the first hit's only.
+    std::vector<std::uint32_t>& list = j == 0 ? w.shadow[level][l] : w.mirror_shadow;
     list.clear();
     if (inherit && w.shadow_ready[level - 1][l]) {
       keep_inside(w, w.shadow[level - 1][l], pyramid, new_sides, list);
     } else if (const Worker::FaceShadow& whole = face_shadow(w, face, l); !whole.large) {
       keep_inside(w, whole.faces, pyramid, 0xF, list);
-    } else if (const Worker::FaceShadow& part = tile_shadow(job, w, face, l); !part.large) {
-      keep_inside(w, part.faces, pyramid, 0xF, list);
+    } else if (const Worker::FaceShadow* part = j == 0 ? &tile_shadow(job, w, face, l) : nullptr;
+               part && !part->large) {
+      keep_inside(w, part->faces, pyramid, 0xF, list);
     } else {
       sweep(w, ConvexBeam::from_apex(light, base, BeamExtent::front), pyramid, face, false, list);
     }
-    w.shadow_ready[level][l] = 1;
+    if (j == 0) w.shadow_ready[level][l] = 1;
     if (lit) {  // nothing but the face in the pyramid
       for (const std::uint32_t g : list) {
         const Separation s = pyramid.separate(corners_of(g), count_of(g), &faces[g].plane, true);
@@ -370,7 +439,7 @@ bool BeamTracer::Impl::lights_uniform(Job& job, Worker& w, const std::array<cons
       const bool hidden = std::any_of(list.begin(), list.end(), [&](std::uint32_t g) {
         if (!faces[g].convex) return false;
         for (int k = 0; k < 4; ++k)
-          if (!segment_crosses(c[k]->point, light, corners_of(g), count_of(g), faces[g].plane)) return false;
+          if (!segment_crosses(base[k], light, corners_of(g), count_of(g), faces[g].plane)) return false;
         return true;
       });
       if (!hidden) return false;
@@ -422,10 +491,10 @@ void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, const Wind
   if (proven == kUnknown && level > 0) keep_inside(w, w.lists[level - 1], beam, new_sides, w.lists[level]);
   std::fill(w.shadow_ready[level].begin(), w.shadow_ready[level].end(), 0);
 
-  const int face = c[0]->face;
+  const int face = c[0]->chain[0].face;
   bool same_face = true, same_path = true;
   for (int k = 1; k < 4; ++k) {
-    same_face &= c[k]->face == face;
+    same_face &= c[k]->chain[0].face == face;
     same_path &= c[k]->signature == c[0]->signature;
   }
   // seen: every sight line of the window sees `face` first (proven by an
@@ -433,7 +502,7 @@ void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, const Wind
   const bool seen = same_face && (proven == face || (proven == kUnknown && sight_uniform(w, beam, face, w.lists[level])));
   const bool uniform = seen && same_path &&
                        (mode == ShadingMode::flat || face < 0 ||
-                        lights_uniform(job, w, c, face, level, inherit_shadows, new_sides));
+                        path_uniform(job, w, c, level, inherit_shadows, new_sides));
   if (uniform) {
     ++w.stats.uniform;
     paint(job, w, win, c);

@@ -19,7 +19,13 @@
 //     corner hits holds no face but F (lit), or the four corners are
 //     shadowed and one convex face crosses all four lines from them to the
 //     light (hidden). A window inside a uniform one inherits its proof and
-//     its shadow candidates.
+//     its shadow candidates;
+//   - (lit) if F is a mirror, the reflection beam from the eye's image in
+//     F's plane through the four corner hits, starting at F's plane and
+//     closed at the plane of the face the reflections hit, holds no other
+//     face, and the shadow pyramids there are lit or hidden; and so on
+//     along the mirrors met, up to three (beyond, and for glass, the corner
+//     rays' paths alone decide).
 // A uniform window is coloured from its corner rays: flat, F's colour on
 // the whole window; lit, each pixel of it the mean of its own four corner
 // rays (within a pixel: the window's). A window that is not uniform is
@@ -30,9 +36,9 @@
 // over 3000 random edges). A pixel is the area-weighted mean of its
 // windows (a box filter).
 //
-// Mirrors and glass are judged by their corner rays only (their paths),
-// not by reflection beams or refraction pseudo-beams: a small object seen
-// only in a mirror between four corner rays can be missed.
+// Glass is judged by its corner rays only (their paths), not by the
+// thesis's refraction pseudo-beams: a small object seen only through glass
+// between four corner rays can be missed.
 //
 // Rays go through the caster of render/raytracer.h (Embree, every hit
 // checked in double); corner rays are shared between neighbouring windows

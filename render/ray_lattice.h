@@ -13,6 +13,7 @@
 // cast what.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -25,14 +26,23 @@
 
 namespace faisceau {
 
+// A hit along the chain a sight line follows through mirrors (the
+// reflected branch, which the ray tracer follows first).
+struct ChainHit {
+  glm::dvec3 point{0};
+  int face = -1;          // scene face index; -1: the line left the scene
+  std::uint64_t lit = 0;  // bit l when light l < 64 reaches the point
+};
+constexpr int kMirrorChain = 4;  // the first hit and up to three reflections
+
 // What the beam tracer keeps of one sight line.
 struct CornerRay {
   glm::dvec3 sight{0};  // the sight line's direction (perspective) or origin (orthographic)
   glm::dvec3 color{0};
-  glm::dvec3 point{0};          // the first hit
-  std::uint64_t signature = 0;  // of the whole path (faces, depths, lights): equal paths, equal signatures
-  std::uint64_t lit = 0;        // the first hit: bit l when light l < 64 reaches it
-  int face = -1;                // the first hit: scene face index, -1 the background
+  // The first hit, then while the face hit is a mirror the hit of its reflection.
+  std::array<ChainHit, kMirrorChain> chain{};
+  int chain_length = 1;
+  std::uint64_t signature = 0;  // of the path after the first hit (faces, depths, lights): equal paths, equal signatures
 };
 
 class RayLattice {

@@ -3,8 +3,8 @@
 // against the ray tracer; at max-sub 1 it is a tracer of one ray per pixel
 // corner; no sight line is cast twice (keys recorded, counted per thread);
 // the image does not depend on the thread count; a speck between pixel
-// corners is found; a convex occluder's shadow is proven hidden (not
-// split to the limit).
+// corners is found, and one seen only in a mirror; a convex occluder's
+// shadow is proven hidden (not split to the limit).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -233,6 +233,32 @@ TEST(BeamTracer, FindsASpeckBetweenPixelCorners) {
     for (int i = 0; i < 8; ++i)
       if (i != 5 || j != 2) EXPECT_EQ(r.image.at(i, j), glm::dvec3(1)) << i << "," << j;
   // Only that pixel was split: 63 pixels in uniform windows.
+  EXPECT_LT(r.stats.limit, 16u * 16u);
+}
+
+TEST(BeamTracer, FindsASpeckSeenOnlyInAMirror) {
+  // Looking down at a black mirror floor; above the camera (out of its
+  // direct view) a white ceiling and, 2 units below it, the red speck of
+  // FindsASpeckBetweenPixelCorners. No lights: the mirror shows the
+  // ambient 0.15 of what it reflects.
+  const double x = 1.2, y = 1.3;
+  const std::string speck = "{\"name\": \"speck\", \"material\": \"red\", \"polygons\": [[[" + num(x) + ", " +
+                            num(y) + ", 12], [" + num(x + 0.4) + ", " + num(y) + ", 12], [" + num(x) + ", " +
+                            num(y + 0.4) + ", 12]]]}";
+  const std::string mirror =
+      "{\"name\": \"mirror\", \"material\": \"mirror\", \"polygons\": [[[-5, -5, 0], [5, -5, 0], [5, 5, 0], [-5, 5, 0]]]}";
+  const std::string ceiling =
+      "{\"name\": \"ceiling\", \"material\": \"white\", \"polygons\": [[[-5, -5, 14], [5, -5, 14], [5, 5, 14], [-5, 5, 14]]]}";
+  std::string text = ortho_scene(mirror + ", " + ceiling + ", " + speck);
+  text.replace(text.find("\"materials\": {"), 14,
+               "\"materials\": {\"mirror\": {\"color\": [0, 0, 0], \"reflect\": 1}, ");
+  const Scene scene = load_scene_text(text, "mirror.json", ".", nullptr);
+  const BeamTraceResult r = beamtrace(scene, ShadingMode::lit, 16, 0, 0, 1);
+  EXPECT_NEAR(r.image.at(5, 2).g, 0.15 * (1 - 0.08), 0.15 * 0.01);
+  EXPECT_NEAR(r.image.at(5, 2).r, 0.15, 1e-12);
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i)
+      if (i != 5 || j != 2) EXPECT_EQ(r.image.at(i, j), glm::dvec3(0.15)) << i << "," << j;
   EXPECT_LT(r.stats.limit, 16u * 16u);
 }
 
