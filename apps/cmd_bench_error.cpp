@@ -285,7 +285,10 @@ int run_bench_error(const Args& args) {
                       : "speed against error: ray tracing (flat, Embree) against the exact image";
     plot.x_label = fast ? "wall time (s); points labelled with samples per pixel, or \"fast\" for the fast kernel"
                         : "wall time (s); points labelled with samples per pixel";
-    if (!max_subs.empty()) plot.x_label += "; btN: the beam tracer at max-sub N";
+    if (!max_subs.empty()) {
+      plot.title += ", and beam tracing";
+      plot.x_label += "; btN: the beam tracer at max-sub N";
+    }
     plot.y_label = "RMSE against the exact flat image";
     plot.marker_legend = "exact (error 0)";
     for (std::size_t i = 0; i < scenes.size(); ++i) {
