@@ -64,13 +64,4 @@ const CornerRay& RayLattice::get_shared(int X, int Y, const Cast& cast) {
   }
 }
 
-std::size_t RayLattice::shared_count() const {
-  std::size_t n = 0;
-  for (std::size_t s = 0; s < kShards; ++s) {
-    const std::lock_guard<std::mutex> guard(shards_[s].mutex);
-    for (const auto& [key, point] : shards_[s].points) n += point.state.load() == 2;
-  }
-  return n;
-}
-
 }  // namespace faisceau

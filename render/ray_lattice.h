@@ -77,9 +77,6 @@ class RayLattice {
   // this thread unless some thread already has (or is: then it waits).
   const CornerRay& get(TileStore& store, int X, int Y, const Cast& cast);
 
-  // Lattice points shared between tiles that some thread cast.
-  std::size_t shared_count() const;
-
  private:
   struct Shared {
     std::atomic<int> state{0};  // 0 free, 1 being cast, 2 ready
