@@ -40,8 +40,9 @@ int run_check(const Args& args) {
   std::printf("size: %dx%d\n", map.width, map.height);
   std::printf("regions: %zu\nrings: %zu\nvertices: %zu\n", report.regions, report.rings, report.vertices);
   std::printf("area: %.17g (screen %.17g)\n", report.covered_area, report.screen_area);
-  std::printf("arrangement: %zu vertices, %zu edges, %zu faces\n", report.arrangement_vertices,
-              report.arrangement_edges, report.arrangement_faces);
+  std::printf("arrangement: %zu vertices, %zu edges, %zu faces%s\n", report.arrangement_vertices,
+              report.arrangement_edges, report.arrangement_faces,
+              report.edges_cross ? " (edges cross: exact constructions)" : "");
   std::printf("check seconds: %.6f\n", seconds);
   for (const auto& p : report.problems) std::printf("problem: %s\n", p.c_str());
   if (report.problem_count > report.problems.size())

@@ -40,20 +40,20 @@ std::string short_message(const std::string& what) {
 
 // SAX handler: builds the DOM, bounds the depth, reports duplicate keys and
 // errors with their byte position (nlohmann's DOM parser loses it for
-// number overflow such as 1e999).
+// number overflow such as 1e999), and streams what JsonStreaming asks for.
 class Handler {
  public:
   Handler(json& root, const std::string& text, const std::string& display,
-          const WarningSink& warn)
-      : dom_(root, true), text_(text), display_(display), warn_(warn) {}
+          const WarningSink& warn, const JsonStreaming& streaming)
+      : root_(root), dom_(root, true), text_(text), display_(display), warn_(warn), streaming_(streaming) {}
 
-  bool null() { return dom_.null(); }
-  bool boolean(bool v) { return dom_.boolean(v); }
-  bool number_integer(json::number_integer_t v) { return dom_.number_integer(v); }
-  bool number_unsigned(json::number_unsigned_t v) { return dom_.number_unsigned(v); }
-  bool number_float(json::number_float_t v, const std::string& s) { return dom_.number_float(v, s); }
-  bool string(std::string& v) { return dom_.string(v); }
-  bool binary(json::binary_t& v) { return dom_.binary(v); }
+  bool null() { return done(dom_.null()); }
+  bool boolean(bool v) { return done(dom_.boolean(v)); }
+  bool number_integer(json::number_integer_t v) { return done(dom_.number_integer(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return done(dom_.number_unsigned(v)); }
+  bool number_float(json::number_float_t v, const std::string& s) { return done(dom_.number_float(v, s)); }
+  bool string(std::string& v) { return done(dom_.string(v)); }
+  bool binary(json::binary_t& v) { return done(dom_.binary(v)); }
   bool start_object(std::size_t n) {
     enter();
     keys_.emplace_back();
@@ -62,12 +62,20 @@ class Handler {
   bool key(std::string& k) {
     if (!keys_.back().insert(k).second && warn_)
       warn_(display_, "duplicate key \"" + k + "\" (the last one is used)");
+    if (depth_ == 1) {
+      member_ = k;
+      const auto it = streaming_.streamed.find(k);
+      stream_ = it == streaming_.streamed.end() ? nullptr : &it->second;
+      streamed_ = 0;  // a repeated member replaces the first
+    }
+    if (depth_ == 2 && member_ == streaming_.ordered_member && streaming_.member_order)
+      streaming_.member_order->push_back(k);
     return dom_.key(k);
   }
   bool end_object() {
     --depth_;
     keys_.pop_back();
-    return dom_.end_object();
+    return done(dom_.end_object());
   }
   bool start_array(std::size_t n) {
     enter();
@@ -75,7 +83,7 @@ class Handler {
   }
   bool end_array() {
     --depth_;
-    return dom_.end_array();
+    return done(dom_.end_array());
   }
   bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) {
     // position counts characters read, the offending one included.
@@ -88,13 +96,30 @@ class Handler {
     if (++depth_ > kMaxDepth)
       throw InputError(display_, "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
   }
+  // After a value or a container ends: a complete element of the streamed
+  // array goes to its reader and leaves the DOM.
+  bool done(bool ok) {
+    if (depth_ == 2 && stream_) {
+      json& array = root_[member_];
+      if (array.is_array() && !array.empty()) {
+        (*stream_)(streamed_++, array.back());
+        array.erase(array.size() - 1);
+      }
+    }
+    return ok;
+  }
 
+  json& root_;
   nlohmann::detail::json_sax_dom_parser<json> dom_;
   const std::string& text_;
   const std::string& display_;
   const WarningSink& warn_;
+  const JsonStreaming& streaming_;
   int depth_ = 0;
   std::vector<std::set<std::string>> keys_;
+  std::string member_;  // the root member being read
+  const std::function<void(std::size_t, const json&)>* stream_ = nullptr;  // its element reader, if streamed
+  std::size_t streamed_ = 0;
 };
 
 std::string type_name(const json& v) {
@@ -119,9 +144,10 @@ std::string escape_key(const std::string& key) {
 
 }  // namespace
 
-json parse_json(const std::string& text, const std::string& display, const WarningSink& warn) {
+json parse_json(const std::string& text, const std::string& display, const WarningSink& warn,
+                const JsonStreaming& streaming) {
   json root;
-  Handler handler(root, text, display, warn);
+  Handler handler(root, text, display, warn, streaming);
   json::sax_parse(text, &handler);
   return root;
 }

@@ -4,8 +4,12 @@
 // Shared by the scene loader and the map reader.
 #pragma once
 
+#include <cstddef>
+#include <functional>
+#include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
@@ -14,10 +18,22 @@
 
 namespace faisceau {
 
+// What a reader of a large document asks of the parser, so that the bulk of
+// the document never exists as one DOM (a map of 10^6 regions would take
+// gigabytes): each element of a root member's array named in `streamed` is
+// handed to its function as soon as it is complete, then dropped from the
+// DOM; the order of the members of the root's object `ordered_member` is
+// recorded (the DOM sorts keys).
+struct JsonStreaming {
+  std::map<std::string, std::function<void(std::size_t index, const nlohmann::json& element)>> streamed;
+  std::string ordered_member;
+  std::vector<std::string>* member_order = nullptr;
+};
+
 // Parses `text`; `display` names the document in errors ("file:line:col").
 // Duplicate keys keep the last value and warn.
 nlohmann::json parse_json(const std::string& text, const std::string& display,
-                          const WarningSink& warn);
+                          const WarningSink& warn, const JsonStreaming& streaming = {});
 
 // A JSON value with its place in the document, for error messages.
 class JsonNode {

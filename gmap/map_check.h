@@ -21,6 +21,9 @@ struct MapCheckReport {
   std::size_t regions = 0, rings = 0, vertices = 0;
   // The exact arrangement of every ring edge and the screen border.
   std::size_t arrangement_vertices = 0, arrangement_edges = 0, arrangement_faces = 0;
+  // Edges cross somewhere (the map is invalid): the arrangement needed
+  // exact constructions; otherwise it holds the map's own points only.
+  bool edges_cross = false;
 };
 
 // Checks, in this order:

@@ -511,64 +511,6 @@ MapShading shading_of(const JsonNode& node, const WarningSink& warn) {
   return s;
 }
 
-// nlohmann::json keeps object members sorted by key; the order of the
-// `stats` members is taken from a second, SAX-only pass over the text (no
-// DOM) so that a map reads back and writes out byte for byte.
-class StatsOrder {
- public:
-  std::vector<std::string> keys;
-
-  bool null() { return value(); }
-  bool boolean(bool) { return value(); }
-  bool number_integer(json::number_integer_t) { return value(); }
-  bool number_unsigned(json::number_unsigned_t) { return value(); }
-  bool number_float(json::number_float_t, const std::string&) { return value(); }
-  bool string(std::string&) { return value(); }
-  bool binary(json::binary_t&) { return value(); }
-  bool start_object(std::size_t) {
-    if (depth_ == 1 && pending_stats_) in_stats_ = true;
-    pending_stats_ = false;
-    ++depth_;
-    return true;
-  }
-  bool key(std::string& k) {
-    if (depth_ == 1) pending_stats_ = (k == "stats");
-    if (depth_ == 2 && in_stats_) {
-      bool seen = false;
-      for (const auto& s : keys) seen = seen || s == k;
-      if (!seen) keys.push_back(k);
-    }
-    return true;
-  }
-  bool end_object() {
-    --depth_;
-    if (depth_ == 1 && in_stats_) {
-      in_stats_ = false;
-      done_ = true;
-      return false;  // stop: nothing more to learn
-    }
-    return true;
-  }
-  bool start_array(std::size_t) {
-    pending_stats_ = false;
-    ++depth_;
-    return true;
-  }
-  bool end_array() {
-    --depth_;
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) { return false; }
-
- private:
-  bool value() {
-    pending_stats_ = false;
-    return true;
-  }
-  int depth_ = 0;
-  bool pending_stats_ = false, in_stats_ = false, done_ = false;
-};
-
 }  // namespace
 
 void write_map_json(const MapData& map, std::ostream& out) {
@@ -626,7 +568,44 @@ void write_map_json(const MapData& map, std::ostream& out) {
 }
 
 MapData read_map_json(const std::string& text, const std::string& display, const WarningSink& warn) {
-  const json doc = parse_json(text, display, warn);
+  // Regions are read as they are parsed (the bulk of a map never exists as
+  // one DOM); an error in one is reported after the header's, as if read
+  // in order. The DOM sorts keys: `stats` keeps the file's order.
+  MapData map;
+  std::vector<MapEdge> edges;
+  std::exception_ptr region_error, edge_error;
+  // Each element is read as it completes; a member's first error is kept (its later elements are skipped).
+  const auto reader = [&display](const char* member, auto& list, std::exception_ptr& error, auto read) {
+    return [&list, &error, read, member, &display](std::size_t i, const json& element) {
+      if (i == 0) {  // (again: a repeated member, of which the last one is used)
+        list.clear();
+        error = nullptr;
+      }
+      if (error) return;
+      try {
+        list.push_back(read(JsonNode(element, display, std::string("/") + member + "/" + std::to_string(i))));
+      } catch (const InputError&) {
+        error = std::current_exception();
+      }
+    };
+  };
+  // Their warnings come after the header's, as if read in order.
+  std::vector<std::pair<std::string, std::string>> later;
+  const WarningSink warn_later = [&](const std::string& where, const std::string& what) {
+    if (warn) later.emplace_back(where, what);
+  };
+  std::vector<std::string> stats_order;
+  JsonStreaming streaming;
+  streaming.streamed["regions"] =
+      reader("regions", map.regions, region_error, [&](const JsonNode& n) { return region_of(n, warn_later); });
+  streaming.streamed["edges"] = reader("edges", edges, edge_error, [&](const JsonNode& n) {
+    n.expect_object();
+    n.warn_unknown(kEdgeFields, warn_later);
+    return edge_of(n);
+  });
+  streaming.ordered_member = "stats";
+  streaming.member_order = &stats_order;
+  const json doc = parse_json(text, display, warn, streaming);
   const JsonNode root(doc, display);
   root.expect_object();
   // A scene given where a map is expected: say what to do.
@@ -641,7 +620,6 @@ MapData read_map_json(const std::string& text, const std::string& display, const
   if (version.integer() != 1)
     version.fail("unsupported version " + std::to_string(version.integer()) + " (this program reads version 1)");
 
-  MapData map;
   const JsonNode width = root["width"];
   map.width = int_of(width);
   if (map.width <= 0) width.fail("expected a positive integer");
@@ -653,23 +631,13 @@ MapData read_map_json(const std::string& text, const std::string& display, const
   map.lights = int_of(lights);
   if (map.lights < 0) lights.fail("expected a non-negative integer");
 
-  const JsonNode regions = root["regions"];
-  regions.expect_array();
-  map.regions.reserve(regions.size());
-  for (std::size_t i = 0; i < regions.size(); ++i) map.regions.push_back(region_of(regions.at(i), warn));
-
+  root["regions"].expect_array();
+  if (region_error) std::rethrow_exception(region_error);
+  for (const auto& [where, what] : later) warn(where, what);
   if (root.has("edges")) {
-    const JsonNode edges = root["edges"];
-    edges.expect_array();
-    std::vector<MapEdge> list;
-    list.reserve(edges.size());
-    for (std::size_t i = 0; i < edges.size(); ++i) {
-      const JsonNode e = edges.at(i);
-      e.expect_object();
-      e.warn_unknown(kEdgeFields, warn);
-      list.push_back(edge_of(e));
-    }
-    map.edges = std::move(list);
+    root["edges"].expect_array();
+    if (edge_error) std::rethrow_exception(edge_error);
+    map.edges = std::move(edges);
   }
 
   if (root.has("shading")) map.shading = shading_of(root["shading"], warn);
@@ -677,20 +645,9 @@ MapData read_map_json(const std::string& text, const std::string& display, const
   if (root.has("stats")) {
     const JsonNode stats = root["stats"];
     stats.expect_object();
-    std::vector<std::string> order;
-    if (stats.size() > 1) {
-      StatsOrder handler;
-      json::sax_parse(text, &handler);
-      order = std::move(handler.keys);
-    }
-    // Members the SAX pass missed (it cannot, but stay safe) come after.
-    for (auto it = stats.value().begin(); it != stats.value().end(); ++it) {
-      bool seen = false;
-      for (const auto& k : order) seen = seen || k == it.key();
-      if (!seen) order.push_back(it.key());
-    }
-    for (const auto& key : order) {
-      if (!stats.has(key.c_str())) continue;
+    std::set<std::string> seen;
+    for (const auto& key : stats_order) {
+      if (!seen.insert(key).second || !stats.has(key.c_str())) continue;  // a repeated key: its last value
       const JsonNode v = stats[key.c_str()];
       if (v.value().is_boolean()) map.flags.emplace_back(key, v.value().get<bool>());
       else if (v.value().is_number()) map.stats.emplace_back(key, v.number());

@@ -93,6 +93,7 @@ TEST(MapCheck, ValidPartitionPasses) {
   EXPECT_DOUBLE_EQ(r.covered_area, 12);
   EXPECT_DOUBLE_EQ(r.screen_area, 12);
   EXPECT_GT(r.arrangement_faces, 3u);
+  EXPECT_FALSE(r.edges_cross);  // the map's own points: no exact constructions
 }
 
 TEST(MapCheck, Gap) {
@@ -168,6 +169,7 @@ TEST(MapCheck, SelfIntersectingRing) {
                              {element(5, "e", PathEvent::eye, {{1}})}, {1, 0, 0}));
   ASSERT_NE(ring_area(m.regions[3].rings[0]), 0);
   expect_problem(m, {"/regions/3/rings/0: not simple"});
+  EXPECT_TRUE(check_map(m).edges_cross);  // the star's edges cross: checked again with exact constructions
   // Touching itself at a vertex (a pinched ring) is refused too.
   MapData n = valid_map();
   n.regions.push_back(region(3, {{{0.2, 0.2}, {0.6, 0.2}, {0.4, 0.4}, {0.6, 0.6}, {0.2, 0.6}, {0.4, 0.4}}},
@@ -306,6 +308,7 @@ TEST(MapCheck, TJunctionOnASlantedEdge) {
   m.regions.push_back(region(1, {{{0, 0}, {2, 1}, {4, 2}, {4, 3}, {0, 3}}}, {element(1, "b", PathEvent::eye, std::nullopt)}));
   MapCheckReport r = check_map(m);
   EXPECT_TRUE(r.valid) << all(r);
+  EXPECT_FALSE(r.edges_cross);  // a T-junction splits the edge at the map's own point
   for (const double y : {std::nextafter(1.0, 0.0), std::nextafter(1.0, 2.0)}) {
     MapData bad = m;
     bad.regions[1].rings[0][1].y = y;

@@ -299,6 +299,34 @@ TEST(MapFile, StrictReading) {
                "m.json#/edges/0/kind", "fold");
 }
 
+// Regions are read while the text is parsed (no DOM of the whole map): the
+// errors and their order stay those of a reader of the whole document.
+TEST(MapFile, StreamedRegionsReadAsAWhole) {
+  const std::string bad_third = with_region(kRegion + "," + kRegion + "," +
+                                            R"({"id": 2, "path": [], "color": [0, 0, 0], "rings": [[[0,0],[4,0],[4,true]]]})");
+  expect_error(bad_third, "m.json#/regions/2/rings/0/2/1", "expected a number");
+  // The header is checked first, wherever the regions are in the text.
+  expect_error(R"({"regions": [{"id": "x"}], "format": "faisceau-map", "version": 3})", "m.json#/version", "version 3");
+  expect_error(R"({"format": "faisceau-map", "version": 1, "width": 4, "height": 3, "background": [0, 0, 0],
+                   "lights": 0, "regions": {"id": 0}})",
+               "m.json#/regions", "expected an array");
+  // A repeated member: the last one is used, as for every other key.
+  Collected c;
+  const MapData m = from_text(R"({"format": "faisceau-map", "version": 1, "width": 4, "height": 3,
+      "background": [0, 0, 0], "lights": 0, "regions": [{"id": 7}],
+      "regions": [)" + kRegion + "," + kRegion + R"(], "stats": {"zeta": 1, "alpha": 2, "mid": true}})", &c);
+  ASSERT_EQ(m.regions.size(), 2u);
+  EXPECT_EQ(m.regions[1].rings[0][2], glm::dvec2(4, 3));
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("duplicate key \"regions\""), std::string::npos) << c.warnings[0];
+  // `stats` in the file's order.
+  ASSERT_EQ(m.stats.size(), 2u);
+  EXPECT_EQ(m.stats[0].first, "zeta");
+  EXPECT_EQ(m.stats[1].first, "alpha");
+  ASSERT_EQ(m.flags.size(), 1u);
+  EXPECT_EQ(m.flags[0].first, "mid");
+}
+
 TEST(MapFile, UnknownFieldsWarn) {
   Collected c;
   const std::string text = R"({"format": "faisceau-map", "version": 1, "width": 4, "height": 3,
