@@ -10,6 +10,13 @@
 namespace faisceau::app {
 namespace {
 const std::string kHelpFlag = "--help", kQuietFlag = "--quiet";
+
+InputError unknown_option(const std::string& name, const std::set<std::string>& valued,
+                          const std::set<std::string>& flags) {
+  std::vector<std::string> known(valued.begin(), valued.end());
+  known.insert(known.end(), flags.begin(), flags.end());
+  return InputError(name, "unknown option" + did_you_mean(name, known));
+}
 }  // namespace
 
 Options::Options(const Args& args, const std::set<std::string>& valued,
@@ -25,7 +32,7 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
         values_["--output"] = args[++i];
         continue;
       }
-      if (a.size() > 1 && a[0] == '-') throw InputError(a, "unknown option");
+      if (a.size() > 1 && a[0] == '-') throw unknown_option(a, valued, flags);
       positional_.push_back(a);
       continue;
     }
@@ -45,7 +52,7 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
     } else if (flags.count(name) && !inline_value) {
       flags_.insert(name);
     } else {
-      throw InputError(name, "unknown option");
+      throw unknown_option(name, valued, flags);
     }
   }
 }

@@ -2,9 +2,11 @@
 // (CONTRACT.md section 1): "faisceau: error: <where>: <what>".
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace faisceau {
 
@@ -65,6 +67,41 @@ inline std::string printable(const std::string& text) {
     i += n;
   }
   return out;
+}
+
+// Edit distance with transpositions (optimal string alignment): how far a
+// misspelt name is from a known one.
+inline std::size_t spelling_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// " (did you mean \"colour\"?)" when exactly one of `known` is close to
+// `given` (a third of its letters wrong at most), else "".
+template <class Names>
+std::string did_you_mean(const std::string& given, const Names& known) {
+  if (given.size() > 64) return "";  // (the distance table is quadratic)
+  const std::size_t limit = std::max<std::size_t>(1, given.size() / 3);
+  std::size_t best = limit + 1, ties = 0;
+  std::string name;
+  for (const std::string& k : known) {
+    const std::size_t d = spelling_distance(given, k);
+    if (d < best) {
+      best = d;
+      ties = 1;
+      name = k;
+    } else if (d == best) {
+      ++ties;
+    }
+  }
+  return best <= limit && ties == 1 ? " (did you mean \"" + name + "\"?)" : "";
 }
 
 // Receives warnings (they never change the exit code).

@@ -179,7 +179,7 @@ void JsonNode::warn_unknown(const std::set<std::string>& known, const WarningSin
     if (!known.count(it.key()))
       warn(pointer_.empty() ? display_ + "#/" + escape_key(it.key())
                             : where() + "/" + escape_key(it.key()),
-           "unknown field \"" + it.key() + "\" ignored");
+           "unknown field \"" + it.key() + "\" ignored" + did_you_mean(it.key(), known));
 }
 
 double JsonNode::number() const {

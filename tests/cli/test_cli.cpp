@@ -190,6 +190,8 @@ TEST(Cli, DegeneratePolygonAndUnknownFieldAreWarnings) {
 TEST(Cli, UsageErrors) {
   expect_input_error(run_faisceau("frobnicate"), "frobnicate", "unknown command");
   expect_input_error(run_faisceau("info --bogus x.json"), "--bogus", "unknown option");
+  expect_input_error(run_faisceau("map x.json -o m.json --sise 3x3"), "--sise", "unknown option (did you mean \"--size\"?)");
+  expect_input_error(run_faisceau("render x.json -o m.svg -edges"), "-edges", "(did you mean \"--edges\"?)");
   expect_input_error(run_faisceau("info"), "SCENE", "missing");
   const auto help = run_faisceau("info --help");
   EXPECT_EQ(help.exit_code, 0);

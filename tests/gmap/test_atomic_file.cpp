@@ -86,6 +86,18 @@ TEST(InputFile, RemembersInputsOnlyWhenAsked) {
   EXPECT_THROW(read_input_file(dir + "/missing", "test file"), InputError);
 }
 
+TEST(Diagnostics, DidYouMeanSuggestsOneCloseName) {
+  const std::vector<std::string> fields{"camera", "cameras", "materials", "objects", "lights", "color"};
+  EXPECT_EQ(spelling_distance("colour", "color"), 1u);
+  EXPECT_EQ(spelling_distance("ligths", "lights"), 1u);  // a transposition counts once
+  EXPECT_EQ(did_you_mean("colour", fields), " (did you mean \"color\"?)");
+  EXPECT_EQ(did_you_mean("ligths", fields), " (did you mean \"lights\"?)");
+  EXPECT_EQ(did_you_mean("objets", fields), " (did you mean \"objects\"?)");
+  EXPECT_EQ(did_you_mean("camerax", fields), "");  // as close to "camera" as to "cameras": no guess
+  EXPECT_EQ(did_you_mean("zoom", fields), "");     // nothing close
+  EXPECT_EQ(did_you_mean("", fields), "");
+}
+
 TEST(Diagnostics, PrintableEscapesWhatATerminalWouldActOn) {
   EXPECT_EQ(printable("plain text, UTF-8: \xc3\xa9t\xc3\xa9 \xe2\x82\xac"), "plain text, UTF-8: \xc3\xa9t\xc3\xa9 \xe2\x82\xac");
   EXPECT_EQ(printable("\x1b[31mred\x07\x7f"), "\\x1b[31mred\\x07\\x7f");

@@ -192,11 +192,16 @@ TEST(SceneFile, TriangulationCoversAConcavePolygon) {
 TEST(SceneFile, UnknownFieldsWarnWithTheirPointer) {
   Collected c;
   load(std::string(kWhite) + R"(, "extra": 1, "objects": [{"name": "a", "material": "white",
-       "colour": 3, "polygons": [[[0,0,0],[1,0,0],[0,1,0]]]}])",
+       "colour": 3, "backface": "culled", "polygons": [[[0,0,0],[1,0,0],[0,1,0]]]}])",
        &c);
-  ASSERT_EQ(c.warnings.size(), 2u);
+  ASSERT_EQ(c.warnings.size(), 3u);
   EXPECT_NE(c.warnings[0].find("s.json#/extra"), std::string::npos);
-  EXPECT_NE(c.warnings[1].find("s.json#/objects/0/colour"), std::string::npos);
+  EXPECT_NE(c.warnings[1].find("s.json#/objects/0/backface"), std::string::npos);
+  EXPECT_NE(c.warnings[1].find("(did you mean \"backfaces\"?)"), std::string::npos) << c.warnings[1];
+  EXPECT_NE(c.warnings[2].find("s.json#/objects/0/colour"), std::string::npos);
+  // Nothing close to "extra", and an object has no "color" to suggest.
+  EXPECT_EQ(c.warnings[0].find("did you mean"), std::string::npos) << c.warnings[0];
+  EXPECT_EQ(c.warnings[2].find("did you mean"), std::string::npos) << c.warnings[2];
 }
 
 TEST(SceneFile, MeshesInEveryFormatLoadRelativeToTheScene) {
