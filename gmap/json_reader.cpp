@@ -182,6 +182,13 @@ std::string JsonNode::string(const char* key, const std::string& fallback) const
   return has(key) ? (*this)[key].string() : fallback;
 }
 
+bool JsonNode::boolean(const char* key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const JsonNode n = (*this)[key];
+  if (!n.value().is_boolean()) n.fail("expected true or false, got " + type_name(n.value()));
+  return n.value().get<bool>();
+}
+
 glm::dvec3 JsonNode::vec3() const {
   if (!value_->is_array() || value_->size() != 3)
     fail("expected [x, y, z], got " + (value_->is_array() ? "an array of " + std::to_string(value_->size())

@@ -44,6 +44,7 @@ class JsonNode {
   long integer() const;           // an integral number
   std::string string() const;
   std::string string(const char* key, const std::string& fallback) const;
+  bool boolean(const char* key, bool fallback) const;
   glm::dvec3 vec3() const;        // [x, y, z], finite
 
  private:

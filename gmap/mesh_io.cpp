@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -110,6 +111,15 @@ class TextReader {
     const string_view w = rest_.substr(b, e - b);
     rest_.remove_prefix(e);
     return w;
+  }
+
+  // The rest of the current line, without surrounding spaces.
+  string_view rest() {
+    string_view r = rest_;
+    rest_ = {};
+    while (!r.empty() && is_space(r.front())) r.remove_prefix(1);
+    while (!r.empty() && is_space(r.back())) r.remove_suffix(1);
+    return r;
   }
 
   // The next word, crossing lines (stream-like formats); "" at end of text.
@@ -290,6 +300,9 @@ bool obj_statement(string_view w) {
 void read_obj(string_view text, const std::string& display, MeshData& mesh) {
   TextReader in(text, display, '#');
   std::vector<std::uint32_t> face;
+  ObjMaterialRefs& refs = mesh.obj_materials;
+  std::map<std::string, int, std::less<>> material_index;
+  int material = -1;  // the current usemtl's
   for (string_view w = in.first_word(); !w.empty(); w = in.first_word()) {
     if (w == "v") {
       glm::dvec3 p;
@@ -307,9 +320,22 @@ void read_obj(string_view text, const std::string& display, MeshData& mesh) {
       }
       if (face.size() < 3) in.fail("face with fewer than 3 corners");
       mesh.add_face(face);
+      if (!refs.materials.empty()) {
+        refs.face_material.resize(mesh.face_count() - 1, -1);  // the faces before the first usemtl
+        refs.face_material.push_back(material);
+      }
+    } else if (w == "usemtl") {
+      const string_view name = in.rest();
+      if (name.empty()) in.fail("usemtl without a material name");
+      const auto [it, added] = material_index.emplace(name, int(refs.materials.size()));
+      if (added) refs.materials.push_back({std::string(name), in.line()});
+      material = it->second;
+    } else if (w == "mtllib") {
+      for (string_view file = in.word(); !file.empty(); file = in.word())
+        refs.libraries.push_back({std::string(file), in.line()});
     }
-    // Other statements (vt vn usemtl mtllib g o l s ...) do not matter
-    // here; a word that is none is not OBJ (a text file of another kind).
+    // Other statements (vt vn g o l s ...) do not matter here; a word
+    // that is none is not OBJ (a text file of another kind).
     else if (!obj_statement(w)) {
       in.fail("not an OBJ statement " + quoted(std::string(w.substr(0, 40))));
     }
@@ -797,6 +823,33 @@ MeshData read_mesh(const std::string& path, const std::string& display_name) {
     throw InputError(display, "unknown mesh format " + quoted(ext.empty() ? path : "." + ext) +
                                   " (expected .obj, .off, .ply or .stl)");
   return parse_mesh(read_input_file(path, "file", display), ext, display);
+}
+
+std::vector<MtlMaterial> parse_mtl(std::string_view text, const std::string& display) {
+  TextReader in(text, display, '#');
+  std::vector<MtlMaterial> out;
+  for (string_view w = in.first_word(); !w.empty(); w = in.first_word()) {
+    if (w == "newmtl") {
+      const string_view name = in.rest();
+      if (name.empty()) in.fail("newmtl without a material name");
+      out.push_back({{std::string(name), in.line()}, std::nullopt});
+    } else if (w == "Kd") {
+      if (out.empty()) in.fail("Kd before any newmtl");
+      const string_view first = in.needed_word("a colour");
+      if (first == "spectral" || first == "xyz")
+        in.fail("Kd " + std::string(first) + " is not supported (Kd r g b only)");
+      glm::dvec3 kd(in.coordinate(first));
+      const string_view g = in.word();
+      if (!g.empty()) {
+        kd.y = in.coordinate(g);
+        kd.z = in.needed_coordinate("3 colour components");
+      }
+      if (std::min({kd.x, kd.y, kd.z}) < 0) in.fail("Kd components must be non-negative");
+      out.back().kd = kd;
+    }
+    // Everything else (Ka Ks Ns d illum map_Kd ...) does not matter here.
+  }
+  return out;
 }
 
 MeshData parse_mesh(std::string_view data, const std::string& format, const std::string& display) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,29 @@ struct Camera {
   double near = 0.001;
 };
 
+// One of the scene's "cameras" (CONTRACT.md v1.1), by name.
+struct NamedCamera {
+  std::string name;
+  Camera camera;
+};
+
+// The camera a command uses, as the command line chooses it: the named one
+// of "cameras" (empty: "camera"), then the fields given replaced. Errors
+// name the options: --camera, --eye, --look-at, --up, --fov.
+struct CameraChoice {
+  std::string name;
+  std::optional<glm::dvec3> eye, look_at, up;
+  std::optional<double> fov_y_deg;
+};
+
 struct PointLight {
   Vec3 position{0, 0, 0};
   Vec3 color{1, 1, 1};
   double intensity = 1;
+  // A spherical light's radius ("type": "sphere"); 0 for a point light. The
+  // exact map treats a sphere as a point light at its centre; see
+  // render/light_fraction.h for the lit fraction the ray tracer samples.
+  double radius = 0;
 };
 
 struct Material {
@@ -39,6 +59,7 @@ struct Material {
   double reflect = 0;
   double transmit = 0;
   double ior = 1;
+  Vec3 emit{0, 0, 0};  // radiant exitance, for radiosity (CONTRACT.md v1.1)
 };
 
 enum class Backfaces { visible, culled };
@@ -58,6 +79,7 @@ struct Object {
 struct Face {
   int source = 0;  // source face index (CONTRACT.md "Source face index")
   int object = 0;
+  int material = 0;  // index into Scene::materials: its object's, or its OBJ material's (obj_materials)
   std::uint32_t first_corner = 0;
   std::uint32_t corner_count = 0;
   Vec3 normal{0, 0, 0};  // unit Newell normal, right-hand rule on the corners
@@ -71,7 +93,8 @@ constexpr double kMaxCoordinate = 1e150;
 
 struct Scene {
   std::string path;  // the scene file, for messages
-  Camera camera;
+  Camera camera;                    // the one in use (CameraChoice)
+  std::vector<NamedCamera> cameras;  // "cameras", by name (the JSON object's order)
   Vec3 background{0, 0, 0};
   std::vector<PointLight> lights;
   std::vector<Material> materials;
@@ -93,14 +116,17 @@ struct Scene {
   const Vec3& corner(const Face& f, std::uint32_t i) const {
     return points[corners[f.first_corner + i]];
   }
+  const Material& material(const Face& f) const { return materials[std::size_t(f.material)]; }
 };
 
-// Loads a scene file. Throws InputError on bad input; warnings (unknown
-// fields, dropped degenerate polygons) go to `warn`.
-Scene load_scene(const std::string& path, const WarningSink& warn);
+// Loads a scene file with the camera `choice` picks. Throws InputError on
+// bad input; warnings (unknown fields, dropped degenerate polygons) go to
+// `warn`.
+Scene load_scene(const std::string& path, const WarningSink& warn, const CameraChoice& choice = {});
 
 // Loads a scene from JSON text; mesh paths are relative to `base_dir`.
 Scene load_scene_text(const std::string& text, const std::string& display,
-                      const std::string& base_dir, const WarningSink& warn);
+                      const std::string& base_dir, const WarningSink& warn,
+                      const CameraChoice& choice = {});
 
 }  // namespace faisceau

@@ -1,12 +1,14 @@
 // The scene loader: CONTRACT.md section 3, to the letter.
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -40,6 +42,29 @@ double length_within_limit(const JsonNode& node, double v) {
   return v;
 }
 
+// A camera's view direction, or what is wrong with it: `field` gets the
+// field at fault ("look_at" or "up"). Shared by the file's cameras and the
+// command line's (CameraChoice).
+const char* view_fault(const Camera& c, const char*& field) {
+  const glm::dvec3 f = c.look_at - c.eye;
+  field = "look_at";
+  if (f == glm::dvec3(0.0)) return "look_at equals eye: no view direction";
+  field = "up";
+  if (c.up == glm::dvec3(0.0)) return "up is the zero vector";
+  // Scale-free test: the sine of the angle between f and up (each first
+  // divided by its largest component, so that no square overflows).
+  const auto unit = [](glm::dvec3 v) {
+    v /= std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+    return v / glm::length(v);
+  };
+  const double sine = glm::length(glm::cross(unit(f), unit(c.up)));
+  if (!(sine > 1e-9)) return "up is parallel to the view direction";
+  return nullptr;
+}
+
+bool valid_fov(double fov_y_deg) { return fov_y_deg > 0 && fov_y_deg < 180; }
+const char* const kFovRange = "field of view must be strictly between 0 and 180 degrees";
+
 Camera read_camera(const JsonNode& node, const WarningSink& warn) {
   node.expect_object();
   node.warn_unknown({"eye", "look_at", "up", "fov_y_deg", "view_height", "width", "height",
@@ -65,30 +90,56 @@ Camera read_camera(const JsonNode& node, const WarningSink& warn) {
     length_within_limit(node["view_height"], c.view_height);
   } else {
     c.fov_y_deg = node["fov_y_deg"].number();
-    if (!(c.fov_y_deg > 0 && c.fov_y_deg < 180))
-      node["fov_y_deg"].fail("field of view must be strictly between 0 and 180 degrees");
+    if (!valid_fov(c.fov_y_deg)) node["fov_y_deg"].fail(kFovRange);
   }
   c.near = node.number("near", c.near);
   if (!c.orthographic && !(c.near > 0)) node["near"].fail("must be positive");
   if (node.has("near")) length_within_limit(node["near"], c.near);
-  const glm::dvec3 f = c.look_at - c.eye;
-  if (f == glm::dvec3(0.0)) node["look_at"].fail("look_at equals eye: no view direction");
-  if (c.up == glm::dvec3(0.0)) node["up"].fail("up is the zero vector");
-  // Scale-free test: the sine of the angle between f and up (each first
-  // divided by its largest component, so that no square overflows).
-  const auto unit = [](glm::dvec3 v) {
-    v /= std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-    return v / glm::length(v);
+  const char* field = nullptr;
+  if (const char* fault = view_fault(c, field))
+    (node.has(field) ? node[field] : node).fail(fault);
+  return c;
+}
+
+// The camera `choice` picks among the scene's, its fields replaced.
+Camera chosen_camera(const Scene& scene, const CameraChoice& choice) {
+  Camera c = scene.camera;
+  if (!choice.name.empty()) {
+    const auto named = std::find_if(scene.cameras.begin(), scene.cameras.end(),
+                                    [&](const NamedCamera& n) { return n.name == choice.name; });
+    if (named == scene.cameras.end()) {
+      std::string known;
+      for (const NamedCamera& n : scene.cameras) known += (known.empty() ? "" : ", ") + n.name;
+      throw InputError("--camera", "no camera \"" + choice.name + "\" in " + scene.path +
+                                       (known.empty() ? " (it has no \"cameras\")" : " (its cameras: " + known + ")"));
+    }
+    c = named->camera;
+  }
+  const auto placed = [](const char* option, const glm::dvec3& v) {
+    for (int k = 0; k < 3; ++k)
+      if (!(std::fabs(v[k]) <= kMaxCoordinate)) throw InputError(option, "beyond the coordinate limit of 1e150");
+    return v;
   };
-  const double sine = glm::length(glm::cross(unit(f), unit(c.up)));
-  if (!(sine > 1e-9))
-    (node.has("up") ? node["up"] : node).fail("up is parallel to the view direction");
+  if (choice.eye) c.eye = placed("--eye", *choice.eye);
+  if (choice.look_at) c.look_at = placed("--look-at", *choice.look_at);
+  if (choice.up) c.up = *choice.up;
+  if (choice.fov_y_deg) {
+    if (c.orthographic) throw InputError("--fov", "the camera is orthographic (its view_height sets the view)");
+    if (!valid_fov(*choice.fov_y_deg)) throw InputError("--fov", kFovRange);
+    c.fov_y_deg = *choice.fov_y_deg;
+  }
+  const char* field = nullptr;
+  if (const char* fault = view_fault(c, field)) {
+    // Only options can be at fault here: the file's cameras were checked.
+    const bool up = std::string(field) == "up" && choice.up;
+    throw InputError(up ? "--up" : choice.look_at ? "--look-at" : choice.eye ? "--eye" : "--up", fault);
+  }
   return c;
 }
 
 Material read_material(const std::string& name, const JsonNode& node, const WarningSink& warn) {
   node.expect_object();
-  node.warn_unknown({"color", "reflect", "transmit", "ior"}, warn);
+  node.warn_unknown({"color", "reflect", "transmit", "ior", "emit"}, warn);
   Material m;
   m.name = name;
   m.color = node["color"].vec3();
@@ -109,19 +160,29 @@ Material read_material(const std::string& name, const JsonNode& node, const Warn
   if (m.transmit < 0 || m.transmit > 1) node["transmit"].fail("must be in [0, 1]");
   if (m.reflect + m.transmit > 1) node.fail("reflect + transmit must not exceed 1");
   if (!(m.ior > 0)) node["ior"].fail("must be positive");
+  if (node.has("emit")) {
+    m.emit = node["emit"].vec3();
+    if (std::min({m.emit.x, m.emit.y, m.emit.z}) < 0) node["emit"].fail("emitted exitance must be non-negative");
+  }
   return m;
 }
 
 PointLight read_light(const JsonNode& node, const WarningSink& warn) {
   node.expect_object();
-  node.warn_unknown({"type", "position", "color", "intensity"}, warn);
-  if (node.string("type", "point") != "point")
-    node["type"].fail("only \"point\" lights are supported");
+  const std::string type = node.string("type", "point");
+  if (type != "point" && type != "sphere") node["type"].fail("expected \"point\" or \"sphere\"");
+  const bool sphere = type == "sphere";
+  if (sphere) node.warn_unknown({"type", "position", "radius", "color", "intensity"}, warn);
+  else node.warn_unknown({"type", "position", "color", "intensity"}, warn);
   PointLight l;
   l.position = position(node["position"]);
   if (node.has("color")) l.color = node["color"].vec3();
   l.intensity = node.number("intensity", 1);
   if (l.intensity < 0) node["intensity"].fail("must be non-negative");
+  if (sphere) {
+    l.radius = length_within_limit(node["radius"], node["radius"].number());
+    if (!(l.radius > 0)) node["radius"].fail("a spherical light's radius must be positive");
+  }
   return l;
 }
 
@@ -138,11 +199,11 @@ Transform read_transform(const JsonNode& node, const WarningSink& warn) {
   return t;
 }
 
-// Adds one input polygon under `source`, its corners indexing
+// Adds one input polygon under `source` with `material`, its corners indexing
 // scene.points (already transformed): a planar face, planar triangles if it
 // is not planar, or nothing if degenerate. Returns false when dropped.
 // `points` is scratch space, kept by the caller across polygons.
-bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t>& corners,
+bool add_polygon(Scene& scene, int object, int material, int source, std::vector<std::uint32_t>& corners,
                  std::vector<glm::dvec3>& points) {
   remove_repeated_vertices(corners, scene.points);
   points.clear();
@@ -156,6 +217,7 @@ bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t
     Face f;
     f.source = source;
     f.object = object;
+    f.material = material;
     f.first_corner = std::uint32_t(scene.corners.size());
     f.corner_count = std::uint32_t(face_corners.size());
     f.normal = s.normal;
@@ -176,10 +238,42 @@ bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t
   return true;
 }
 
+// The materials of an OBJ's `usemtl` names (ObjMaterialRefs::materials),
+// made from the object's material with each one's Kd from the `mtllib`
+// files (relative to the OBJ; the first library defining a name wins),
+// named OBJECT/NAME, appended to scene.materials: their indices.
+std::vector<int> materials_of_obj(Scene& scene, const Object& object, const MeshData& mesh, const fs::path& obj,
+                                  const WarningSink& warn) {
+  const ObjMaterialRefs& refs = mesh.obj_materials;
+  std::map<std::string, std::optional<glm::dvec3>> kd;
+  for (const NamedLine& library : refs.libraries) {
+    const fs::path path = obj.parent_path() / library.name;
+    if (!fs::exists(path))
+      throw InputError(obj.string() + ":" + std::to_string(library.line), "material library not found: " + path.string());
+    for (const MtlMaterial& m : parse_mtl(read_input_file(path.string(), "material library"), path.string()))
+      kd.emplace(m.name.name, m.kd);
+  }
+  std::vector<int> out;
+  for (const NamedLine& used : refs.materials) {
+    const auto it = kd.find(used.name);
+    const std::string where = obj.string() + ":" + std::to_string(used.line);
+    if (it == kd.end())
+      throw InputError(where, "unknown material \"" + used.name + "\"" +
+                                  (refs.libraries.empty() ? " (the file has no mtllib)" : " (in none of its mtllib files)"));
+    Material m = scene.materials[std::size_t(object.material)];
+    m.name = object.name + "/" + used.name;
+    if (it->second) m.color = *it->second;
+    else if (warn) warn(where, "material \"" + used.name + "\" has no Kd: it keeps the object's colour");
+    out.push_back(int(scene.materials.size()));
+    scene.materials.push_back(m);
+  }
+  return out;
+}
+
 void read_object(Scene& scene, const JsonNode& node, const std::map<std::string, int>& materials,
                  const std::string& base_dir, const WarningSink& warn) {
   node.expect_object();
-  node.warn_unknown({"name", "material", "polygons", "mesh", "transform", "backfaces"}, warn);
+  node.warn_unknown({"name", "material", "polygons", "mesh", "transform", "backfaces", "obj_materials"}, warn);
   Object o;
   o.name = node["name"].string();
   for (const auto& other : scene.objects)
@@ -196,6 +290,13 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
                                                     : Transform();
   if (node.has("polygons") == node.has("mesh"))
     node.fail("an object needs exactly one of \"polygons\" and \"mesh\"");
+  const bool use_obj_materials = node.boolean("obj_materials", false);
+  const auto is_obj = [](std::string ext) {
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".obj";
+  };
+  if (use_obj_materials && !(node.has("mesh") && is_obj(fs::path(node["mesh"].string()).extension().string())))
+    node["obj_materials"].fail("applies to objects with an .obj mesh only");
 
   // Subnormal coordinates (below 2^-1022 in magnitude) become 0: CGAL's
   // interval filters are not sound on them (an Epeck intersection of two
@@ -235,7 +336,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
         }));
       }
       const int source = scene.source_count++;
-      if (!add_polygon(scene, index, source, corners, points)) note_dropped(polygon.where(), source);
+      if (!add_polygon(scene, index, o.material, source, corners, points)) note_dropped(polygon.where(), source);
     }
   } else {
     o.mesh = node["mesh"].string();
@@ -243,6 +344,9 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
     const MeshData mesh = read_mesh(path.string(), path.string());
     if (mesh.face_count() == 0 && warn) warn(path.string(), "mesh file with no faces: the object is empty");
+    const std::vector<int> obj_materials = use_obj_materials ? materials_of_obj(scene, o, mesh, path, warn)
+                                                             : std::vector<int>();
+    const std::vector<int>& face_material = mesh.obj_materials.face_material;
     // The mesh's vertices are the object's points, shared by its faces'
     // corners as the file shares them (welding, by value, is the 3-G-map's).
     const auto first_point = std::uint32_t(scene.points.size());
@@ -261,7 +365,9 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
       for (std::uint32_t k = mesh.face_offsets[f]; k < mesh.face_offsets[f + 1]; ++k)
         corners.push_back(first_point + mesh.corners[k]);
       const int source = scene.source_count++;
-      if (!add_polygon(scene, index, source, corners, points))
+      const int used = f < face_material.size() && !obj_materials.empty() ? face_material[f] : -1;
+      const int material = used < 0 ? o.material : obj_materials[std::size_t(used)];
+      if (!add_polygon(scene, index, material, source, corners, points))
         note_dropped(path.string() + ": face " + std::to_string(f), source);
     }
   }
@@ -286,31 +392,43 @@ void normalize_scale(Scene& scene) {
   for (const auto& p : scene.points) see(p);
   see(scene.camera.eye);
   see(scene.camera.look_at);
+  for (const auto& [name, c] : scene.cameras) see(c.eye), see(c.look_at);
   for (const auto& l : scene.lights) see(l.position);
   if (largest == 0 || (largest <= 0x1p100 && largest >= 0x1p-100)) return;
   int e = 0;
   std::frexp(largest, &e);
   const int k = 10 - e;
   const auto scale = [k](glm::dvec3& v) { v = glm::dvec3(std::ldexp(v.x, k), std::ldexp(v.y, k), std::ldexp(v.z, k)); };
+  const auto scale_camera = [&](Camera& c) {
+    scale(c.eye);
+    scale(c.look_at);
+    c.near = std::ldexp(c.near, k);
+    c.view_height = std::ldexp(c.view_height, k);
+  };
   for (auto& p : scene.points) scale(p);
-  scale(scene.camera.eye);
-  scale(scene.camera.look_at);
-  scene.camera.near = std::ldexp(scene.camera.near, k);
-  scene.camera.view_height = std::ldexp(scene.camera.view_height, k);
-  for (auto& l : scene.lights) scale(l.position);
+  scale_camera(scene.camera);
+  for (auto& [name, c] : scene.cameras) scale_camera(c);
+  for (auto& l : scene.lights) scale(l.position), l.radius = std::ldexp(l.radius, k);
   for (auto& f : scene.faces) f.offset = std::ldexp(f.offset, k);
   scene.scale_exponent = k;
 }
 
 Scene load_scene_text(const std::string& text, const std::string& display,
-                      const std::string& base_dir, const WarningSink& warn) {
+                      const std::string& base_dir, const WarningSink& warn, const CameraChoice& choice) {
   const nlohmann::json document = parse_json(text, display, warn);
   const JsonNode root(document, display);
   root.expect_object();
-  root.warn_unknown({"camera", "background", "lights", "materials", "objects", "render"}, warn);
+  root.warn_unknown({"camera", "cameras", "background", "lights", "materials", "objects", "render"}, warn);
   Scene scene;
   scene.path = display;
   scene.camera = read_camera(root["camera"], warn);
+  if (root.has("cameras")) {
+    const JsonNode cameras = root["cameras"];
+    cameras.expect_object();
+    for (auto it = cameras.value().begin(); it != cameras.value().end(); ++it)
+      scene.cameras.push_back({it.key(), read_camera(cameras[it.key().c_str()], warn)});
+  }
+  scene.camera = chosen_camera(scene, choice);
   if (root.has("background")) scene.background = root["background"].vec3();
   if (root.has("lights")) {
     const JsonNode lights = root["lights"];
@@ -346,10 +464,10 @@ Scene load_scene_text(const std::string& text, const std::string& display,
   return scene;
 }
 
-Scene load_scene(const std::string& path, const WarningSink& warn) {
+Scene load_scene(const std::string& path, const WarningSink& warn, const CameraChoice& choice) {
   // Standard input's relative mesh paths are relative to the working folder.
   const std::string dir = path == "-" ? "." : fs::path(path).parent_path().string();
-  return load_scene_text(read_input_file(path, "scene file"), path, dir, warn);
+  return load_scene_text(read_input_file(path, "scene file"), path, dir, warn, choice);
 }
 
 }  // namespace faisceau

@@ -180,7 +180,7 @@ void SceneMap::Impl::build(std::uint32_t volume) {
     SceneFaceInfo info;
     info.face = int(*f);
     info.source = face.source;
-    info.material = s.objects[face.object].material;
+    info.material = face.material;
     info.normal = face.normal;
     info.offset = face.offset;
     // The face's darts are made here: their attribute is set with no orbit walk.

@@ -161,7 +161,7 @@ std::vector<ShadingFace> shading_faces_of(const Scene& scene, const std::vector<
 }  // namespace
 
 ShadingFace shading_face(const Scene& scene, const Face& f) {
-  const Material& m = scene.materials[scene.objects[f.object].material];
+  const Material& m = scene.material(f);
   return {f.source, f.normal, f.offset, m.color, m.reflect, m.transmit, m.ior, {}, {}, {}};
 }
 

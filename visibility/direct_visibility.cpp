@@ -226,7 +226,7 @@ class Pipeline {
     const std::set<int> present = map_.labels();
     std::vector<Window> out;
     for (const Piece& p : pieces_) {
-      const Material& m = scene_.materials[scene_.objects[scene_.faces[p.face].object].material];
+      const Material& m = scene_.material(scene_.faces[p.face]);
       if (m.reflect <= 0 && m.transmit <= 0) continue;
       const int label = label_of(p.face);
       if (present.count(label)) out.push_back({p.face, label, p.screen});
@@ -802,7 +802,7 @@ class Pipeline {
 };
 
 const Material& material_of(const Scene& scene, int face) {
-  return scene.materials[scene.objects[scene.faces[face].object].material];
+  return scene.material(scene.faces[face]);
 }
 
 // The views, front to back: the eye's, then through every mirror or

@@ -127,7 +127,7 @@ std::vector<ExactTracer::Element> ExactTracer::trace(double x, double y, std::si
 
 const Material& ExactTracer::material(int source) const {
   for (const Face& f : scene_.faces)
-    if (f.source == source) return scene_.materials[scene_.objects[f.object].material];
+    if (f.source == source) return scene_.material(f);
   return scene_.materials.front();
 }
 
