@@ -16,8 +16,10 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "gmap/parallel.h"
 #include "gmap/polygon.h"
 #include "gmap/progress.h"
+#include "render/light_fraction.h"
 
 namespace faisceau {
 namespace {
@@ -26,7 +28,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The contract's tie tolerance for checkers in floating point (relative to
 // the nearest hit's distance).
 constexpr double kTie = 1e-12;
-// The largest --spp: 1024 × 1024 strata per pixel.
+// The largest --spp and --light-samples: 1024 × 1024 strata.
 constexpr int kMaxSpp = 1 << 20;
 
 // A candidate hit, judged in double: the parameter on the sight line, the
@@ -44,10 +46,13 @@ std::uint64_t mix(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// One pixel's jitter: SplitMix64 seeded from the pixel index and the seed.
+// One pixel's jitter: SplitMix64 seeded from the pixel index, the seed and
+// the stream (0: sample positions, 1: light samples, so that positions do
+// not depend on the lights).
 struct Jitter {
   std::uint64_t state;
-  Jitter(std::uint64_t seed, std::uint64_t pixel) : state(mix(seed + mix(pixel + 1))) {}
+  Jitter(std::uint64_t seed, std::uint64_t pixel, std::uint64_t stream = 0)
+      : state(mix(seed + mix(pixel + 1) + stream * 0x9e3779b97f4a7c15ULL)) {}
   double uniform() {  // in [0, 1)
     state += 0x9e3779b97f4a7c15ULL;
     return double(mix(state) >> 11) * 0x1p-53;
@@ -113,6 +118,10 @@ struct RayTracer::Impl {
     std::vector<double> lit;
     std::vector<bool> seen;
     RaytraceCounts rays;
+    Jitter jitter{0, 0};        // the current pixel's sample positions
+    Jitter light_jitter{0, 0};  // and its light samples, in order
+    int light_strata = 1;  // k of the k × k light samples
+    bool shadows = true;
   };
 
   ShadingMode mode = ShadingMode::lit;
@@ -122,6 +131,7 @@ struct RayTracer::Impl {
   std::vector<TraceFace> faces;
   ShadingCamera camera;
   std::vector<ShadingLight> lights;
+  std::vector<double> light_radius;  // per light: 0 for a point light
   double near = 0;
   int width = 0, height = 0, source_count = 0, max_depth = 0;
   glm::dvec3 background{0};
@@ -259,19 +269,32 @@ struct RayTracer::Impl {
     return ray.tfar == -kInf;  // Embree's mark of an occluded ray
   }
 
-  // The contract's light rule at a point of `face` seen along `direction`.
-  bool lit_by(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, int face,
-              const ShadingLight& light) const {
-    const ShadingFace& f = faces[std::size_t(face)].shading;
-    const double light_side = glm::dot(f.normal, light.position) - f.offset;
-    const double eye_side = -glm::dot(f.normal, direction);
-    if (light_side == 0 || (light_side > 0) != (eye_side > 0)) return false;
-    const glm::dvec3 to = light.position - at;
+  // Whether the segment from `at` (on `face`) to at + to is occluded.
+  bool shadowed(Worker& w, const glm::dvec3& at, const glm::dvec3& to, int face) const {
     const double length = glm::length(to);
-    if (length == 0) return false;
+    if (length == 0) return true;
     ++w.rays.shadow;
     Query q = query(at, to, clearance / length, 1 - clearance / length, face, false);
-    return !blocked(q);
+    return blocked(q);
+  }
+
+  // render/light_fraction.h's lit fraction of light l at a point of `face`
+  // seen along `direction`.
+  double lit_fraction(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, int face, std::size_t l) const {
+    if (!w.shadows) return 1;
+    const ShadingFace& f = faces[std::size_t(face)].shading;
+    const double eye_side = -glm::dot(f.normal, direction);
+    const glm::dvec3& centre = lights[l].position;
+    if (light_radius[l] == 0) {
+      const double light_side = glm::dot(f.normal, centre) - f.offset;
+      if (light_side == 0 || (light_side > 0) != (eye_side > 0)) return 0;
+      return shadowed(w, at, centre - at, face) ? 0 : 1;
+    }
+    return sphere_lit_fraction(at, centre, light_radius[l], w.light_strata, [&] { return w.light_jitter.uniform(); },
+                               [&](const glm::dvec3& dir, double t) {
+                                 const double side = glm::dot(f.normal, dir);  // behind its plane: the face blocks
+                                 return side == 0 || (side > 0) != (eye_side > 0) || shadowed(w, at, t * dir, face);
+                               });
   }
 
   // The colour seen along `line` from t_lo on; `depth` secondary sight
@@ -284,8 +307,7 @@ struct RayTracer::Impl {
     if (depth == 0) w.seen[std::size_t(face.face)] = true;
     if (mode == ShadingMode::flat) return face.color;
     const glm::dvec3 at = line.origin + hit.t * line.direction;
-    for (std::size_t l = 0; l < lights.size(); ++l)
-      w.lit[l] = lit_by(w, at, line.direction, hit.face, lights[l]) ? 1 : 0;
+    for (std::size_t l = 0; l < lights.size(); ++l) w.lit[l] = lit_fraction(w, at, line.direction, hit.face, l);
     glm::dvec3 color = local_color(face, at, line.direction, &w.lit, lights);
     if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth);
     if (face.transmit > 0)
@@ -310,11 +332,13 @@ struct RayTracer::Impl {
 
   void render_row(Worker& w, const RaytraceSettings& s, int k, int y, Image& image) const {
     for (int x = 0; x < image.width; ++x) {
-      Jitter jitter(s.seed, std::uint64_t(y) * std::uint64_t(image.width) + std::uint64_t(x));
+      const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(image.width) + std::uint64_t(x);
+      w.jitter = Jitter(s.seed, pixel);
+      w.light_jitter = Jitter(s.seed, pixel, 1);
       glm::dvec3 sum(0);
       for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b) {
-          const double u = jitter.uniform(), v = jitter.uniform();
+          const double u = w.jitter.uniform(), v = w.jitter.uniform();
           sum += primary(w, image.width, image.height, {x + (b + u) / k, y + (a + v) / k});
         }
       image.at(x, y) = sum / double(k * k);
@@ -324,7 +348,10 @@ struct RayTracer::Impl {
 
 RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shading_mode) {
   camera = shading_camera(scene.camera);
-  for (const auto& l : scene.lights) lights.push_back({l.position, l.color, l.intensity});
+  for (const auto& l : scene.lights) {
+    lights.push_back({l.position, l.color, l.intensity});
+    light_radius.push_back(l.radius);
+  }
   near = scene.camera.near;
   width = scene.camera.width, height = scene.camera.height;
   source_count = scene.source_count;
@@ -396,15 +423,20 @@ RayTracer::~RayTracer() = default;
 RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   if (s.spp < 1 || s.spp > kMaxSpp)
     throw InputError("--spp", "must be between 1 and " + std::to_string(kMaxSpp));
+  if (s.light_samples < 1 || s.light_samples > kMaxSpp)
+    throw InputError("--light-samples", "must be between 1 and " + std::to_string(kMaxSpp));
   const int W = s.width > 0 ? s.width : impl_->width, H = s.height > 0 ? s.height : impl_->height;
-  int k = 1;
-  while (k * k < s.spp) ++k;
+  const auto strata = [](int n) {
+    int k = 1;
+    while (k * k < n) ++k;
+    return k;
+  };
+  const int k = strata(s.spp);
 
   RaytraceResult result;
   result.image = Image(W, H);
   result.seen.assign(std::size_t(impl_->source_count), false);
-  const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
-  const int count = std::max(1, std::min(s.threads > 0 ? s.threads : hardware, H));
+  const int count = std::max(1, std::min(s.threads > 0 ? s.threads : available_threads(), H));
   std::vector<Impl::Worker> workers(static_cast<std::size_t>(count));
   std::atomic<int> next_row{0};
   std::mutex lock;
@@ -412,6 +444,8 @@ RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   auto work = [&](Impl::Worker& w) {
     try {
       w.lit.assign(impl_->lights.size(), 0);
+      w.light_strata = strata(s.light_samples);
+      w.shadows = s.shadows;
       w.seen.assign(result.seen.size(), false);
       for (int y = next_row++; y < H; y = next_row++) {
         impl_->render_row(w, s, k, y, result.image);

@@ -20,7 +20,8 @@
 // with its size loses contact shadows).
 //
 // Shading is render/shading.h's model at every hit (flat: the first hit's
-// material colour). Refraction follows Snell's law with the contract's
+// material colour), with render/light_fraction.h's lit fraction: shadow
+// rays to a point light, stratified over a spherical light's disc. Refraction follows Snell's law with the contract's
 // orientation (entering against the face's normal: 1 → ior; leaving along
 // it: ior → 1); under total internal reflection the transmitted share
 // follows the mirror direction. Both count as one secondary sight line.
@@ -46,7 +47,9 @@ struct RaytraceSettings {
   int width = 0, height = 0;  // the image size; 0: the camera's
   int spp = 1;                // k × k jittered strata per pixel, k = ⌈√spp⌉
   std::uint64_t seed = 0;     // the jitter: same seed, same image, any thread count
-  int threads = 0;            // 0: every core
+  int threads = 0;            // 0: every core this process may use (available_threads)
+  int light_samples = 16;     // per spherical light and shading point: k × k strata, k = ⌈√N⌉
+  bool shadows = true;        // false: every light unoccluded (--no-shadows), no shadow rays
   Progress* progress = nullptr;  // if given, counts the finished rows (of `height`)
 };
 
@@ -70,7 +73,7 @@ class RayTracer {
   RayTracer(const RayTracer&) = delete;
   RayTracer& operator=(const RayTracer&) = delete;
 
-  // Throws InputError ("--spp", "--size") on bad settings.
+  // Throws InputError ("--spp", "--light-samples") on bad settings.
   RaytraceResult render(const RaytraceSettings& settings) const;
 
  private:
