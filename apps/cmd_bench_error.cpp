@@ -30,7 +30,8 @@ namespace {
 const char* const kHelp =
     "usage: faisceau bench-error SCENE.json... [--spp 1,4,16,64,256] [--kernel exact,fast]\n"
     "                           [--csv OUT.csv] [--plot PREFIX] [--size WxH] [--runs N]\n"
-    "                           [--threads T] [--seed S] [--quiet]\n"
+    "                           [--threads T] [--seed S] [--quiet] [--camera NAME]\n"
+    "                           [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
     "Speed against error, per scene. The reference is the exact flat image: the\n"
     "exact map (3-G-map, direct visibility) and its exact raster, timed together.\n"
     "Then, if --kernel lists fast (the default list is exact,fast; the exact kernel\n"
@@ -209,11 +210,12 @@ glm::dvec3 palette(std::size_t i) {
 }
 
 int run_bench_error(const Args& args) {
-  const Options options(
-      args, {"--size", "--max-depth", "--spp", "--kernel", "--csv", "--plot", "--runs", "--threads", "--seed"},
-      {"--help", "--quiet"});
+  std::set<std::string> valued = kCameraOptions;
+  valued.insert({"--size", "--max-depth", "--spp", "--kernel", "--csv", "--plot", "--runs", "--threads", "--seed"});
+  const Options options(args, valued, {"--help", "--quiet"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
+    std::fputs(kCameraHelp, stdout);
     return 0;
   }
   if (options.positional().empty()) throw InputError("SCENE", "missing argument");
@@ -222,8 +224,7 @@ int run_bench_error(const Args& args) {
   const int runs = options.int_value("--runs", 1);
   if (runs < 1 || runs > 100) throw InputError("--runs", "must be between 1 and 100");
   RaytraceSettings settings;
-  settings.threads = options.int_value("--threads", 0);
-  if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
+  settings.threads = threads_option(options);
   const int seed = options.int_value("--seed", 0);
   if (seed < 0) throw InputError("--seed", "must be 0 or more");
   settings.seed = std::uint64_t(seed);

@@ -9,6 +9,7 @@
 
 #include "apps/command.h"
 #include "apps/options.h"
+#include "apps/scene_map_job.h"
 #include "gmap/scene.h"
 #include "gmap/scene_map.h"
 
@@ -16,24 +17,26 @@ namespace faisceau::app {
 namespace {
 
 int run_info(const Args& args) {
-  const Options options(args, {}, {"--help"});
+  const Options options(args, kCameraOptions, {"--help"});
   if (options.flag("--help")) {
     std::printf(
-        "usage: faisceau info SCENE.json\n"
+        "usage: faisceau info SCENE.json [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z]\n"
+        "                     [--up X,Y,Z] [--fov DEG]\n"
         "Loads the scene, builds its 3-G-map and prints its statistics, ending\n"
-        "with \"valid: true\" or \"valid: false\" (exit code 1 when false).\n");
+        "with \"valid: true\" or \"valid: false\" (exit code 1 when false).\n"
+        "The camera options are checked against the scene as other commands do.\n");
     return 0;
   }
   options.expect_positional(1, "SCENE");
   const auto start = std::chrono::steady_clock::now();
-  Scene scene = load_scene(options.positional()[0], print_warning);
+  Scene scene = load_scene(options.positional()[0], print_warning, camera_choice(options));
   const double load_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::size_t points = scene.points.size(), faces = scene.faces.size();
   const int sources = scene.source_count;
   const std::size_t dropped = scene.dropped.size(), split = scene.split.size();
   const std::size_t objects = scene.objects.size(), lights = scene.lights.size();
-  const std::size_t materials = scene.materials.size();
+  const std::size_t materials = scene.materials.size(), cameras = scene.cameras.size();
   Vec3 lo(0.0), hi(0.0);
   for (std::size_t i = 0; i < points; ++i) {
     lo = i ? glm::min(lo, scene.points[i]) : scene.points[i];
@@ -54,7 +57,7 @@ int run_info(const Args& args) {
   for (const auto& p : problems) print_warning(path, p);
 
   std::printf("scene: %s\n", path.c_str());
-  std::printf("objects: %zu\nmaterials: %zu\nlights: %zu\n", objects, materials, lights);
+  std::printf("objects: %zu\nmaterials: %zu\nlights: %zu\ncameras: %zu\n", objects, materials, lights, cameras);
   std::printf("polygons: %d\n", sources);
   std::printf("polygons dropped (degenerate): %zu\n", dropped);
   std::printf("polygons split (non-planar): %zu\n", split);

@@ -6,7 +6,6 @@
 
 #include "apps/command.h"
 #include "apps/scene_map_job.h"
-#include "gmap/atomic_file.h"
 #include "gmap/progress.h"
 #include "render/raytracer.h"
 
@@ -16,23 +15,31 @@ namespace {
 const char* const kHelp =
     "usage: faisceau raytrace SCENE.json -o OUT.png|OUT.pfm --spp N [--shading flat|lit]\n"
     "                        [--size WxH] [--max-depth N] [--seed S] [--threads T] [--quiet]\n"
-    "                        [--max-pixels N] [--linear]\n"
+    "                        [--max-pixels N] [--linear] [--light-samples N] [--no-shadows]\n"
+    "                        [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
+    "                        [--all-cameras]\n"
     "Whitted ray tracing on Embree, every hit re-checked in double precision against\n"
     "the contract's rules (near plane, backfaces, ties by lowest source face index).\n"
     "Each pixel is the mean of k x k jittered stratified samples, k = ceil(sqrt(N)).\n"
     "--shading lit (default): ambient + Lambert with shadow rays, mirrors and Snell\n"
     "refraction up to --max-depth secondary sight lines; flat: the material colour\n"
-    "of the first face hit. --seed S (default 0) fixes the jitter: the image does\n"
-    "not depend on --threads (default: every core). PNG stores [0,1] sRGB-encoded\n"
+    "of the first face hit. A spherical light's lit fraction (the unoccluded share\n"
+    "of its disc's solid angle, times the Lambert term toward its centre) takes\n"
+    "--light-samples N shadow rays (default 16: k x k strata, k = ceil(sqrt(N)))\n"
+    "per shading point; --no-shadows casts none (every light unoccluded).\n"
+    "--seed S (default 0) fixes the jitter: the image does not depend on --threads\n"
+    "(default: every core this process may use). PNG stores [0,1] sRGB-encoded\n"
     "x 255 (--linear: no gamma); PFM the linear floats. Progress and ray counts go to stderr unless --quiet. Images\n"
     "over --max-pixels (default 2^28) are refused before any work.\n";
 
 int run_raytrace(const Args& args) {
   std::set<std::string> valued = kSceneOptions;
-  valued.insert({"--spp", "--shading", "--seed", "--threads", "--max-pixels"});
-  const Options options(args, valued, {"--help", "--quiet", "--linear", "--srgb"});
+  valued.insert({"--spp", "--shading", "--seed", "--threads", "--max-pixels", "--light-samples"});
+  const Options options(args, valued, {"--help", "--quiet", "--linear", "--srgb", "--no-shadows", "--all-cameras"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
+    std::fputs(kCameraHelp, stdout);
+    std::fputs(kAllCamerasHelp, stdout);
     return 0;
   }
   const std::string output = options.output();
@@ -48,32 +55,32 @@ int run_raytrace(const Args& args) {
   const int seed = options.int_value("--seed", 0);
   if (seed < 0) throw InputError("--seed", "must be 0 or more");
   settings.seed = std::uint64_t(seed);
-  settings.threads = options.int_value("--threads", 0);
-  if (settings.threads < 0) throw InputError("--threads", "must be 0 (every core) or more");
+  settings.threads = threads_option(options);
+  settings.light_samples = options.int_value("--light-samples", settings.light_samples);
+  settings.shadows = !options.flag("--no-shadows");
   const bool quiet = options.flag("--quiet");
 
-  options.expect_positional(1, "SCENE");
-  const Scene scene = load_scene_option(options, options.positional()[0], settings.width, settings.height);
-  check_raster_pixels(settings.width, settings.height, max_raster_pixels(options));
-  const auto start = std::chrono::steady_clock::now();
-  const RayTracer tracer(scene, mode);
-  RaytraceResult result;
-  {
-    Progress progress("raytrace", "rows", std::size_t(settings.height), quiet);
-    settings.progress = &progress;
-    result = tracer.render(settings);
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_file_atomically(output, [&](std::ostream& out) {
+  write_views(options, output, [&](SceneView view, std::ostream& out) {
+    settings.width = view.width, settings.height = view.height;
+    check_raster_pixels(settings.width, settings.height, max_raster_pixels(options));
+    const auto start = std::chrono::steady_clock::now();
+    const RayTracer tracer(view.scene, mode);
+    RaytraceResult result;
+    {
+      Progress progress("raytrace", "rows", std::size_t(settings.height), quiet);
+      settings.progress = &progress;
+      result = tracer.render(settings);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (ext == ".png") write_png(result.image, out, encoding);
     else write_pfm(result.image, out);
+    if (!quiet)
+      std::fprintf(stderr,
+                   "raytrace: %dx%d, %" PRIu64 " primary, %" PRIu64 " shadow, %" PRIu64
+                   " secondary rays, %.3f s (BVH and tracing) on %d thread%s\n",
+                   settings.width, settings.height, result.rays.primary, result.rays.shadow, result.rays.secondary,
+                   seconds, settings.threads, settings.threads == 1 ? "" : "s");
   });
-  if (!quiet)
-    std::fprintf(stderr,
-                 "raytrace: %dx%d, %" PRIu64 " primary, %" PRIu64 " shadow, %" PRIu64
-                 " secondary rays, %.3f s (BVH and tracing)\n",
-                 settings.width, settings.height, result.rays.primary, result.rays.shadow, result.rays.secondary,
-                 seconds);
   return 0;
 }
 

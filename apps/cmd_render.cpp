@@ -11,22 +11,27 @@ namespace {
 int run_render(const Args& args) {
   std::set<std::string> valued = kMapOptions, flags = kPictureFlags;
   valued.insert(kPictureOptions.begin(), kPictureOptions.end());
-  flags.insert("--help");
+  flags.insert({"--help", "--no-shadows", "--all-cameras"});
   const Options options(args, valued, flags);
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau render SCENE.json -o OUT.svg|.pdf|.png|.pfm [--shading flat|lit]\n"
         "                       [--edges] [--linear] [--quiet] [--size WxH] [--max-depth N]\n"
-        "                       [--kernel exact|fast] [--threads N]\n"
-        "Computes the exact image map of the scene and draws it.\n%s%s",
-        kPictureHelp, kKernelHelp);
+        "                       [--kernel exact|fast] [--threads N] [--no-shadows]\n"
+        "                       [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
+        "                       [--all-cameras]\n"
+        "Computes the exact image map of the scene and draws it. --no-shadows computes\n"
+        "no shadow: lit shading then treats every light as unoccluded (with a warning).\n%s%s%s%s",
+        kPictureHelp, kKernelHelp, kCameraHelp, kAllCamerasHelp);
     return 0;
   }
   const PictureOutput output = picture_output(options);
   // Shadows show in lit shading and as edges; flat shading without edges needs none.
   const bool lit = output.mode == ShadingMode::lit;
-  const SceneMapJob job = run_scene_map(options, {lit || output.edges, lit});
-  write_picture(job.map, output, {});
+  write_views(options, output.path, [&](SceneView view, std::ostream& out) {
+    const SceneMapJob job = map_scene(options, std::move(view), {(lit || output.edges) && !options.flag("--no-shadows"), lit});
+    draw_picture(job.map, output, {}, out);
+  });
   return 0;
 }
 

@@ -20,15 +20,18 @@ std::string csv_field(const std::string& s) {
 }
 
 int run_visible(const Args& args) {
-  const Options options(args, kMapOptions, {"--help", "--quiet"});
+  const Options options(args, kMapOptions, {"--help", "--quiet", "--no-shadows"});
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau visible SCENE.json [-o OUT.csv] [--size WxH] [--kernel exact|fast]\n"
-        "                        [--threads N] [--quiet]\n"
+        "                        [--threads N] [--quiet] [--max-depth N] [--no-shadows]\n"
+        "                        [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
         "Writes face,object,area: per source face index in order, the screen area in\n"
         "px^2 where the eye sees that face directly (0 for dropped or hidden faces).\n"
-        "Progress goes to stderr after the first second unless --quiet.\n%s",
-        kKernelHelp);
+        "Direct visibility follows no mirror and casts no shadow: --max-depth and\n"
+        "--no-shadows are accepted and change nothing. Progress goes to stderr after\n"
+        "the first second unless --quiet.\n%s%s",
+        kKernelHelp, kCameraHelp);
     return 0;
   }
   // Areas from the exact map, not the written one's rounded rings; they

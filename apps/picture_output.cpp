@@ -46,7 +46,7 @@ PictureOutput picture_output(const Options& options) {
   return out;
 }
 
-void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view) {
+void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out) {
   if (output.extension == ".svg" || output.extension == ".pdf") {
     VectorStyle style;
     style.fill = region_colors(map, output.mode, print_warning);
@@ -55,10 +55,8 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
     style.window = view.window;
     style.width = view.width;
     style.height = view.height;
-    write_file_atomically(output.path, [&](std::ostream& out) {
-      if (output.extension == ".svg") write_svg(map, style, out);
-      else write_pdf(map, style, out);
-    });
+    if (output.extension == ".svg") write_svg(map, style, out);
+    else write_pdf(map, style, out);
     return;
   }
   const int columns = view.width != 0 ? view.width : map.width, rows = view.height != 0 ? view.height : map.height;
@@ -69,10 +67,12 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
   Progress progress("raster", "rows", std::size_t(rows), output.quiet);
   const Image image = rasterize(map, output.mode, view, print_warning, &progress);
   progress.finish();
-  write_file_atomically(output.path, [&](std::ostream& out) {
-    if (output.extension == ".png") write_png(image, out, output.encoding);
-    else write_pfm(image, out);
-  });
+  if (output.extension == ".png") write_png(image, out, output.encoding);
+  else write_pfm(image, out);
+}
+
+void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view) {
+  write_file_atomically(output.path, [&](std::ostream& out) { draw_picture(map, output, view, out); });
 }
 
 }  // namespace faisceau::app

@@ -32,7 +32,10 @@ struct PictureOutput {
 // an InputError naming the option when they do not fit together.
 PictureOutput picture_output(const Options& options);
 
-// Draws `view` of `map` into the output file (whole, or not at all).
+// Draws `view` of `map` in the output's format to `out`.
+void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out);
+
+// draw_picture into the output file (whole, or not at all).
 void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view);
 
 }  // namespace faisceau::app

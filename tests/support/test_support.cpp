@@ -53,10 +53,10 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-RunResult run_faisceau(const std::string& args) {
+RunResult run_faisceau(const std::string& args, const std::string& launcher) {
   const std::string dir = scratch_dir();
   const std::string out = dir + "/stdout", err = dir + "/stderr";
-  const std::string command = std::string("'") + FAISCEAU_BIN + "' " + args +
+  const std::string command = launcher + (launcher.empty() ? "" : " ") + "'" + FAISCEAU_BIN + "' " + args +
                               " >'" + out + "' 2>'" + err + "' </dev/null";
   const int status = std::system(command.c_str());
   RunResult result;

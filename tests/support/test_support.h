@@ -25,7 +25,8 @@ struct RunResult {
   std::string err;  // stderr
 };
 
-// Runs build/.../faisceau with `args` (a shell-quoted string).
-RunResult run_faisceau(const std::string& args);
+// Runs build/.../faisceau with `args` (a shell-quoted string), under
+// `launcher` if given (a command and its arguments: "taskset -c 0").
+RunResult run_faisceau(const std::string& args, const std::string& launcher = "");
 
 }  // namespace faisceau::test
