@@ -8,7 +8,8 @@
 //             + reflect · colour(reflected continuation)
 //             + transmit · colour(transmitted continuation)
 // with n the face's normal turned toward the incoming sight line and l the
-// unit vector to the light. A continuation the path does not hold is the
+// unit vector to the light (a spherical light's centre; its `lit` is then
+// its lit fraction, render/light_fraction.h). A continuation the path does not hold is the
 // background where the sight line left the scene, and black where the path
 // is `truncated` (the depth limit). Without `lit` every light counts as
 // unoccluded (with a warning).
