@@ -285,11 +285,10 @@ struct RayTracer::Impl {
     const ShadingFace& f = faces[std::size_t(face)].shading;
     const double eye_side = -glm::dot(f.normal, direction);
     const glm::dvec3& centre = lights[l].position;
-    if (light_radius[l] == 0) {
-      const double light_side = glm::dot(f.normal, centre) - f.offset;
-      if (light_side == 0 || (light_side > 0) != (eye_side > 0)) return 0;
-      return shadowed(w, at, centre - at, face) ? 0 : 1;
-    }
+    // The centre's distance from the face's plane, positive on the viewed side.
+    const double ahead = (eye_side > 0 ? 1 : -1) * (glm::dot(f.normal, centre) - f.offset);
+    if (light_radius[l] == 0) return ahead <= 0 || shadowed(w, at, centre - at, face) ? 0 : 1;
+    if (ahead <= -light_radius[l]) return 0;  // the whole sphere behind the plane: no ray
     return sphere_lit_fraction(at, centre, light_radius[l], w.light_strata, [&] { return w.light_jitter.uniform(); },
                                [&](const glm::dvec3& dir, double t) {
                                  const double side = glm::dot(f.normal, dir);  // behind its plane: the face blocks

@@ -183,6 +183,25 @@ TEST(SphereLight, TinySphereGivesThePointLightsImage) {
   EXPECT_LT(sum, 2 * width * (kAmbient + 0.9));
 }
 
+TEST(SphereLight, TheFaceBlocksTheDirectionsBehindItsPlane) {
+  // A sphere low over the floor's horizon (centre 0.2 above its plane, 3
+  // away, radius 1): only the part of its disc above the plane lights the
+  // floor point at the origin.
+  const std::string json = R"({"camera": {"eye": [0, 5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1],
+        "projection": "orthographic", "view_height": 0.002, "width": 2, "height": 2},
+      "lights": [{"type": "sphere", "position": [3, 0.2, 0], "radius": 1}],
+      "materials": {"white": {"color": [1, 1, 1]}},
+      "objects": [{"name": "floor", "material": "white",
+                   "polygons": [[[-10, 0, -10], [-10, 0, 10], [10, 0, 10], [10, 0, -10]]]}]})";
+  const RaytraceResult r = trace(load_scene_text(json, "low.json", ".", nullptr), 4, 4096);
+  const P3 to(3, 0.2, 0);
+  const double d = glm::length(to);
+  const double share = cap_share_beyond_plane(std::asin(1 / d), std::asin(0.2 / d));
+  EXPECT_GT(share, 0.55);
+  EXPECT_LT(share, 0.7);
+  EXPECT_NEAR(r.image.at(0, 0).x, kAmbient + share * 0.2 / d, 0.002);
+}
+
 TEST(SphereLight, PenumbraDoesNotDependOnTheThreadCount) {
   const Scene scene = penumbra_scene(R"({"type": "sphere", "position": [0, 2, 0], "radius": 0.25})", 40);
   const RaytraceResult one = trace(scene, 4, 16, 1), three = trace(scene, 4, 16, 3);
