@@ -36,7 +36,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-# One library per folder; dependencies point one way (DEVELOPERS.md).
+# One library per folder; dependencies point one way: beams on gmap,
+# visibility on beams and gmap, render on gmap, the executable on all.
 # faisceau_library(name PUBLIC deps... PRIVATE deps...)
 function(faisceau_library name)
   cmake_parse_arguments(LIB "" "" "PUBLIC;PRIVATE" ${ARGN})

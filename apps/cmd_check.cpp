@@ -1,5 +1,5 @@
-// faisceau check MAP: is the map file a valid image map (CONTRACT.md
-// sections 1, 2 and 5)? Exit 0 valid, 1 readable but invalid, 2 unreadable.
+// faisceau check MAP: is the map file a valid image map (docs/cli.md,
+// docs/map-format.md)? Exit 0 valid, 1 readable but invalid, 2 unreadable.
 #include <chrono>
 #include <cstdio>
 

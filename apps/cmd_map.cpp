@@ -1,4 +1,4 @@
-// faisceau map SCENE -o MAP.json: the exact image map (CONTRACT.md section 5).
+// faisceau map SCENE -o MAP.json: the exact image map (docs/map-format.md).
 #include <chrono>
 #include <cstdio>
 

@@ -1,5 +1,5 @@
 // faisceau raytrace SCENE -o OUT.png|OUT.pfm --spp N [--shading flat|lit]:
-// the reference ray tracer (CONTRACT.md sections 2 and 6; render/raytracer.h).
+// the reference ray tracer (docs/cli.md; render/raytracer.h).
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>

@@ -1,5 +1,5 @@
 // faisceau visible SCENE [-o OUT.csv]: the directly visible screen area of
-// every source face (CONTRACT.md section 2).
+// every source face (docs/cli.md).
 #include <cstdio>
 #include <iostream>
 #include <sstream>

@@ -1,6 +1,6 @@
 // faisceau zoom MAP.json --window X0,Y0,X1,Y1 -o OUT.svg|.pdf|.png|.pfm
 // [--size WxH] [--shading flat|lit]: any window of a saved map at any
-// resolution, from the map file alone (CONTRACT.md sections 2 and 6).
+// resolution, from the map file alone (docs/cli.md).
 #include <cctype>
 #include <cerrno>
 #include <cmath>

@@ -1,5 +1,5 @@
 // faisceau: parse the command line, run one subcommand, map failures to the
-// contract's exit codes (CONTRACT.md section 1).
+// contract's exit codes (docs/cli.md).
 #include <csignal>
 #include <cerrno>
 #include <cstdio>

@@ -13,7 +13,7 @@ namespace faisceau::app {
 const std::set<std::string> kSceneOptions = {"--size", "--max-depth", "--output"};
 const std::set<std::string> kMapOptions = {"--size", "--max-depth", "--output", "--kernel", "--threads"};
 const char* const kKernelHelp =
-    "--kernel exact (default) computes every construction exactly, as CONTRACT.md\n"
+    "--kernel exact (default) computes every construction exactly, as the contract\n"
     "promises. --kernel fast is OUTSIDE THE CONTRACT: it rounds each constructed\n"
     "screen point and depth comparison to doubles (exact predicates, inexact\n"
     "constructions), so positions carry rounding error and thin or nearly\n"

@@ -1,4 +1,4 @@
-// A convex beam (SEED-NOTES section 3, thesis §4.2.1.4): all sight lines
+// A convex beam (thesis §4.2.1.4): all sight lines
 // from an apex (perspective) or along a direction (orthographic) through a
 // convex scene face, with one side plane per edge of the face; the face's
 // plane splits it into a front part (the apex side) and a back part.

@@ -1,4 +1,4 @@
-// The camera of CONTRACT.md section 4 as numbers: its frame (f, r, u) and
+// The camera of docs/scene-format.md as numbers: its frame (f, r, u) and
 // the constants of the projection, in doubles as the contract computes
 // them, and the projection itself in exact arithmetic on those doubles, so
 // that every step after the frame (projection, near-plane cut, depth

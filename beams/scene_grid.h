@@ -1,4 +1,4 @@
-// The regular grid of a scene (SEED-NOTES section 3, step 3 of the direct
+// The regular grid of a scene (thesis §4.2.1.1, step 3 of the direct
 // algorithm): nx × ny × nz cells over the bounding box of the scene's
 // faces, each cell listing the faces whose bounding box meets it, and the
 // walks of the cells a segment, a ray or a convex beam meets, front to back.

@@ -1,4 +1,4 @@
-// Output files appear whole or not at all (CONTRACT.md section 1): each is
+// Output files appear whole or not at all (docs/cli.md): each is
 // written to a new temporary file beside its target (mkstemp: created
 // exclusively, never through a planted link), then renamed over the
 // target. A symbolic link is followed and its target replaced, the link

@@ -1,5 +1,5 @@
 // Errors and warnings about bad input, in the contract's format
-// (CONTRACT.md section 1): "faisceau: error: <where>: <what>".
+// (docs/cli.md): "faisceau: error: <where>: <what>".
 #pragma once
 
 #include <functional>

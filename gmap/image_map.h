@@ -2,7 +2,7 @@
 // [0, W] x [0, H] in exact arithmetic whose faces carry a label (the scene
 // face seen there, or kBackground), painted front to back.
 //
-// It offers the two operations of the thesis (SEED-NOTES section 3):
+// It offers the two operations of the thesis (§4.1):
 // *cut* and *corefine*. `paint` corefines a projected face with the map:
 // the face's boundary cuts the map, then each part of the map inside the
 // face takes the face's label where the face is nearer, the nearer-ness

@@ -1,4 +1,4 @@
-// `check`: exact validation of a map (CONTRACT.md section 5).
+// `check`: exact validation of a map (docs/map-format.md).
 //
 // Method. Every ring edge and the four screen sides go into one CGAL
 // arrangement, built by the aggregated sweep (CGAL::insert on a range).

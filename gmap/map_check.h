@@ -1,5 +1,5 @@
-// `faisceau check`: is a map file's content a valid image map (CONTRACT.md
-// section 5)? Geometry is judged exactly on the file's doubles; see
+// `faisceau check`: is a map file's content a valid image map
+// (docs/map-format.md)? Geometry is judged exactly on the file's doubles; see
 // map_check.cpp for the method.
 #pragma once
 

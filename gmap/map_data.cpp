@@ -11,7 +11,7 @@ struct KindName {
   const char* name;
 };
 
-// CONTRACT.md section 5, `edges[].kind`.
+// docs/map-format.md, `edges[].kind`.
 constexpr std::array<KindName, 8> kKindNames{{
     {EdgeKind::silhouette, "silhouette"},
     {EdgeKind::crease, "crease"},

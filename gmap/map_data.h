@@ -1,7 +1,7 @@
-// The image map as written to and read from a map file (CONTRACT.md
-// section 5): regions with their visibility path, colour and rings, in
-// double precision. Plain data, no CGAL: what render/, `check` and `zoom`
-// work from, so that they never need the scene.
+// The image map as written to and read from a map file (docs/map-format.md):
+// regions with their visibility path, colour and rings, in double
+// precision. Plain data, no CGAL: what render/, `check` and `zoom` work
+// from, so that they never need the scene.
 #pragma once
 
 #include <array>
@@ -17,7 +17,7 @@ namespace faisceau {
 
 enum class PathEvent { eye, reflect, refract };
 
-// CONTRACT.md section 5, `path[].event`: "eye", "reflect" or "refract".
+// docs/map-format.md, `path[].event`: "eye", "reflect" or "refract".
 const char* path_event_name(PathEvent event);
 
 // One face met along a sight line, from the eye outwards.
@@ -50,8 +50,8 @@ struct MapEdge {
   EdgeKind kind = EdgeKind::silhouette;
 };
 
-// What lit shading needs, carried by the map (an extension of CONTRACT.md
-// section 5, the `shading` member, written with shared tables of materials
+// What lit shading needs, carried by the map (an extension of the
+// map format, the `shading` member, written with shared tables of materials
 // and mesh vertices) so that `zoom` needs no scene. Plain doubles: shading
 // is never a visibility decision.
 struct ShadingCamera {

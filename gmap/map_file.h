@@ -1,4 +1,4 @@
-// Map files (CONTRACT.md section 5): writing numbers in the shortest form
+// Map files (docs/map-format.md): writing numbers in the shortest form
 // that reads back as the same double (at most 17 significant digits), and
 // strict reading for `check`, `zoom` and `inspect` (errors name the JSON
 // pointer; exit code 2). Beyond the contract, a map may carry the

@@ -1,4 +1,4 @@
-// Readers and writers for the mesh formats of CONTRACT.md section 3:
+// Readers and writers for the mesh formats of docs/scene-format.md:
 // OBJ (v and f only), OFF, PLY and STL (ASCII or binary).
 //
 // Every reader reports bad input as an InputError naming the file and the

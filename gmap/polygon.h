@@ -1,5 +1,5 @@
 // Input polygons in 3D: the contract's planarity and degeneracy rules
-// (CONTRACT.md section 3) and the split of non-planar polygons.
+// (docs/scene-format.md) and the split of non-planar polygons.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The scene as loaded (CONTRACT.md section 3): camera, lights, materials,
+// The scene as loaded (docs/scene-format.md): camera, lights, materials,
 // objects and their faces, every coordinate already transformed, in double
 // precision. Plain data, no CGAL: included widely.
 #pragma once
@@ -56,7 +56,7 @@ struct Object {
 // non-planar one. Its corners index Scene::points, in input order (the
 // orientation `backfaces: culled` uses).
 struct Face {
-  int source = 0;  // source face index (CONTRACT.md "Source face index")
+  int source = 0;  // source face index (docs/scene-format.md)
   int object = 0;
   std::uint32_t first_corner = 0;
   std::uint32_t corner_count = 0;

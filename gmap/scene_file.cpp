@@ -1,4 +1,4 @@
-// The scene loader: CONTRACT.md section 3, to the letter.
+// The scene loader: docs/scene-format.md, to the letter.
 #include <algorithm>
 #include <array>
 #include <cmath>

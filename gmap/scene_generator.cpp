@@ -209,7 +209,7 @@ GeneratedScene make_city(int boxes, CityView view, std::uint64_t seed) {
 
 namespace {
 
-// The perspective camera of CONTRACT.md section 4.
+// The perspective camera of docs/scene-format.md.
 struct View {
   Vec3 eye, f, r, u;
   double t, a, w, h;

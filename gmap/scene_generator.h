@@ -45,7 +45,7 @@ struct GeneratedObject {
   MeshFormat mesh_format = MeshFormat::off;  // off or ply_binary
 };
 
-// A scene as data, before it is written (CONTRACT.md section 3).
+// A scene as data, before it is written (docs/scene-format.md).
 struct GeneratedScene {
   Camera camera;
   Vec3 background{0, 0, 0};

@@ -1,4 +1,4 @@
-// Snap rounding of the exact image map to doubles (CONTRACT.md section 5:
+// Snap rounding of the exact image map to doubles (docs/map-format.md:
 // "the written map, after rounding to doubles, must itself be valid").
 //
 // Rounding each vertex of the exact map to the nearest double breaks it
@@ -19,7 +19,7 @@
 // is the side where (b - a) x (p - a) > 0, i.e. CGAL's left (the face of a
 // halfedge) and counter-clockwise with x right and y up. On a screen with y
 // down this is the side seen on the right when looking from a to b (the map
-// file's `right`, CONTRACT.md section 5). Outer
+// file's `right`, docs/map-format.md). Outer
 // rings have positive shoelace area 0.5 sum(x_i y_{i+1} - x_{i+1} y_i), so
 // the face is on the left of each ring edge, holes included.
 //

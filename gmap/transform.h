@@ -1,4 +1,4 @@
-// The object transform of CONTRACT.md section 3:
+// The object transform of docs/scene-format.md:
 // p' = T · Rz · Ry · Rx · S · p, angles in degrees, right-handed.
 #pragma once
 

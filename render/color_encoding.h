@@ -1,5 +1,5 @@
-// How linear colour values are stored for viewing (CONTRACT.md section 6,
-// v1.1): PNG, SVG, PDF and the inspector encode them with the sRGB
+// How linear colour values are stored for viewing (docs/cli.md,
+// "Images"): PNG, SVG, PDF and the inspector encode them with the sRGB
 // transfer function by default, or keep them linear (`--linear`); PFM is
 // always linear.
 #pragma once

@@ -1,5 +1,5 @@
-// An RGB image in linear floating point, and its files (CONTRACT.md
-// section 6): PNG stores channels clamped to [0, 1], x255 rounded, no gamma
+// An RGB image in linear floating point, and its files (docs/cli.md,
+// "Images"): PNG stores channels clamped to [0, 1], x255 rounded, no gamma
 // unless sRGB encoding is asked for (for viewing); PFM stores the floats,
 // three channels, little-endian, rows bottom to top.
 #pragma once

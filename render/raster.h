@@ -1,4 +1,4 @@
-// Exact rasters of an image map (CONTRACT.md section 6): every output pixel
+// Exact rasters of an image map (docs/cli.md, "Images"): every output pixel
 // is the box filter of the map's picture over its cell, i.e.
 //   pixel = Σ_regions area(region ∩ cell) / area(cell) · colour,
 // with the areas computed exactly (up to double rounding) by signed-area

@@ -1,4 +1,4 @@
-// The reference ray tracer (CONTRACT.md sections 2, 3 and 6): Whitted's
+// The reference ray tracer (docs/cli.md, docs/scene-format.md): Whitted's
 // ray tracer [WHIT 80] with shadows, mirrors and true (Snell) refraction,
 // on Embree, with every visibility decision re-checked in double precision.
 //

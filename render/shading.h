@@ -1,4 +1,4 @@
-// The shading model, one for every output (CONTRACT.md section 2): vector
+// The shading model, one for every output (docs/cli.md): vector
 // pictures evaluate it at one point per region, rasters per pixel, the ray
 // tracer at its hits.
 //
@@ -54,7 +54,7 @@ ShadingFace shading_face(const Scene& scene, const Face& face);
 // the pieces of split non-planar polygons, stay flat).
 std::vector<ShadingFace> shading_faces(const Scene& scene);
 
-// The contract's camera frame (CONTRACT.md section 4).
+// The contract's camera frame (docs/scene-format.md).
 ShadingCamera shading_camera(const Camera& camera);
 
 // What lit shading needs about the scene: its camera, its lights, and

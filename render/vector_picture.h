@@ -1,4 +1,4 @@
-// Resolution-independent pictures of an image map (CONTRACT.md section 6):
+// Resolution-independent pictures of an image map (docs/cli.md, "Images"):
 // SVG and PDF written by our own code, so that coordinates keep at least
 // 1e-6 px (Cairo's vector backends round them to 1/256 px). The writers only
 // draw: the caller chooses the colours (e.g. from a shading model).

@@ -1121,7 +1121,7 @@ class Effects {
   std::vector<View> queue_;
 };
 
-// The path of a label, from the eye outwards (CONTRACT.md section 5).
+// The path of a label, from the eye outwards (docs/map-format.md).
 std::vector<PathElement> path_of(const Scene& scene, DirectVisibility& vis, int label) {
   std::vector<PathElement> path;
   if (label < 0) return path;
@@ -1261,7 +1261,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     Region r;
     r.id = int(out.regions.size());
     r.path = path_of(scene, visibility, face.label);
-    // The first face's colour (CONTRACT.md section 5): a mirror shows its own in flat shading.
+    // The first face's colour (docs/map-format.md): a mirror shows its own in flat shading.
     r.color = face.label < 0 ? scene.background
                              : material_of(scene, visibility.labels[visibility.labels.chain(face.label).front()].face).color;
     r.rings = std::move(face.rings);

@@ -1,4 +1,4 @@
-// Direct visibility (thesis §4.2.1.1, SEED-NOTES section 3): the exact image
+// Direct visibility (thesis §4.2.1.1): the exact image
 // map of what the eye sees, built front to back with beams.
 //
 // 1. Candidates: faces the `backfaces` rule keeps, cut by the near plane
@@ -13,7 +13,7 @@
 //    exact line of equal depth.
 // 4. P1 is painted into the image map: its projection cuts the map and
 //    corefines with it, each part keeping the nearer face.
-// 5. Algorithm 4-1's effects (SEED-NOTES section 3): every mirror or glass
+// 5. Algorithm 4-1's effects (thesis §4.2.1.3): every mirror or glass
 //    piece that shows gets a secondary view, the same steps with a virtual
 //    camera beyond its plane, painted over its label only (to
 //    render.max_depth); then the shadows of every light on every face some
@@ -71,7 +71,7 @@ struct VisibilityOptions {
   VisibilityOptions(Kernel k = Kernel::exact) : kernel(k) {}  // implicit: a kernel alone is options
   Kernel kernel;        // fast is outside the contract (visibility/kernel.h)
   bool quiet = true;    // else long runs show progress on stderr (gmap/progress.h): each view's pieces, then shadows
-  bool shadows = true;  // false: no shadow is computed, and paths have no `lit` (CONTRACT.md section 5)
+  bool shadows = true;  // false: no shadow is computed, and paths have no `lit` (docs/map-format.md)
   int threads = 1;      // the map does not depend on it
 };
 
@@ -80,7 +80,7 @@ DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int
 
 // The screen area (px²) where the eye sees each source face directly (by
 // source index), from the exact map: a face seen only in slivers thinner
-// than the written map's grid keeps its area (CONTRACT.md `visible`).
+// than the written map's grid keeps its area (docs/cli.md, `visible`).
 std::vector<double> direct_areas(const Scene& scene, const DirectVisibility& visibility);
 
 // The map file's content: the exact map's regions merged by path, snap

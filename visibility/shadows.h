@@ -1,7 +1,7 @@
-// Shadows from point lights (thesis §4.2.1.2, SEED-NOTES section 3): the
+// Shadows from point lights (thesis §4.2.1.2): the
 // visibility of a face from a light, with the light as apex and the face
 // as screen. Every face blocks light, whatever `backfaces` says; the near
-// plane does not clip light (CONTRACT.md, "Light").
+// plane does not clip light (docs/scene-format.md, "Light").
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The kinds of the map's visible edges (CONTRACT.md section 5, `edges`).
+// The kinds of the map's visible edges (docs/map-format.md, `edges`).
 #pragma once
 
 #include <vector>

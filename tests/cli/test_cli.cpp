@@ -1,4 +1,4 @@
-// The command line against CONTRACT.md section 1: exit codes, one-line
+// The command line against docs/cli.md: exit codes, one-line
 // errors naming the place, warnings, and `info` on every data scene.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// `faisceau check MAP.json` against CONTRACT.md sections 1 and 2: the report,
+// `faisceau check MAP.json` against docs/cli.md: the report,
 // exit codes 0 / 1 / 2, one-line errors naming the JSON pointer or the line
 // and column, warnings on stderr.
 #include <gtest/gtest.h>

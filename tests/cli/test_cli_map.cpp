@@ -77,7 +77,7 @@ TEST(CliMap, RenderWritesSvgAndPdf) {
   const std::string svg = test::read_file(dir + "/c.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   // The red wall's flat colour (0.63, 0.065, 0.05) appears as a fill,
-  // sRGB-encoded for viewing (CONTRACT.md section 6).
+  // sRGB-encoded for viewing (docs/cli.md, "Images").
   EXPECT_NE(svg.find("rgb(208,72,63)"), std::string::npos);
   EXPECT_EQ(test::read_file(dir + "/c.pdf").rfind("%PDF-1.4", 0), 0u);
   // Lit shading has the map's shadows: no warning, and the floor in the

@@ -1,5 +1,5 @@
-// `render` to PNG and PFM and `zoom` on the command line (CONTRACT.md
-// sections 2 and 6): zoom reads nothing but the map, PFM and PNG hold the
+// `render` to PNG and PFM and `zoom` on the command line (docs/cli.md,
+// "Images"): zoom reads nothing but the map, PFM and PNG hold the
 // raster's values (PNG sRGB-encoded x255 rounded; linear with --linear), bad
 // --window / --size / combinations exit 2 with no output file.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// `check_map` against CONTRACT.md section 5: valid partitions pass (also
+// `check_map` against docs/map-format.md: valid partitions pass (also
 // slivery ones: the method is exact), and each kind of fault is reported
 // with its own message.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Map files against CONTRACT.md section 5: the writer's exact text, bit-exact
+// Map files against docs/map-format.md: the writer's exact text, bit-exact
 // round trips, and the strict reader's errors (JSON pointers) and warnings.
 #include <gtest/gtest.h>
 
@@ -66,7 +66,7 @@ TEST(MapData, EdgeKindNames) {
 }
 
 TEST(MapData, RingAreaSignFollowsTheContract) {
-  // CONTRACT.md section 5: this outer ring has positive area.
+  // docs/map-format.md: this outer ring has positive area.
   EXPECT_DOUBLE_EQ(ring_area({{10.5, 20.25}, {30, 20.25}, {30, 40}}), 0.5 * 19.5 * 19.75);
   EXPECT_DOUBLE_EQ(ring_area({{0, 0}, {4, 0}, {4, 3}, {0, 3}}), 12);
   EXPECT_DOUBLE_EQ(ring_area({{0, 0}, {0, 3}, {4, 3}, {4, 0}}), -12);

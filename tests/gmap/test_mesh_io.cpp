@@ -1,4 +1,4 @@
-// Mesh readers and writers (gmap/mesh_io.h, CONTRACT.md section 3 "Mesh
+// Mesh readers and writers (gmap/mesh_io.h, docs/scene-format.md, "Mesh
 // files"), cross-checked against CGAL's polygon-soup readers.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The scene loader against CONTRACT.md section 3.
+// The scene loader against docs/scene-format.md.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -64,7 +64,7 @@ const Object& object_named(const Scene& scene, const std::string& name) {
   throw std::runtime_error("no object " + name);
 }
 
-// CONTRACT.md section 4, perspective, written out again here.
+// docs/scene-format.md, perspective, written out again here.
 glm::dvec2 project(const Camera& c, const Vec3& p) {
   const Vec3 f = glm::normalize(c.look_at - c.eye), r = glm::normalize(glm::cross(f, c.up));
   const Vec3 u = glm::cross(r, f), q = p - c.eye;

@@ -2,10 +2,10 @@
 // for the tests only): at interior points of every region of a map, the
 // sight line is followed in exact rationals (Epeck) from the eye through
 // each `reflect` element, and at each face met a shadow segment toward
-// every light is tested against every face (CONTRACT.md section 3,
+// every light is tested against every face (docs/scene-format.md,
 // "Light"). Sight lines do not see a `backfaces: culled` face from behind;
 // every face blocks light. `refract` elements follow the program's
-// approximation and are not followed (CONTRACT.md section 5). Used by the
+// approximation and are not followed (docs/map-format.md). Used by the
 // effects tests (visibility/test_effects.cpp) and the stability suite
 // (hard/seed_check.cpp).
 #pragma once

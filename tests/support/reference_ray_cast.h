@@ -1,5 +1,5 @@
-// An independent, exact reference for what the eye sees (CONTRACT.md
-// sections 3 and 4), written for the tests only: it shares no code with
+// An independent, exact reference for what the eye sees
+// (docs/scene-format.md), written for the tests only: it shares no code with
 // beams/ or visibility/.
 //
 // - The camera frame f, r, u and t are computed in double as the contract

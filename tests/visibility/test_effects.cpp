@@ -4,7 +4,7 @@
 // element, and at each face met a shadow segment toward every light is
 // tested against every face. Zero mismatches, on every data scene with
 // lights or mirrors and on hand-made cases. `refract` elements follow the
-// program's approximation and are not followed (CONTRACT.md section 5).
+// program's approximation and are not followed (docs/map-format.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -83,7 +83,7 @@ TEST(Effects, DepthZeroFollowsNoMirror) {
   EXPECT_EQ(check_effects(scene, map).mismatches, 0u);
 }
 
-// A region's colour is its first face's material (CONTRACT.md section 5),
+// A region's colour is its first face's material (docs/map-format.md),
 // the mirror's own where a mirror shows another face.
 TEST(Effects, RegionColourIsTheFirstFacesMaterial) {
   for (const char* name : {"cornell-mirror", "facing-mirrors", "glass-slab"}) {
