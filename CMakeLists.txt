@@ -85,3 +85,7 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/faisceauConfigVersion.cmake
 install(EXPORT faisceauTargets NAMESPACE faisceau:: DESTINATION lib/cmake/faisceau)
 install(FILES ${CMAKE_BINARY_DIR}/faisceauConfig.cmake
   ${CMAKE_BINARY_DIR}/faisceauConfigVersion.cmake DESTINATION lib/cmake/faisceau)
+
+# The user documentation (docs/*.md: scene format, map format, command line).
+file(GLOB user_docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+install(FILES ${user_docs} DESTINATION share/doc/faisceau)

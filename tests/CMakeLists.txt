@@ -20,10 +20,11 @@ set(test_libraries_hard test_hard_seeds)
 set(test_libraries_gmap faisceau_gmap_clip)  # bench/gmap_clip_map.h, the G-map clip prototype
 set(test_sources_gmap ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)  # the fuzz corpus replay
 
-# One test program per library folder, plus the command-line tests and the
-# numerical stability suite (hard).
-# FAISCEAU_DATA and FAISCEAU_BIN let tests find data/ and the executable.
-foreach(folder gmap beams visibility render cli hard)
+# One test program per library folder, plus the command-line tests, the
+# numerical stability suite (hard) and the documents (docs).
+# FAISCEAU_DATA, FAISCEAU_SOURCE and FAISCEAU_BIN let tests find data/, the
+# source tree and the executable.
+foreach(folder gmap beams visibility render cli hard docs)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   list(REMOVE_ITEM sources ${hard_seed_sources} ${fuzz_main})  # built above; a main() of its own
   if(sources)
@@ -33,6 +34,7 @@ foreach(folder gmap beams visibility render cli hard)
       faisceau_beams faisceau_gmap CGAL::CGAL nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
     target_compile_definitions(test_${folder} PRIVATE
       FAISCEAU_DATA="${PROJECT_SOURCE_DIR}/data"
+      FAISCEAU_SOURCE="${PROJECT_SOURCE_DIR}"
       FAISCEAU_BIN="$<TARGET_FILE:faisceau>")
     add_dependencies(test_${folder} faisceau)
     # NO_PRETTY_VALUES: ctest names parameterized tests by their gtest names
