@@ -154,7 +154,7 @@ std::set<std::string> known_fields(const std::string& code) {
 // Each of `fields` appears in `text` as `name` (backquoted, as a field).
 void expect_documented(const std::set<std::string>& fields, const std::string& text, const std::string& where) {
   for (const std::string& field : fields)
-    EXPECT_NE(text.find("`" + field + "`"), std::string::npos) << where << " does not document the field " << field;
+    EXPECT_TRUE(text.find("`" + field + "`") != std::string::npos) << where << " does not document the field " << field;
 }
 
 TEST(SceneDoc, EveryFieldTheSceneReaderKnowsIsDocumented) {
@@ -192,10 +192,12 @@ TEST(SceneDoc, TheCompleteExampleLoadsAndMapsAsItSays) {
   const std::string dir = test::scratch_dir();
   const std::string path = dir + "/scenes/example.json";
   test::write_file(path, scene);
-  for (const auto& object : nlohmann::json::parse(scene)["objects"])
+  const nlohmann::json parsed = nlohmann::json::parse(scene);
+  for (const auto& object : parsed["objects"])
     if (object.contains("mesh")) {
       const std::string mesh = object["mesh"];
-      test::write_file(dir + "/scenes/" + mesh, test::read_file(test::data_path("scenes/" + mesh)));
+      const fs::path copy = fs::path(dir + "/scenes/" + mesh).lexically_normal();
+      test::write_file(copy.string(), test::read_file(test::data_path("scenes/" + mesh)));
     }
   const auto mapped = run_faisceau("map '" + path + "' -o '" + dir + "/map.json' --quiet");
   ASSERT_EQ(mapped.exit_code, 0) << mapped.err;
@@ -227,6 +229,7 @@ TEST(SceneDoc, TheCompleteExampleLoadsAndMapsAsItSays) {
   EXPECT_EQ(rows[2].rfind("1,mirror,", 0), 0u) << rows[2];
   for (int face = 2; face <= 7; ++face)
     EXPECT_EQ(rows[std::size_t(face) + 1].rfind(std::to_string(face) + ",cube,", 0), 0u) << rows[std::size_t(face) + 1];
+  fs::remove_all(dir);
 }
 
 // A map's text without its `stats` line (timings differ between runs).
@@ -253,6 +256,7 @@ TEST(MapDoc, TheExampleMapIsWhatTheProgramWritesForTheExampleScene) {
   const auto checked = run_faisceau("check '" + dir + "/shown.json'");
   EXPECT_EQ(checked.exit_code, 0) << checked.out;
   EXPECT_NE(checked.out.find("\nvalid: true\n"), std::string::npos) << checked.out;
+  fs::remove_all(dir);
 }
 
 // The files git tracks in the source tree.
