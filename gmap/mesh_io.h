@@ -1,4 +1,4 @@
-// Readers and writers for the mesh formats of CONTRACT.md section 3:
+// Readers and writers for the mesh formats of docs/scene-format.md:
 // OBJ (v and f; mtllib and usemtl noted for obj_materials), OFF, PLY and
 // STL (ASCII or binary), and OBJ's MTL material libraries (Kd only).
 //
@@ -26,7 +26,7 @@ struct NamedLine {
 };
 
 // An OBJ's material statements, which only an object with
-// "obj_materials": true uses (CONTRACT.md v1.1).
+// "obj_materials": true uses (docs/scene-format.md).
 struct ObjMaterialRefs {
   std::vector<NamedLine> libraries;  // `mtllib` files as written, in file order
   std::vector<NamedLine> materials;  // distinct `usemtl` names, at their first use

@@ -1,4 +1,4 @@
-// The scene loader's v1.1 fields (CONTRACT.md section 3): named cameras and
+// The scene loader's v1.1 fields (docs/scene-format.md): named cameras and
 // the command line's camera choice, spherical lights, emitting materials,
 // and OBJ materials.
 #include <gtest/gtest.h>
