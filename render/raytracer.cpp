@@ -419,6 +419,11 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
 RayTracer::RayTracer(const Scene& scene, ShadingMode mode) : impl_(std::make_unique<Impl>(scene, mode)) {}
 RayTracer::~RayTracer() = default;
 
+bool RayTracer::segment_blocked(const glm::dvec3& from, int face, const glm::dvec3& to) const {
+  Impl::Worker counts;  // the ray count is not reported here
+  return impl_->shadowed(counts, from, to - from, face);
+}
+
 RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   if (s.spp < 1 || s.spp > kMaxSpp)
     throw InputError("--spp", "must be between 1 and " + std::to_string(kMaxSpp));

@@ -76,6 +76,12 @@ class RayTracer {
   // Throws InputError ("--spp", "--light-samples") on bad settings.
   RaytraceResult render(const RaytraceSettings& settings) const;
 
+  // Whether a face meets the segment from `from`, a point of scene face
+  // `face` (Scene::faces index), to `to` — every face blocks, as for shadow
+  // rays, except those within the shadow rays' clearance of either end.
+  // For radiosity's visibility rays; safe from several threads.
+  bool segment_blocked(const glm::dvec3& from, int face, const glm::dvec3& to) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -394,4 +394,9 @@ std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, cons
   return out;
 }
 
+void color_regions_by_face(MapData& map, const std::vector<glm::dvec3>& face_colors) {
+  for (auto& region : map.regions)
+    if (!region.path.empty()) region.color = face_colors.at(std::size_t(region.path.front().face));
+}
+
 }  // namespace faisceau

@@ -110,4 +110,9 @@ ShadingMode usable_shading(const MapData& map, ShadingMode mode, const WarningSi
 // (else flat, with a warning); warns once when the map has no `lit`.
 std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, const WarningSink& warn);
 
+// Sets each region's flat `color` to `face_colors` at its first path
+// face's source index (the background's stays): the flat picture of a
+// per-face quantity, such as radiosity.
+void color_regions_by_face(MapData& map, const std::vector<glm::dvec3>& face_colors);
+
 }  // namespace faisceau
