@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include <glm/geometric.hpp>
 
@@ -32,26 +33,29 @@ const char* const kHelp =
     "visibility by one centre-to-centre ray (Embree): both APPROXIMATE for the patch\n"
     "as a whole. --iterations N shootings (default: until the unshot power is below\n"
     "1e-3 of the emitted power, at most 100 per patch). The picture is the exact\n"
-    "image map with each region coloured by the radiosity of the side of its face\n"
-    "the eye sees (area-weighted mean of its patches; flat per face, no\n"
-    "interpolation), background regions in the background colour. Without any\n"
-    "emitter it is black, with a warning. --stats prints CSV on stdout, one row per\n"
+    "image map coloured by the radiosity of the side of each face the eye sees:\n"
+    ".png and .pfm per patch (the patch under each pixel part's centroid), .svg and\n"
+    ".pdf flat per face (area-weighted mean of its patches); no interpolation.\n"
+    "Background regions keep the background colour. Without any emitter the\n"
+    "picture is black, with a warning. --stats prints CSV on stdout, one row per\n"
     "shooting: iteration,emitted,shot,unshot,absorbed,escaped (powers summed over\n"
     "the three channels; emitted = unshot + absorbed + escaped).\n";
+
+// Whether the camera sees the front (normal) side of face `f`.
+bool front_seen(const Camera& camera, const Face& f) {
+  return camera.orthographic ? glm::dot(f.normal, camera.look_at - camera.eye) < 0
+                             : glm::dot(f.normal, camera.eye) > f.offset;
+}
 
 // Colour per source face: the area-weighted mean radiosity of the patches on
 // the side of each face the camera sees.
 std::vector<glm::dvec3> face_radiosity(const Scene& scene, const ProgressiveRadiosity& solution) {
-  const Camera& camera = scene.camera;
-  const glm::dvec3 forward = camera.look_at - camera.eye;
   std::vector<glm::dvec3> power(std::size_t(scene.source_count), glm::dvec3(0));
   std::vector<double> area(power.size(), 0);
   const auto& patches = solution.patches();
   for (std::size_t i = 0; i < patches.size(); ++i) {
     const Face& f = scene.faces[std::size_t(patches[i].face)];
-    const bool front_seen = camera.orthographic ? glm::dot(f.normal, forward) < 0
-                                                : glm::dot(f.normal, camera.eye) > f.offset;
-    if (patches[i].front != front_seen) continue;
+    if (patches[i].front != front_seen(scene.camera, f)) continue;
     power[std::size_t(f.source)] += solution.radiosity()[i] * patches[i].area;
     area[std::size_t(f.source)] += patches[i].area;
   }
@@ -59,6 +63,62 @@ std::vector<glm::dvec3> face_radiosity(const Scene& scene, const ProgressiveRadi
     if (area[s] > 0) power[s] /= area[s];
   return power;
 }
+
+// For rasters: the radiosity of the patch (on the side the eye sees) under
+// a screen point of a region, found on the planes of its source face.
+class PatchRadiosityAt {
+ public:
+  PatchRadiosityAt(const Scene& scene, const ProgressiveRadiosity& solution, int width, int height)
+      : solution_(solution), camera_(shading_camera(scene.camera)), width_(width), height_(height),
+        pieces_(std::size_t(scene.source_count)) {
+    std::vector<int> piece_of(scene.faces.size(), -1);
+    for (std::size_t i = 0; i < solution.patches().size(); ++i) {
+      const Patch& patch = solution.patches()[i];
+      const Face& f = scene.faces[std::size_t(patch.face)];
+      if (patch.front != front_seen(scene.camera, f)) continue;
+      auto& pieces = pieces_[std::size_t(f.source)];
+      int& piece = piece_of[std::size_t(patch.face)];
+      if (piece < 0) piece = int(pieces.size()), pieces.push_back({f.normal, f.offset, {}});
+      pieces[std::size_t(piece)].patches.push_back(i);
+    }
+  }
+
+  glm::dvec3 operator()(const Region& region, const glm::dvec2& screen) const {
+    const SightLine line = sight_line(camera_, width_, height_, screen);
+    const auto& patches = solution_.patches();
+    std::size_t nearest = patches.size();
+    double nearest_distance = INFINITY;
+    for (const Piece& piece : pieces_[std::size_t(region.path.front().face)]) {
+      const double along = glm::dot(piece.normal, line.direction);
+      if (along == 0) continue;
+      const glm::dvec3 at = line.origin + ((piece.offset - glm::dot(piece.normal, line.origin)) / along) * line.direction;
+      for (const std::size_t i : piece.patches) {
+        const Patch& patch = patches[i];
+        if (inside(patch, at)) return solution_.radiosity()[i];
+        // Points on a patch's edge may round outside every patch: the nearest centre then.
+        if (const double d = glm::length(at - patch.centre); d < nearest_distance) nearest_distance = d, nearest = i;
+      }
+    }
+    return nearest < patches.size() ? solution_.radiosity()[nearest] : glm::dvec3(0);
+  }
+
+ private:
+  struct Piece {
+    glm::dvec3 normal;
+    double offset;
+    std::vector<std::size_t> patches;
+  };
+  static bool inside(const Patch& patch, const glm::dvec3& at) {
+    const auto& c = patch.corners;
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (glm::dot(glm::cross(c[(k + 1) % c.size()] - c[k], at - c[k]), patch.normal) < 0) return false;
+    return true;
+  }
+  const ProgressiveRadiosity& solution_;
+  ShadingCamera camera_;
+  int width_, height_;
+  std::vector<std::vector<Piece>> pieces_;  // per source face: its scene faces with patches on the seen side
+};
 
 int run_radiosity(const Args& args) {
   std::set<std::string> valued = kMapOptions;
@@ -111,6 +171,7 @@ int run_radiosity(const Args& args) {
     }
     if (stats) std::fputs(rows.c_str(), stdout);
     const std::vector<glm::dvec3> colors = face_radiosity(scene, solution);
+    const PatchRadiosityAt patch_radiosity(scene, solution, view.width, view.height);
     if (!output.quiet)
       std::fprintf(stderr, "radiosity: %zu patches, %d shootings, %lld rays, unshot %.3g of emitted, %.3f s\n",
                    solution.patches().size(), solution.shootings(), solution.rays(),
@@ -120,7 +181,8 @@ int run_radiosity(const Args& args) {
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     SceneMapJob job = map_scene(options, std::move(view), {false, false});
     color_regions_by_face(job.map, colors);
-    draw_picture(job.map, output, {}, out);
+    const RegionColorAt color_at = std::cref(patch_radiosity);
+    draw_picture(job.map, output, {}, out, &color_at);
   });
   return 0;
 }

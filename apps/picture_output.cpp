@@ -46,7 +46,8 @@ PictureOutput picture_output(const Options& options) {
   return out;
 }
 
-void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out) {
+void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out,
+                  const RegionColorAt* color_at) {
   if (output.extension == ".svg" || output.extension == ".pdf") {
     VectorStyle style;
     style.fill = region_colors(map, output.mode, print_warning);
@@ -65,7 +66,8 @@ void draw_picture(const MapData& map, const PictureOutput& output, const RasterV
   if (output.extension == ".png" && (columns > 32767 || rows > 32767))
     throw InputError("--size", "a PNG is at most 32767 pixels a side (write a .pfm for larger rasters)");
   Progress progress("raster", "rows", std::size_t(rows), output.quiet);
-  const Image image = rasterize(map, output.mode, view, print_warning, &progress);
+  const Image image = color_at ? rasterize(map, *color_at, view, &progress)
+                               : rasterize(map, output.mode, view, print_warning, &progress);
   progress.finish();
   if (output.extension == ".png") write_png(image, out, output.encoding);
   else write_pfm(image, out);

@@ -32,8 +32,10 @@ struct PictureOutput {
 // an InputError naming the option when they do not fit together.
 PictureOutput picture_output(const Options& options);
 
-// Draws `view` of `map` in the output's format to `out`.
-void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out);
+// Draws `view` of `map` in the output's format to `out`; rasters take
+// the regions' colours from `color_at` if given (vector pictures stay flat).
+void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out,
+                  const RegionColorAt* color_at = nullptr);
 
 // draw_picture into the output file (whole, or not at all).
 void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view);

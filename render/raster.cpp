@@ -182,10 +182,12 @@ void RegionCoverage::cover(const OutputRegion& region, int width, int first_row,
   }
 }
 
-Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
-                Progress* progress) {
+namespace {
+
+// rasterize with the colour of the regions that have a path at each pixel
+// part's centroid from `varying`, or flat (each region's `color`) without.
+Image raster_of(const MapData& map, const RegionColorAt* varying, const RasterView& view, Progress* progress) {
   const RasterFrame frame = raster_frame(map, view);
-  const bool lit = usable_shading(map, mode, warn) == ShadingMode::lit;
   // The output is made in bands of rows small enough to stay in cache
   // (about 2 MiB): the image grows by a band of zeros, every region adds to
   // it, and it goes to memory once.
@@ -243,17 +245,14 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
     for (const Extent* e : active) {
       const Region& region = *e->region;
       coverage.cover(outputs[e->output], frame.width, first, end);
-      if (!lit || region.path.empty()) {
+      if (!varying || region.path.empty()) {
         for (const auto& c : coverage.cells()) pixel(c.x, c.y) += c.area * region.color;
         for (const auto& s : coverage.spans()) {
           const glm::dvec3 add = s.area * region.color;
           for (glm::dvec3 *p = &pixel(s.x0, s.y), *stop = p + (s.x1 - s.x0); p != stop; ++p) *p += add;
         }
       } else {
-        const auto color_at = [&](const glm::dvec2& output) {
-          return path_color(*map.shading, map.width, map.height, region.path, frame.to_screen(output),
-                            map.background);
-        };
+        const auto color_at = [&](const glm::dvec2& output) { return (*varying)(region, frame.to_screen(output)); };
         for (const auto& c : coverage.cells()) pixel(c.x, c.y) += c.area * color_at(c.centroid);
         for (const auto& s : coverage.spans())
           for (int x = s.x0; x < s.x1; ++x) pixel(x, s.y) += s.area * color_at({x + 0.5, s.y + 0.5});
@@ -262,6 +261,21 @@ Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, co
     if (progress) progress->advance(std::size_t(end - first));
   }
   return image;
+}
+
+}  // namespace
+
+Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
+                Progress* progress) {
+  if (usable_shading(map, mode, warn) != ShadingMode::lit) return raster_of(map, nullptr, view, progress);
+  const RegionColorAt lit = [&](const Region& region, const glm::dvec2& screen) {
+    return path_color(*map.shading, map.width, map.height, region.path, screen, map.background);
+  };
+  return raster_of(map, &lit, view, progress);
+}
+
+Image rasterize(const MapData& map, const RegionColorAt& color_at, const RasterView& view, Progress* progress) {
+  return raster_of(map, &color_at, view, progress);
 }
 
 }  // namespace faisceau

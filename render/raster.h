@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -113,6 +114,15 @@ class RegionCoverage {
 // flat, with a warning, as region_colors). Output rows are counted on
 // `progress` if given. Throws std::invalid_argument for a bad view.
 Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
+                Progress* progress = nullptr);
+
+// A colour varying inside a region: at screen point `screen` (map px).
+using RegionColorAt = std::function<glm::dvec3(const Region& region, const glm::dvec2& screen)>;
+
+// The exact raster of `map` with the regions that have a path coloured by
+// `color_at` at each pixel part's centroid, as lit shading is (the
+// background keeps its flat colour); e.g. radiosity per patch.
+Image rasterize(const MapData& map, const RegionColorAt& color_at, const RasterView& view,
                 Progress* progress = nullptr);
 
 }  // namespace faisceau

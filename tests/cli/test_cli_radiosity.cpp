@@ -67,6 +67,17 @@ TEST(CliRadiosity, StatsAccountForTheEnergy) {
   EXPECT_EQ(image.width, 32);
 }
 
+TEST(CliRadiosity, RastersArePerPatchVectorPicturesPerFace) {
+  const std::string dir = test::scratch_dir();
+  const auto r = run_faisceau("radiosity " + box() + " --size 64x64 --patch-size 0.25 --quiet -o " + dir + "/r.pfm");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image image = read_pfm(test::read_file(dir + "/r.pfm"), "r.pfm");
+  // Two points of the back wall (z = 1, screen y 14 to 50) in its top and bottom rows of patches.
+  const glm::dvec3 upper = image.at(32, 18), lower = image.at(32, 45);
+  EXPECT_GT(upper.x, 0);
+  EXPECT_NE(upper, lower);
+}
+
 TEST(CliRadiosity, SvgAndPdfAreWritten) {
   const std::string dir = test::scratch_dir();
   for (const char* ext : {".svg", ".pdf"}) {
