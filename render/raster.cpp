@@ -186,8 +186,7 @@ namespace {
 
 // rasterize with the colour of the regions that have a path at each pixel
 // part's centroid from `varying`, or flat (each region's `color`) without.
-Image raster_of(const MapData& map, const RegionColorAt* varying, const RasterView& view, Progress* progress) {
-  const RasterFrame frame = raster_frame(map, view);
+Image raster_of(const MapData& map, const RasterFrame& frame, const RegionColorAt* varying, Progress* progress) {
   // The output is made in bands of rows small enough to stay in cache
   // (about 2 MiB): the image grows by a band of zeros, every region adds to
   // it, and it goes to memory once.
@@ -267,15 +266,16 @@ Image raster_of(const MapData& map, const RegionColorAt* varying, const RasterVi
 
 Image rasterize(const MapData& map, ShadingMode mode, const RasterView& view, const WarningSink& warn,
                 Progress* progress) {
-  if (usable_shading(map, mode, warn) != ShadingMode::lit) return raster_of(map, nullptr, view, progress);
+  const RasterFrame frame = raster_frame(map, view);  // a bad view fails before any warning
+  if (usable_shading(map, mode, warn) != ShadingMode::lit) return raster_of(map, frame, nullptr, progress);
   const RegionColorAt lit = [&](const Region& region, const glm::dvec2& screen) {
     return path_color(*map.shading, map.width, map.height, region.path, screen, map.background);
   };
-  return raster_of(map, &lit, view, progress);
+  return raster_of(map, frame, &lit, progress);
 }
 
 Image rasterize(const MapData& map, const RegionColorAt& color_at, const RasterView& view, Progress* progress) {
-  return raster_of(map, &color_at, view, progress);
+  return raster_of(map, raster_frame(map, view), &color_at, progress);
 }
 
 }  // namespace faisceau
