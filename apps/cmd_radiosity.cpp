@@ -173,8 +173,10 @@ int run_radiosity(const Args& args) {
     const std::vector<glm::dvec3> colors = face_radiosity(scene, solution);
     const PatchRadiosityAt patch_radiosity(scene, solution, view.width, view.height);
     if (!output.quiet)
-      std::fprintf(stderr, "radiosity: %zu patches, %d shootings, %lld rays, unshot %.3g of emitted, %.3f s\n",
-                   solution.patches().size(), solution.shootings(), solution.rays(),
+      std::fprintf(stderr,
+                   "radiosity: %zu patches, %d shootings (%d with form factors scaled to 1), %lld rays, unshot %.3g "
+                   "of emitted, %.3f s\n",
+                   solution.patches().size(), solution.shootings(), solution.scaled_shootings(), solution.rays(),
                    total(solution.energy().emitted) > 0
                        ? total(solution.energy().unshot) / total(solution.energy().emitted)
                        : 0.0,

@@ -159,6 +159,7 @@ bool ProgressiveRadiosity::shoot() {
   double sum = 0;
   for (const double f : factors) sum += f;
   const double scale = sum > 1 ? 1 / sum : 1;
+  if (sum > 1) ++scaled_shootings_;
   for (std::size_t j = 0; j < factors.size(); ++j) {
     if (factors[j] == 0) continue;
     const glm::dvec3 received = power * (factors[j] * scale);

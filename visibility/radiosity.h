@@ -81,6 +81,9 @@ class ProgressiveRadiosity {
   const RadiosityEnergy& energy() const { return energy_; }
   int shootings() const { return shootings_; }
   long long rays() const { return rays_; }  // visibility rays cast
+  // Shootings whose form factors added up to more than 1 and were scaled
+  // down (the one-ray visibility's overlap, see above).
+  int scaled_shootings() const { return scaled_shootings_; }
 
   // The form factor estimates from patch `from` to every patch (0 where
   // hidden, behind, or the patch itself), before any scaling; adds the
@@ -95,6 +98,7 @@ class ProgressiveRadiosity {
   RadiosityEnergy energy_;
   int shootings_ = 0;
   long long rays_ = 0;
+  int scaled_shootings_ = 0;
 };
 
 // Sum of a power's three channels.
