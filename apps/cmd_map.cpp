@@ -11,11 +11,14 @@ namespace faisceau::app {
 namespace {
 
 int run_map(const Args& args) {
-  const Options options(args, kMapOptions, {"--help", "--quiet", "--no-shadows"});
+  std::set<std::string> valued = kMapOptions;
+  valued.insert("--crease-angle");
+  const Options options(args, valued, {"--help", "--quiet", "--no-shadows"});
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau map SCENE.json -o MAP.json [--size WxH] [--max-depth N]\n"
-        "                    [--no-shadows] [--kernel exact|fast] [--threads N] [--quiet]\n"
+        "                    [--no-shadows] [--crease-angle DEG] [--kernel exact|fast]\n"
+        "                    [--threads N] [--quiet]\n"
         "Computes the exact image 2-G-map of what the camera sees and writes it as\n"
         "JSON (regions with their visibility path, colour and rings; visible edges;\n"
         "the pipeline's counters in \"stats\"; what lit shading needs in \"shading\").\n"
@@ -25,8 +28,8 @@ int run_map(const Args& args) {
         "refraction (\"refract\": approximate, see the README). --no-shadows computes\n"
         "no shadow: paths then have no \"lit\". \"stats\" records the\n"
         "kernel (\"exact_kernel\": true or false). Progress goes to stderr after the\n"
-        "first second unless --quiet.\n%s",
-        kKernelHelp);
+        "first second unless --quiet.\n%s%s",
+        kCreaseAngleHelp, kKernelHelp);
     return 0;
   }
   const std::string output = options.output();

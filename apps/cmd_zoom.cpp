@@ -41,7 +41,8 @@ int run_zoom(const Args& args) {
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau zoom MAP.json --window X0,Y0,X1,Y1 -o OUT.svg|.pdf|.png|.pfm\n"
-        "                     [--size WxH] [--shading flat|lit] [--edges] [--linear] [--quiet]\n"
+        "                     [--size WxH] [--shading flat|lit] [--edges] [--edge-kinds LIST]\n"
+        "                     [--edge-style KIND:...] [--no-data-path] [--linear] [--quiet]\n"
         "Draws the window [X0, X1] x [Y0, Y1] of a map written by `faisceau map` (screen\n"
         "pixels, (X0, Y0) the top-left corner) onto W x H output pixels (default: the\n"
         "map's size), each output pixel its cell of the window. Reads nothing but the\n"

@@ -29,7 +29,7 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
     if (a.size() < 2 || a.compare(0, 2, "--") != 0) {
       if (a.size() == 2 && a[0] == '-' && a[1] == 'o') {  // -o is --output
         if (i + 1 >= args.size()) throw InputError("-o", "needs a value");
-        values_["--output"] = args[++i];
+        values_["--output"].push_back(args[++i]);
         continue;
       }
       if (a.size() > 1 && a[0] == '-') throw unknown_option(a, valued, flags);
@@ -48,7 +48,7 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
         if (i + 1 >= args.size()) throw InputError(name, "needs a value");
         val = args[++i];
       }
-      values_[name] = val;
+      values_[name].push_back(val);
     } else if (flags.count(name) && !inline_value) {
       flags_.insert(name);
     } else {
@@ -60,7 +60,12 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
 std::optional<std::string> Options::value(const std::string& name) const {
   const auto it = values_.find(name);
   if (it == values_.end()) return std::nullopt;
-  return it->second;
+  return it->second.back();
+}
+
+std::vector<std::string> Options::values(const std::string& name) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 void Options::expect_positional(std::size_t n, const std::string& what) const {

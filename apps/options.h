@@ -21,7 +21,8 @@ class Options {
           const std::set<std::string>& flags);
 
   bool flag(const std::string& name) const { return flags_.count(name) > 0; }
-  std::optional<std::string> value(const std::string& name) const;
+  std::optional<std::string> value(const std::string& name) const;  // the last, if repeated
+  std::vector<std::string> values(const std::string& name) const;    // all, in order
   const std::vector<std::string>& positional() const { return positional_; }
 
   // Exactly `n` positional arguments, else a usage error naming `what`.
@@ -33,7 +34,7 @@ class Options {
   double double_value(const std::string& name, double fallback) const;
 
  private:
-  std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> values_;
   std::set<std::string> flags_;
   std::vector<std::string> positional_;
 };

@@ -10,6 +10,7 @@
 #include "gmap/map_data.h"
 #include "render/raster.h"
 #include "render/shading.h"
+#include "render/vector_picture.h"
 
 namespace faisceau::app {
 
@@ -24,12 +25,17 @@ struct PictureOutput {
   std::string path, extension;  // extension lower case with its dot
   ShadingMode mode = ShadingMode::lit;
   ColorEncoding encoding = ColorEncoding::srgb;  // .png, .svg, .pdf
-  bool edges = false, quiet = false;
+  bool quiet = false;
   long long max_pixels = kMaxRasterPixels;  // --max-pixels
+  EdgeKindSet edge_kinds{};                 // stroked: --edges, --edge-kinds
+  std::array<EdgeStroke, kEdgeKindCount> edge_strokes = default_edge_strokes();  // --edge-style
+  bool data_path = true;                    // not --no-data-path
+  bool edges() const;                       // any kind stroked
 };
 
-// -o, --shading, --edges, --linear, --quiet checked before any work is done:
-// an InputError naming the option when they do not fit together.
+// -o, --shading, --edges, --edge-kinds, --edge-style, --linear, --quiet
+// checked before any work is done: an InputError naming the option when
+// they do not fit together.
 PictureOutput picture_output(const Options& options);
 
 // Draws `view` of `map` into the output file (whole, or not at all).

@@ -45,6 +45,20 @@ Kernel kernel_option(const Options& options) {
   return *kernel;
 }
 
+const char* const kCreaseAngleHelp =
+    "--crease-angle DEG (default 30, from 0 to 180): a mesh edge shared by two faces\n"
+    "whose normals differ by less is no edge at all (not in the map's \"edges\", in\n"
+    "no drawing; still a shadow edge where light and shadow meet along it), and is\n"
+    "shaded smooth; 0 makes every shared edge between faces of different planes a\n"
+    "crease. The map records it as \"crease_angle\".\n";
+
+double crease_angle_option(const Options& options) {
+  const double angle = options.double_value("--crease-angle", kDefaultCreaseAngle);
+  if (!(angle >= 0 && angle <= 180))
+    throw InputError("--crease-angle", "expected degrees from 0 to 180, got '" + *options.value("--crease-angle") + "'");
+  return angle;
+}
+
 SceneMapJob run_scene_map(const Options& options, const MapNeeds& needs) {
   options.expect_positional(1, "SCENE");
   const Kernel kernel = kernel_option(options);
@@ -65,6 +79,7 @@ SceneMapJob run_scene_map(const Options& options, const MapNeeds& needs) {
   what.quiet = options.flag("--quiet");
   what.shadows = needs.shadows;
   what.threads = threads_option(options);
+  what.crease_angle = crease_angle_option(options);
   DirectVisibility visibility = compute_direct_visibility(*job.scene, job.width, job.height, what);
   if (needs.areas) job.visible_area = direct_areas(job.scene->scene(), visibility);
   job.map = direct_map_data(*job.scene, visibility, job.width, job.height);

@@ -39,6 +39,11 @@ int threads_option(const Options& options);
 // --kernel exact|fast (default exact); anything else is a usage error.
 Kernel kernel_option(const Options& options);
 
+// --crease-angle DEG (default kDefaultCreaseAngle), from 0 to 180.
+double crease_angle_option(const Options& options);
+// Its --help lines.
+extern const char* const kCreaseAngleHelp;
+
 // What a command needs of the map: a scene pays only for what is asked.
 struct MapNeeds {
   bool shadows = true;  // else paths have no `lit`

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -40,9 +41,14 @@ struct Region {
 };
 
 enum class EdgeKind { silhouette, crease, boundary, intersection, shadow, reflection, refraction, screen };
+constexpr std::size_t kEdgeKindCount = static_cast<std::size_t>(EdgeKind::screen) + 1;
 
 const char* edge_kind_name(EdgeKind kind);
 std::optional<EdgeKind> edge_kind_from_name(const std::string& name);
+
+// Faces of a tessellated curved surface differ by a few degrees, the faces
+// of boxes and of the polyhedra by 36 and more (render/shading.h).
+constexpr double kDefaultCreaseAngle = 30;
 
 struct MapEdge {
   glm::dvec2 a{0, 0}, b{0, 0};
@@ -100,6 +106,10 @@ struct MapData {
   int lights = 0;
   std::vector<Region> regions;
   std::optional<std::vector<MapEdge>> edges;  // optional in the file
+  // The crease angle the edges were classified with (the `crease_angle`
+  // member, degrees; absent in older maps): a shared mesh edge whose faces'
+  // normals differ by less is no edge (visibility/visible_edges.h).
+  std::optional<double> crease_angle;
   // `stats`: free-form counters, written in order; "valid" and "seconds"
   // among them. Values are numbers or booleans.
   std::vector<std::pair<std::string, double>> stats;

@@ -291,7 +291,7 @@ void write_region_ref(Writer& w, int id) {
 // Reading.
 
 const std::set<std::string> kTopFields{"format", "version", "width", "height", "background",
-                                       "lights", "regions", "edges", "shading", "stats"};
+                                       "lights", "regions", "edges", "crease_angle", "shading", "stats"};
 const std::set<std::string> kRegionFields{"id", "path", "color", "rings"};
 const std::set<std::string> kElementFields{"face", "object", "event", "lit", "truncated", "transmitted"};
 const std::set<std::string> kEdgeFields{"a", "b", "left", "right", "kind"};
@@ -547,6 +547,10 @@ void write_map_json(const MapData& map, std::ostream& out) {
     }
     w.raw(map.edges->empty() ? "]" : "\n  ]");
   }
+  if (map.crease_angle) {
+    w.raw(",\n  \"crease_angle\": ");
+    w.number(*map.crease_angle);
+  }
   if (map.shading) write_shading(w, *map.shading);
   w.raw(",\n  \"stats\": {");
   bool first = true;
@@ -640,6 +644,11 @@ MapData read_map_json(const std::string& text, const std::string& display, const
     map.edges = std::move(edges);
   }
 
+  if (root.has("crease_angle")) {
+    const JsonNode angle = root["crease_angle"];
+    map.crease_angle = angle.number();
+    if (!(*map.crease_angle >= 0 && *map.crease_angle <= 180)) angle.fail("expected degrees from 0 to 180");
+  }
   if (root.has("shading")) map.shading = shading_of(root["shading"], warn);
 
   if (root.has("stats")) {

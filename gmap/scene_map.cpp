@@ -343,6 +343,14 @@ int SceneMap::neighbour(int face, std::uint32_t k) const {
   return lcc.info<2>(lcc.alpha<2>(d)).face;
 }
 
+bool SceneMap::orientations_agree(int face, std::uint32_t k) const {
+  impl_->ready();
+  const std::uint32_t c = impl_->scene.faces[std::size_t(face)].first_corner + k;
+  const std::uint32_t mate = impl_->mate[c];
+  // The mate side starts at the other end of the edge when the faces run along it oppositely.
+  return mate != kNone && impl_->welded[mate] != impl_->welded[c];
+}
+
 void SceneMap::Impl::find_solid(std::uint32_t volume) {
   if (solid.empty()) {
     solid.assign(volume_start.size() - 1, -1);

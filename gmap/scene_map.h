@@ -72,6 +72,9 @@ class SceneMap {
   // The scene face across edge k (corner k to k+1) of face f, or -1 on a
   // boundary or non-manifold edge.
   int neighbour(int face, std::uint32_t k) const;
+  // Whether that face runs along the edge the other way (their corner
+  // orders, so their right-hand normals, agree); false where there is none.
+  bool orientations_agree(int face, std::uint32_t k) const;
 
   // Is face f's volume a closed solid -- every edge sewn to exactly one
   // other face, in the opposite direction, and the faces' normals

@@ -259,9 +259,12 @@ void write_inspector(const MapData& map, const InspectorOptions& options, std::o
   VectorStyle style;
   style.fill = options.fill;
   style.encoding = options.encoding;
-  style.edges = options.edges;
+  if (options.edges) style.edge_kinds = default_edge_kinds();
   style.region_indices = true;
   style.xml_declaration = false;
+  style.data_path = false;  // the page's table has the paths
+  style.reserved_ids = {"stage", "overlay", "outline-under", "outline", "panel", "zoom", "cursor", "region",
+                        "reset", "regions"};
   std::ostringstream svg;
   write_svg(map, style, svg);
 

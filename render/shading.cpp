@@ -70,13 +70,13 @@ glm::dvec3 newell(const Scene& scene, const Face& f) {
   return sum;
 }
 
-// Corner normals (shading.h, kCreaseAngleDeg) for the faces `wanted`
+// Corner normals (shading.h, below `crease_angle` degrees) for the faces `wanted`
 // (scene face -> its entry in `out`), from every face of their mesh
 // objects around their corners; faces whose source polygon was split keep
 // none. Only the corners of wanted faces are gathered and sorted, so a map
 // that shows a few faces of a big scene pays for those few.
 void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t, std::size_t>& wanted,
-                        std::vector<ShadingFace>& out) {
+                        double crease_angle, std::vector<ShadingFace>& out) {
   std::vector<int> split = scene.split;
   std::sort(split.begin(), split.end());
   std::unordered_set<PointKey, PointKeyHash> points;
@@ -124,7 +124,7 @@ void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t
     return std::tie(oa, a.point.x, a.point.y, a.point.z, a.face, a.corner) <
            std::tie(ob, b.point.x, b.point.y, b.point.z, b.face, b.corner);
   });
-  const double cos_crease = std::cos(kCreaseAngleDeg * M_PI / 180);
+  const double cos_crease = std::cos(crease_angle * M_PI / 180);
   for (std::size_t start = 0; start < refs.size();) {
     std::size_t end = start + 1;
     while (end < refs.size() && refs[end].point == refs[start].point &&
@@ -146,7 +146,8 @@ void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t
 }
 
 // shading_face for `faces`, in that order, with corner normals.
-std::vector<ShadingFace> shading_faces_of(const Scene& scene, const std::vector<std::size_t>& faces) {
+std::vector<ShadingFace> shading_faces_of(const Scene& scene, const std::vector<std::size_t>& faces,
+                                          double crease_angle) {
   std::vector<ShadingFace> out;
   out.reserve(faces.size());
   std::unordered_map<std::size_t, std::size_t> wanted;
@@ -154,7 +155,7 @@ std::vector<ShadingFace> shading_faces_of(const Scene& scene, const std::vector<
     wanted.emplace(i, out.size());
     out.push_back(shading_face(scene, scene.faces[i]));
   }
-  add_corner_normals(scene, wanted, out);
+  add_corner_normals(scene, wanted, crease_angle, out);
   return out;
 }
 
@@ -192,7 +193,7 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
   for (const int source : named)
     if (source >= 0 && source < scene.source_count && first[std::size_t(source)] >= 0)
       faces.push_back(std::size_t(first[std::size_t(source)]));
-  out.faces = shading_faces_of(scene, faces);
+  out.faces = shading_faces_of(scene, faces, map.crease_angle.value_or(kDefaultCreaseAngle));
   // Split polygons carry every piece.
   std::vector<int> split = scene.split;
   std::sort(split.begin(), split.end());
@@ -224,10 +225,10 @@ MapShading shading_of(const Scene& scene, const MapData& map) {
   return out;
 }
 
-std::vector<ShadingFace> shading_faces(const Scene& scene) {
+std::vector<ShadingFace> shading_faces(const Scene& scene, double crease_angle) {
   std::vector<std::size_t> all(scene.faces.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  return shading_faces_of(scene, all);
+  return shading_faces_of(scene, all, crease_angle);
 }
 
 SightLine sight_line(const ShadingCamera& c, int width, int height, const glm::dvec2& s) {

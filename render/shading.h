@@ -39,11 +39,12 @@ constexpr double kAmbient = 0.15;
 
 // Smooth shading of meshes: a corner's normal is the area-weighted mean of
 // the normals of the faces around its vertex (same object, vertices welded
-// by exact coordinates) that make an angle below this with the corner's
-// own face. 30°: the facets of a finely tessellated curved surface (the
-// bunny, a 75k-triangle sphere) differ by a few degrees and blend; the
-// edges of boxes and the corners of the polyhedra (36° and more) stay sharp.
-constexpr double kCreaseAngleDeg = 30;
+// by exact coordinates) that make an angle below the crease angle with the
+// corner's own face (default kDefaultCreaseAngle, 30°: the facets of a
+// finely tessellated curved surface, the bunny, a 75k-triangle sphere,
+// differ by a few degrees and blend; the edges of boxes and the corners of
+// the polyhedra, 36° and more, stay sharp). The map's edges use the same
+// angle, so that a mesh edge is either an edge or shaded smooth.
 
 // A scene face's plane and material, as shading sees them (no corners:
 // flat; see shading_faces).
@@ -52,13 +53,14 @@ ShadingFace shading_face(const Scene& scene, const Face& face);
 // shading_face for every scene face, in order, with corners and corner
 // normals for the faces of mesh objects (objects given by polygons, and
 // the pieces of split non-planar polygons, stay flat).
-std::vector<ShadingFace> shading_faces(const Scene& scene);
+std::vector<ShadingFace> shading_faces(const Scene& scene, double crease_angle = kDefaultCreaseAngle);
 
 // The contract's camera frame (CONTRACT.md section 4).
 ShadingCamera shading_camera(const Camera& camera);
 
 // What lit shading needs about the scene: its camera, its lights, and
-// every face named in the map's paths (from shading_faces).
+// every face named in the map's paths (from shading_faces, with the map's
+// crease angle).
 MapShading shading_of(const Scene& scene, const MapData& map);
 
 // A sight line: origin + t·direction (t > 0 ahead).

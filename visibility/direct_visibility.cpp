@@ -1188,6 +1188,7 @@ DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int
   DirectVisibility out(ImageMap(width, height), LabelTable(scene.scene().faces.size()));
   out.kernel = options.kernel;
   out.shadows = options.shadows;
+  out.crease_angle = options.crease_angle;
   Effects(scene, width, height, out, options.quiet, options.threads).run();
   return out;
 }
@@ -1312,10 +1313,12 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     labelled.push_back({e.a, e.b, e.left < 0 ? e.left : eye_face(e.left), e.right < 0 ? e.right : eye_face(e.right)});
   }
   const CameraFrame camera(scene.camera, width, height);
-  std::vector<EdgeKind> kinds = edge_kinds(scene_map, camera, labelled, map.crossings());
+  std::vector<std::optional<EdgeKind>> kinds =
+      edge_kinds(scene_map, camera, labelled, map.crossings(), visibility.crease_angle);
   for (std::size_t i = 0; i < kinds.size(); ++i)
     if (decided[i]) kinds[i] = *decided[i];
   std::vector<MapEdge> edges;
+  std::size_t smooth = 0;
   for (std::size_t i = 0; i < labelled.size(); ++i) {
     const glm::dvec2 a = labelled[i].a, b = labelled[i].b;
     const auto side = [&](const glm::dvec2& p, const glm::dvec2& q) {
@@ -1324,9 +1327,24 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
     };
     // Contract: left/right looking from a to b on screen with y down, the
     // mirror image of the y-up "left" of the rings.
-    edges.push_back({a, b, side(b, a), side(a, b), kinds[i]});
+    const int left = side(b, a), right = side(a, b);
+    if (!kinds[i]) {
+      // A smooth mesh edge is no edge, unless light and shadow meet along it
+      // (a smooth surface's terminator): then it is a shadow edge.
+      const auto lit = [&](int region) {
+        const auto& path = out.regions[std::size_t(region)].path;
+        return path.empty() ? std::nullopt : path[0].lit;
+      };
+      if (left < 0 || right < 0 || lit(left) == lit(right)) {
+        ++smooth;
+        continue;
+      }
+      kinds[i] = EdgeKind::shadow;
+    }
+    edges.push_back({a, b, left, right, *kinds[i]});
   }
   out.edges = std::move(edges);
+  out.crease_angle = visibility.crease_angle;
   visibility.stats.seconds_output = since(start);
   const ImageGMapStats gs = gmap.stats();
   out.stats = {{"darts", double(gs.darts)},
@@ -1339,6 +1357,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
                {"exact_faces", double(map.face_count())}};
   for (const auto& kv : visibility.stats.as_list(map.counters())) out.stats.push_back(kv);
   out.stats.push_back({"slivers_absorbed", double(slivers)});
+  out.stats.push_back({"smooth_edges", double(smooth)});  // below the crease angle: not listed
   out.stats.push_back({"light_beams", double(visibility.shadow.beams)});
   out.stats.push_back({"light_candidates", double(visibility.shadow.candidates)});
   out.stats.push_back({"shadow_polygons", double(visibility.shadow.polygons)});

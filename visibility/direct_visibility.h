@@ -64,6 +64,7 @@ struct DirectVisibility {
   std::set<int> untransmitted;  // labels that reflect and transmit: the transmitted branch is not followed
   Kernel kernel = Kernel::exact;  // the constructions' (visibility/kernel.h)
   bool shadows = true;            // computed: paths carry `lit`
+  double crease_angle = kDefaultCreaseAngle;  // degrees, for the edges' kinds
 };
 
 // What to compute, and how.
@@ -73,6 +74,7 @@ struct VisibilityOptions {
   bool quiet = true;    // else long runs show progress on stderr (gmap/progress.h): each view's pieces, then shadows
   bool shadows = true;  // false: no shadow is computed, and paths have no `lit` (CONTRACT.md section 5)
   int threads = 1;      // the map does not depend on it
+  double crease_angle = kDefaultCreaseAngle;  // degrees (visibility/visible_edges.h)
 };
 
 DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int height,

@@ -96,11 +96,22 @@ std::pair<int, int> pieces_of(const Scene& scene, int f) {
   return {first, last};
 }
 
+// The angle in degrees between the normals of face f and of the face
+// `across` its edge k, the latter's flipped where the two run along the
+// edge the same way (a mesh not consistently oriented).
+double normal_angle(const SceneMap& map, int f, std::uint32_t k, int across) {
+  const Scene& scene = map.scene();
+  const glm::dvec3 n = scene.faces[f].normal;
+  const glm::dvec3 m = map.orientations_agree(f, k) ? scene.faces[across].normal : -scene.faces[across].normal;
+  return std::atan2(glm::length(glm::cross(n, m)), glm::dot(n, m)) * (180 / M_PI);
+}
+
 }  // namespace
 
-std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
-                                 const std::vector<LabelledEdge>& edges,
-                                 const std::set<std::pair<int, int>>& crossings) {
+std::vector<std::optional<EdgeKind>> edge_kinds(const SceneMap& map, const CameraFrame& camera,
+                                                const std::vector<LabelledEdge>& edges,
+                                                const std::set<std::pair<int, int>>& crossings,
+                                                double crease_angle) {
   const Scene& scene = map.scene();
   // Crossings by source polygon: a region shows a source polygon, whichever
   // of its pieces' labels it kept.
@@ -116,16 +127,16 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
     if (it == projected.end()) it = projected.emplace(f, FaceEdges(scene, camera, f)).first;
     return it->second.under(p);
   };
-  std::vector<EdgeKind> kinds;
+  std::vector<std::optional<EdgeKind>> kinds;
   for (const LabelledEdge& e : edges) {
     if (e.left == ImageMap::kOutside || e.right == ImageMap::kOutside) {
       kinds.push_back(EdgeKind::screen);
       continue;
     }
-    // Along a 3D edge of either face: shared by the two faces (crease), or
-    // of no other face (boundary).
+    // Along a 3D edge of either face: shared by the two faces (crease, or
+    // smooth below the crease angle), or of no other face (boundary).
     const glm::dvec2 mid = 0.5 * (e.a + e.b);
-    bool crease = false, border = false;
+    bool crease = false, smooth = false, border = false;
     for (const int f : {e.left, e.right}) {
       if (f < 0) continue;
       const int other = f == e.left ? e.right : e.left;
@@ -134,7 +145,8 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
         const int k = edge_under(g, mid);
         if (k < 0) continue;
         const int across = map.neighbour(g, std::uint32_t(k));
-        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source) crease = true;
+        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source)
+          (normal_angle(map, g, std::uint32_t(k), across) < crease_angle ? smooth : crease) = true;
         else if (across < 0) border = true;
       }
     }
@@ -142,10 +154,11 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
         e.left >= 0 && e.right >= 0 &&
         crossed.count({std::min(scene.faces[e.left].source, scene.faces[e.right].source),
                        std::max(scene.faces[e.left].source, scene.faces[e.right].source)});
-    kinds.push_back(crease         ? EdgeKind::crease
-                    : intersection ? EdgeKind::intersection
-                    : border       ? EdgeKind::boundary
-                                   : EdgeKind::silhouette);
+    if (smooth && !crease) kinds.push_back(std::nullopt);
+    else kinds.push_back(crease         ? EdgeKind::crease
+                         : intersection ? EdgeKind::intersection
+                         : border       ? EdgeKind::boundary
+                                        : EdgeKind::silhouette);
   }
   return kinds;
 }

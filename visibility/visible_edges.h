@@ -1,6 +1,9 @@
 // The kinds of the map's visible edges (CONTRACT.md section 5, `edges`).
 #pragma once
 
+#include <optional>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "beams/camera_frame.h"
@@ -16,9 +19,11 @@ struct LabelledEdge {
   int left, right;
 };
 
-// The kind of each edge:
+// The kind of each edge, or none for a smooth edge:
 // - screen: on the screen border;
-// - crease: along a 3D edge the two faces share (2-sewn in the 3-G-map);
+// - crease: along a 3D edge the two faces share (2-sewn in the 3-G-map)
+//   where their normals (oriented alike) differ by `crease_angle` degrees or
+//   more; where they differ by less the edge is smooth: no kind;
 // - boundary: along a 3D edge of the nearer face that no other face of its
 //   object shares (an open mesh's border, a lone polygon's outline);
 // - intersection: along the line where two faces interpenetrate;
@@ -26,8 +31,9 @@ struct LabelledEdge {
 // Which 3D edge an image edge lies on is decided in doubles (its midpoint
 // within 1e-6 px of the edge's projection): edge kinds are labels for
 // drawing, never used for visibility.
-std::vector<EdgeKind> edge_kinds(const SceneMap& scene, const CameraFrame& camera,
-                                 const std::vector<LabelledEdge>& edges,
-                                 const std::set<std::pair<int, int>>& crossings);
+std::vector<std::optional<EdgeKind>> edge_kinds(const SceneMap& scene, const CameraFrame& camera,
+                                                const std::vector<LabelledEdge>& edges,
+                                                const std::set<std::pair<int, int>>& crossings,
+                                                double crease_angle = kDefaultCreaseAngle);
 
 }  // namespace faisceau

@@ -79,7 +79,7 @@ TEST(CliMap, RenderWritesSvgAndPdf) {
   // The red wall's flat colour (0.63, 0.065, 0.05) appears as a fill,
   // sRGB-encoded for viewing (CONTRACT.md section 6).
   EXPECT_NE(svg.find("rgb(208,72,63)"), std::string::npos);
-  EXPECT_EQ(test::read_file(dir + "/c.pdf").rfind("%PDF-1.4", 0), 0u);
+  EXPECT_EQ(test::read_file(dir + "/c.pdf").rfind("%PDF-1.5", 0), 0u);
   // Lit shading has the map's shadows: no warning, and the floor in the
   // blocks' shadow is ambient only, 0.73 x 0.15 = 0.1095: 93 of 255 in
   // sRGB, 28 with --linear.

@@ -133,7 +133,7 @@ TEST(Inspector, OneDataRegionPerRegionOnItsFill) {
   InspectorOptions options;
   options.fill = {{1, 1, 1}, {0, 0, 1}, {0, 1, 0}};
   const std::string page = page_of(sample_map(), options);
-  const std::regex tagged("<path fill=\"([^\"]*)\" data-region=\"([0-9]+)\" d=\"");
+  const std::regex tagged("<path fill=\"([^\"]*)\" data-region=\"([0-9]+)\"[^>]* d=\"");
   std::vector<std::string> seen;
   for (std::sregex_iterator it(page.begin(), page.end(), tagged), end; it != end; ++it)
     seen.push_back((*it)[2].str() + " " + (*it)[1].str());
@@ -151,7 +151,10 @@ TEST(Inspector, EdgesOnlyWhenAsked) {
   EXPECT_EQ(page_of(m).find("stroke-linecap"), std::string::npos);
   InspectorOptions options;
   options.edges = true;
-  EXPECT_NE(page_of(m, options).find("stroke=\"rgb(0,0,0)\" d=\"M4 0L4 4\""), std::string::npos);
+  const std::string page = page_of(m, options);
+  const std::size_t group = page.find("<g class=\"edges silhouette\" fill=\"none\" stroke=\"rgb(0,0,0)\"");
+  ASSERT_NE(group, std::string::npos) << page;
+  EXPECT_EQ(page.find("<path d=\"M4 0L4 4\"/>", group), page.find(">\n", group) + 2);
 }
 
 TEST(Inspector, PageIsSelfContained) {

@@ -7,12 +7,14 @@
 #include <cairo/cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -110,6 +112,10 @@ std::vector<PdfPath> pdf_paths(const std::string& content, int height) {
   std::istringstream in(content.substr(preamble.size()));
   const std::regex number("-?[0-9]+(\\.[0-9]{1,5})?");
   for (std::string token; in >> token;) {
+    if (token[0] == '/') {  // a name: /OC and a layer's
+      operands.clear();
+      continue;
+    }
     if (std::isdigit(static_cast<unsigned char>(token.back()))) {
       EXPECT_TRUE(std::regex_match(token, number)) << "bad PDF number " << token;
       operands.push_back(std::stod(token));
@@ -124,9 +130,15 @@ std::vector<PdfPath> pdf_paths(const std::string& content, int height) {
       paths.push_back(std::move(current));
       current = {};
     }
-    operands.clear();  // h, w, J, j, rg, RG
+    operands.clear();  // h, w, J, j, d, rg, RG, BDC, EMC, [, ]
   }
   return paths;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
 }
 
 // How many subpaths equal `want` (same vertices, same order) within `tol`.
@@ -394,17 +406,18 @@ TEST(VectorWriters, PdfIsWellFormed) {
   MapData m = map_of(80, 48, {region({rect(0, 0, 80, 48)})});
   m.edges = std::vector<MapEdge>{{{0, 0}, {80, 48}, 0, -1, EdgeKind::crease}};
   VectorStyle style;
-  style.edges = true;
+  style.edge_kinds = default_edge_kinds();
   const std::string pdf = pdf_of(m, style);
 
-  // startxref -> "xref", 5 entries of 20 bytes, each pointing at "N 0 obj".
+  // startxref -> "xref", 7 entries of 20 bytes (catalog, pages, page,
+  // content, the background's layer, the creases'), each at "N 0 obj".
   const std::size_t sx = pdf.rfind("startxref\n");
   ASSERT_NE(sx, std::string::npos);
   EXPECT_EQ(pdf.substr(pdf.size() - 6), "%%EOF\n");
   const std::size_t xref = std::stoul(pdf.substr(sx + 10));
-  ASSERT_EQ(pdf.compare(xref, 9, "xref\n0 5\n"), 0);
+  ASSERT_EQ(pdf.compare(xref, 9, "xref\n0 7\n"), 0);
   EXPECT_EQ(pdf.compare(xref + 9, 20, "0000000000 65535 f \n"), 0);
-  for (int n = 1; n <= 4; ++n) {
+  for (int n = 1; n <= 6; ++n) {
     const std::string entry = pdf.substr(xref + 9 + 20 * n, 20);
     ASSERT_EQ(entry.substr(10), " 00000 n \n") << entry;
     const std::size_t offset = std::stoul(entry.substr(0, 10));
@@ -412,14 +425,14 @@ TEST(VectorWriters, PdfIsWellFormed) {
     EXPECT_EQ(pdf.compare(offset, obj.size(), obj), 0) << "object " << n;
     EXPECT_EQ(pdf[offset - 1], '\n');
   }
-  EXPECT_EQ(pdf.compare(xref + 9 + 100, 8, "trailer\n"), 0);
+  EXPECT_EQ(pdf.compare(xref + 9 + 140, 8, "trailer\n"), 0);
 
   const std::string dir = test::scratch_dir();
   test::write_file(dir + "/in.pdf", pdf);
   const std::string info = run("pdfinfo '" + dir + "/in.pdf'");
   EXPECT_EQ(info.find("rror"), std::string::npos) << info;
   EXPECT_TRUE(std::regex_search(info, std::regex("Page size: +80 x 48 pts"))) << info;
-  EXPECT_TRUE(std::regex_search(info, std::regex("PDF version: +1\\.4"))) << info;
+  EXPECT_TRUE(std::regex_search(info, std::regex("PDF version: +1\\.5"))) << info;
   const Image img = rasterise_pdf(pdf, dir);  // checks pdftoppm is silent
   EXPECT_EQ(img.width, 80);
   EXPECT_EQ(img.height, 48);
@@ -438,31 +451,43 @@ TEST(VectorWriters, EdgesAreStrokedByKindAfterTheFills) {
                                  {{5, 6}, {7, 8}, 0, 1, EdgeKind::silhouette},
                                  {{500, 6}, {700, 8}, 0, 1, EdgeKind::intersection}};  // off page
   VectorStyle style;
-  style.edges = true;
-  style.edge_width = 2;
+  style.edge_kinds.fill(true);
+  style.edge_strokes[std::size_t(EdgeKind::boundary)].width = 2;
   const std::string svg = svg_of(m, style);
-  const std::size_t edges_at = svg.find("stroke-width=\"2\" stroke-linejoin=\"round\" "
-                                        "stroke-linecap=\"round\"");
-  ASSERT_NE(edges_at, std::string::npos);
-  EXPECT_GT(edges_at, svg.rfind("fill=\"rgb("));
-  EXPECT_NE(svg.find("<path stroke=\"rgb(0,0,0)\" d=\"M5 6L7 8\"/>", edges_at), std::string::npos);
-  EXPECT_NE(svg.find("<path stroke=\"rgb(0,64,255)\" d=\"M1 2L3 4\"/>", edges_at),
-            std::string::npos);
-  EXPECT_EQ(svg.find("rgb(230,0,0)"), std::string::npos);  // culled
-  style.edges = false;
+  // Silhouettes over boundaries, both over the fills.
+  const std::size_t boundary_at = svg.find("<g class=\"edges boundary\" fill=\"none\" stroke=\"rgb(0,64,255)\" "
+                                           "stroke-width=\"2\" stroke-linejoin=\"round\" stroke-linecap=\"round\">\n"
+                                           "<path d=\"M1 2L3 4\"/>\n</g>\n");
+  const std::size_t silhouette_at = svg.find("<g class=\"edges silhouette\" fill=\"none\" stroke=\"rgb(0,0,0)\" "
+                                             "stroke-width=\"1.5\" stroke-linejoin=\"round\" "
+                                             "stroke-linecap=\"round\">\n<path d=\"M5 6L7 8\"/>\n</g>\n");
+  ASSERT_NE(boundary_at, std::string::npos) << svg;
+  ASSERT_NE(silhouette_at, std::string::npos) << svg;
+  EXPECT_GT(boundary_at, svg.rfind("fill=\"rgb("));
+  EXPECT_GT(silhouette_at, boundary_at);
+  EXPECT_EQ(svg.find("intersection"), std::string::npos);  // culled: no group, no rule
+  // One style rule per kind drawn, the same stroke as the attributes.
+  EXPECT_NE(svg.find("<style>\n.edges.boundary{stroke:rgb(0,64,255);stroke-width:2;}\n"
+                     ".edges.silhouette{stroke:rgb(0,0,0);stroke-width:1.5;}\n</style>\n"),
+            std::string::npos) << svg;
+  style.edge_kinds = {};
   EXPECT_EQ(svg_of(m, style).find("M5 6L7 8"), std::string::npos);
+  EXPECT_EQ(svg_of(m, style).find("<style>"), std::string::npos);
+  style.edge_kinds[std::size_t(EdgeKind::boundary)] = true;  // the one kind asked
+  EXPECT_EQ(svg_of(m, style).find("M5 6L7 8"), std::string::npos);
+  EXPECT_NE(svg_of(m, style).find("M1 2L3 4"), std::string::npos);
 
-  style.edges = true;
+  style.edge_kinds.fill(true);
   const std::string content = pdf_content(pdf_of(m, style));
   const std::size_t pdf_edges = content.find("2000 w\n");
   ASSERT_NE(pdf_edges, std::string::npos);
   EXPECT_GT(pdf_edges, content.rfind("f\n"));
-  EXPECT_NE(content.find("0 0.25 1 RG\n1000 2000 m\n3000 4000 l\nS\n", pdf_edges),
-            std::string::npos);
+  EXPECT_NE(content.find("/OC /L1 BDC\n2000 w\n0 0.25 1 RG\n[ ] 0 d\n1000 2000 m\n3000 4000 l\nS\nEMC\n",
+                         pdf_edges), std::string::npos) << content;
   // Every kind has its own colour.
   for (int a = 0; a <= static_cast<int>(EdgeKind::screen); ++a)
     for (int b = 0; b < a; ++b)
-      EXPECT_NE(edge_kind_color(EdgeKind(a)), edge_kind_color(EdgeKind(b)));
+      EXPECT_NE(default_edge_stroke(EdgeKind(a)).color, default_edge_stroke(EdgeKind(b)).color);
 }
 
 // Fills are clamped and sRGB-encoded by default (0.5 -> 188, 0.25 -> 137,
@@ -490,7 +515,7 @@ TEST(VectorWriters, SameInputSameBytes) {
   MapData m = tiny_map();
   m.edges = std::vector<MapEdge>{{{1, 2}, {3, 4}, 0, -1, EdgeKind::shadow}};
   VectorStyle style;
-  style.edges = true;
+  style.edge_kinds.fill(true);
   style.window = glm::dvec4(1.5, 2.25, 40.125, 33);
   const std::string svg = svg_of(m, style), pdf = pdf_of(m, style);
   EXPECT_EQ(svg_of(m, style), svg);
@@ -499,5 +524,254 @@ TEST(VectorWriters, SameInputSameBytes) {
   EXPECT_EQ(pdf_of(tiny_map()), pdf_of(tiny_map()));
 }
 
+
+// ---- Edges chained, styled; structured SVG; PDF layers ----
+
+using Segment = std::array<glm::dvec2, 2>;
+
+std::size_t segment_count(const std::vector<EdgeChain>& chains) {
+  std::size_t n = 0;
+  for (const EdgeChain& c : chains) n += c.points.size() - (c.closed ? 0 : 1);
+  return n;
+}
+
+TEST(EdgeChains, RunThroughPointsOfTwoAndStopAtOthers) {
+  // A square given in no order and both directions: one closed chain.
+  const std::vector<Segment> square = {
+      {{{1, 0}, {1, 1}}}, {{{0, 0}, {1, 0}}}, {{{0, 1}, {0, 0}}}, {{{0, 1}, {1, 1}}}};
+  const auto loop = edge_chains(square);
+  ASSERT_EQ(loop.size(), 1u);
+  EXPECT_TRUE(loop[0].closed);
+  EXPECT_EQ(loop[0].points.size(), 4u);
+  EXPECT_EQ(segment_count(loop), 4u);
+
+  // A line of three with a branch at (2, 0): three chains, each ending there.
+  const std::vector<Segment> branch = {{{{0, 0}, {1, 0}}}, {{{2, 0}, {1, 0}}}, {{{2, 0}, {3, 0}}}, {{{2, 0}, {2, 1}}}};
+  const auto parts = edge_chains(branch);
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].points, (std::vector<glm::dvec2>{{0, 0}, {1, 0}, {2, 0}}));
+  EXPECT_FALSE(parts[0].closed);
+  EXPECT_EQ(segment_count(parts), 4u);
+  for (const EdgeChain& c : parts) EXPECT_TRUE(c.points.front() == glm::dvec2(2, 0) || c.points.back() == glm::dvec2(2, 0));
+
+  // Exact equality: -0 is 0, the next double is another point; no zero-length segment.
+  const double next = std::nextafter(1.0, 2.0);
+  const auto exact = edge_chains({{{{-0.0, 0}, {1, 0}}}, {{{0, 0}, {0, 1}}}, {{{1, 0}, {1, 0}}}, {{{next, 0}, {2, 0}}}});
+  ASSERT_EQ(exact.size(), 2u);
+  EXPECT_EQ(exact[0].points.size(), 3u);  // (1, 0), (0, 0), (0, 1)
+  EXPECT_EQ(exact[1].points, (std::vector<glm::dvec2>{{next, 0}, {2, 0}}));
+
+  // Two segments between the same two points: a loop of two.
+  const auto pair = edge_chains({{{{0, 0}, {1, 1}}}, {{{1, 1}, {0, 0}}}});
+  ASSERT_EQ(pair.size(), 1u);
+  EXPECT_TRUE(pair[0].closed);
+  EXPECT_EQ(pair[0].points.size(), 2u);
+  EXPECT_TRUE(edge_chains({}).empty());
+}
+
+// The same chains whatever order the segments come in, up to where they start.
+TEST(EdgeChains, CoverEverySegmentOnceInAnyOrder) {
+  std::vector<Segment> star;  // 12 rays from the centre, each of 3 segments, plus a ring through their ends
+  const glm::dvec2 c(10, 10);
+  for (int k = 0; k < 12; ++k) {
+    const glm::dvec2 d(std::cos(k * M_PI / 6), std::sin(k * M_PI / 6));
+    for (int i = 0; i < 3; ++i) star.push_back({c + double(i) * d, c + double(i + 1) * d});
+    const glm::dvec2 e(std::cos((k + 1) * M_PI / 6), std::sin((k + 1) * M_PI / 6));
+    star.push_back({c + 3.0 * d, c + 3.0 * e});
+  }
+  for (int shuffle = 0; shuffle < 3; ++shuffle) {
+    if (shuffle) std::rotate(star.begin(), star.begin() + 7 * shuffle, star.end());
+    const auto chains = edge_chains(star);
+    // The centre and the ring's 12 points (degree 3) end every chain: 12
+    // rays and 12 arcs.
+    EXPECT_EQ(chains.size(), 24u);
+    EXPECT_EQ(segment_count(chains), star.size());
+    std::size_t rays = 0;
+    for (const EdgeChain& ch : chains) rays += ch.points.size() == 4;
+    EXPECT_EQ(rays, 12u);
+  }
+}
+
+TEST(VectorWriters, CompactPathText) {
+  std::vector<PathElement> path(2);
+  path[0].face = 12, path[0].object = "mirror", path[0].lit = std::vector<double>{1, 0};
+  path[1].face = 40, path[1].event = PathEvent::reflect, path[1].lit = std::vector<double>{0.25, 1};
+  path[1].truncated = true;
+  path[0].transmitted.resize(1);
+  path[0].transmitted[0].face = 5, path[0].transmitted[0].event = PathEvent::refract;
+  EXPECT_EQ(compact_path(path), "e12:1,0(t5) r40:0.25,1!");
+  EXPECT_EQ(compact_path({}), "");
+}
+
+// A chain of one kind drawn as one path: the map's six crease edges round a
+// hexagon (one closed path), two silhouettes meeting end to end (one open
+// path), three boundaries meeting at a point (three paths).
+MapData edge_map() {
+  MapData m = map_of(64, 64, {region({rect(0, 0, 64, 64)})});
+  std::vector<MapEdge> edges;
+  const glm::dvec2 c(32, 32);
+  for (int k = 0; k < 6; ++k) {
+    const glm::dvec2 a = c + 20.0 * glm::dvec2(std::cos(k * M_PI / 3), std::sin(k * M_PI / 3));
+    const glm::dvec2 b = c + 20.0 * glm::dvec2(std::cos((k + 1) * M_PI / 3), std::sin((k + 1) * M_PI / 3));
+    edges.push_back({k % 2 ? b : a, k % 2 ? a : b, 0, 0, EdgeKind::crease});
+  }
+  edges.push_back({{1, 1}, {5, 1}, 0, 0, EdgeKind::silhouette});
+  edges.push_back({{9, 3}, {5, 1}, 0, 0, EdgeKind::silhouette});
+  for (const glm::dvec2 end : {glm::dvec2(50, 60), glm::dvec2(60, 60), glm::dvec2(55, 50)})
+    edges.push_back({{55, 57}, end, 0, 0, EdgeKind::boundary});
+  m.edges = edges;
+  return m;
+}
+
+// The paths inside `<g class="edges KIND" ...>`.
+std::vector<std::string> kind_paths(const std::string& svg, const std::string& kind) {
+  std::vector<std::string> ds;
+  const std::size_t at = svg.find("<g class=\"edges " + kind + "\"");
+  if (at == std::string::npos) return ds;
+  const std::size_t end = svg.find("</g>", at);
+  const std::regex d("<path d=\"([^\"]*)\"/>");
+  for (std::sregex_iterator it(svg.begin() + long(at), svg.begin() + long(end), d), stop; it != stop; ++it)
+    ds.push_back((*it)[1]);
+  return ds;
+}
+
+TEST(VectorWriters, EdgesChainedOnePathPerChainWithTheirStyle) {
+  const MapData m = edge_map();
+  VectorStyle style;
+  style.edge_kinds = default_edge_kinds();
+  style.edge_strokes[std::size_t(EdgeKind::crease)] = {{1, 0, 0}, 2.5, 4, 1.5};
+  const std::string svg = svg_of(m, style);
+  const auto creases = kind_paths(svg, "crease");
+  ASSERT_EQ(creases.size(), 1u);
+  EXPECT_EQ(std::count(creases[0].begin(), creases[0].end(), 'L'), 5);
+  EXPECT_EQ(creases[0].back(), 'Z');
+  EXPECT_EQ(kind_paths(svg, "silhouette"), (std::vector<std::string>{"M1 1L5 1L9 3"}));
+  EXPECT_EQ(kind_paths(svg, "boundary").size(), 3u);
+  EXPECT_NE(svg.find("<g class=\"edges crease\" fill=\"none\" stroke=\"rgb(255,0,0)\" stroke-width=\"2.5\" "
+                     "stroke-dasharray=\"4 1.5\""),
+            std::string::npos);
+  EXPECT_NE(svg.find(".edges.crease{stroke:rgb(255,0,0);stroke-width:2.5;stroke-dasharray:4 1.5;}"), std::string::npos);
+  EXPECT_EQ(svg.find("stroke-dasharray", svg.find("edges boundary")), std::string::npos);  // solid
+
+  // PDF: one stroke per chain, the dash in 1/1000 px; the hexagon closed.
+  const std::string content = pdf_content(pdf_of(m, style));
+  const std::size_t crease_at = content.find("2500 w\n1 0 0 RG\n[ 4000 1500 ] 0 d\n");
+  ASSERT_NE(crease_at, std::string::npos) << content;
+  const auto paths = pdf_paths(content, 64);
+  std::size_t strokes = 0;
+  for (const PdfPath& p : paths) strokes += p.paint == 'S';
+  EXPECT_EQ(strokes, 1u + 1 + 1 + 3);  // the region's underlay, the hexagon, the silhouette, three boundaries
+  EXPECT_NE(content.find("h\nS\n", crease_at), std::string::npos);
+  EXPECT_NE(content.find("[ ] 0 d\n"), std::string::npos);  // the others solid
+}
+
+MapData object_map() {
+  // Five regions: the background, two of "box", one of an odd name, one of "stage".
+  MapData m = map_of(40, 10, {region({rect(0, 0, 8, 10)}), region({rect(8, 0, 16, 10)}), region({rect(16, 0, 24, 10)}),
+                              region({rect(24, 0, 32, 10)}), region({rect(32, 0, 40, 10)})});
+  const auto seen = [](int face, const std::string& object) {
+    PathElement e;
+    e.face = face;
+    e.object = object;
+    e.lit = std::vector<double>{1};
+    return std::vector<PathElement>{e};
+  };
+  m.regions[1].path = seen(3, "box");
+  m.regions[2].path = seen(9, "2 <odd> & \"name\"\x01");
+  m.regions[3].path = seen(4, "box");
+  m.regions[4].path = seen(11, "stage");
+  return m;
+}
+
+TEST(VectorWriters, SvgGroupsRegionsByObjectWithValidUniqueIds) {
+  VectorStyle style;
+  style.reserved_ids = {"stage"};
+  const std::string svg = svg_of(object_map(), style);
+  // Groups: ids valid XML names, unique, none reserved; classes.
+  const std::regex group("<g id=\"([^\"]*)\" class=\"([a-z]*)\"");
+  std::vector<std::string> ids, classes;
+  for (std::sregex_iterator it(svg.begin(), svg.end(), group), end; it != end; ++it) {
+    ids.push_back((*it)[1]);
+    classes.push_back((*it)[2]);
+  }
+  EXPECT_EQ(ids, (std::vector<std::string>{"background-underlay", "box-underlay", "_2_20_3Codd_3E_20_26_20_22name_22_01-underlay",
+                                           "stage-2-underlay", "background", "box", "_2_20_3Codd_3E_20_26_20_22name_22_01",
+                                           "stage-2"}));
+  EXPECT_EQ(classes, (std::vector<std::string>{"underlay", "underlay", "underlay", "underlay", "background", "object",
+                                               "object", "object"}));
+  const std::regex xml_name("[A-Za-z_][A-Za-z0-9_.-]*");
+  std::set<std::string> unique;
+  for (const std::string& id : ids) {
+    EXPECT_TRUE(std::regex_match(id, xml_name)) << id;
+    EXPECT_TRUE(unique.insert(id).second) << id;
+  }
+  // The box group holds both its regions, in map order, with their data.
+  const std::size_t box = svg.find("<g id=\"box\"");
+  EXPECT_NE(svg.find("<path fill=\"rgb(188,188,188)\" data-face=\"3\" data-object=\"box\" data-path=\"e3:1\" d=\"M8 0L16 0L16 10L8 10Z\"/>\n"
+                     "<path fill=\"rgb(188,188,188)\" data-face=\"4\" data-object=\"box\" data-path=\"e4:1\" d=\"M24 0",
+                     box),
+            std::string::npos) << svg;
+  // Attribute values escaped; a control character (no XML for it) as U+FFFD.
+  EXPECT_NE(svg.find("data-object=\"2 &lt;odd&gt; &amp; &quot;name&quot;\xEF\xBF\xBD\""), std::string::npos);
+  // The background's regions carry none of them.
+  EXPECT_NE(svg.find("<g id=\"background\" class=\"background\" stroke=\"none\" fill-rule=\"nonzero\">\n"
+                     "<path fill=\"rgb(188,188,188)\" d=\"M0 0"),
+            std::string::npos);
+  style.data_path = false;
+  const std::string lean = svg_of(object_map(), style);
+  EXPECT_EQ(lean.find("data-path"), std::string::npos);
+  EXPECT_NE(lean.find("data-face=\"9\""), std::string::npos);
+}
+
+TEST(VectorWriters, SvgIsWellFormedAndDrawsTheSameWithItsStructure) {
+  REQUIRE_TOOLS();
+  const std::string dir = test::scratch_dir();
+  MapData m = object_map();
+  m.edges = std::vector<MapEdge>{{{8, 0}, {8, 10}, 0, 1, EdgeKind::silhouette}};
+  VectorStyle style;
+  style.edge_kinds = default_edge_kinds();
+  const Image img = rasterise_svg(svg_of(m, style), dir);  // rsvg-convert refuses malformed XML
+  ASSERT_EQ(img.width, 40);
+  EXPECT_EQ(img.max_channel(4, 5), 188);   // a fill
+  EXPECT_EQ(img.max_channel(12, 5), 188);
+  EXPECT_LT(img.max_channel(8, 5), 100);   // the silhouette, styled by its <style> rule as by its attributes
+  fs::remove_all(dir);
+}
+
+TEST(VectorWriters, PdfHasOneLayerPerObjectAndEdgeKind) {
+  REQUIRE_TOOLS();
+  MapData m = object_map();
+  m.edges = std::vector<MapEdge>{{{8, 0}, {8, 10}, 0, 1, EdgeKind::silhouette}, {{16, 0}, {16, 10}, 1, 2, EdgeKind::crease}};
+  VectorStyle style;
+  style.edge_kinds = default_edge_kinds();
+  const std::string pdf = pdf_of(m, style);
+  EXPECT_EQ(pdf.rfind("%PDF-1.5\n", 0), 0u);
+  // Four objects and two kinds; names in UTF-16BE.
+  for (int n = 5; n <= 10; ++n) EXPECT_NE(pdf.find(std::to_string(n) + " 0 obj\n<< /Type /OCG /Name <FEFF"), std::string::npos) << n;
+  EXPECT_EQ(pdf.find("11 0 obj"), std::string::npos);
+  EXPECT_NE(pdf.find("<FEFF0062006F0078>"), std::string::npos);  // "box"
+  EXPECT_NE(pdf.find("/Order [[(Objects) 5 0 R 6 0 R 7 0 R 8 0 R] [(Edges) 9 0 R 10 0 R]]"), std::string::npos);
+  EXPECT_NE(pdf.find("/Properties << /L0 5 0 R /L1 6 0 R /L2 7 0 R /L3 8 0 R /L4 9 0 R /L5 10 0 R >>"), std::string::npos);
+  const std::string content = pdf_content(pdf);
+  // Each object's layer holds its underlay and its fills; each kind's its strokes.
+  EXPECT_EQ(count_of(content, "/OC /L1 BDC\n"), 2u);
+  EXPECT_EQ(count_of(content, "/OC /L4 BDC\n"), 1u);
+  EXPECT_EQ(count_of(content, " BDC\n"), count_of(content, "EMC\n"));
+
+  // poppler honours them: with every layer off, only the paper shows.
+  const std::string dir = test::scratch_dir();
+  const Image on = rasterise_pdf(pdf, dir);
+  std::string off = pdf;
+  const std::size_t base = off.find("/BaseState /ON ");
+  ASSERT_NE(base, std::string::npos);
+  off.replace(base, 15, "/BaseState /OFF");  // same length: the offsets hold
+  const Image hidden = rasterise_pdf(off, dir);
+  ASSERT_EQ(on.width, 40);
+  ASSERT_EQ(hidden.width, 40);
+  EXPECT_EQ(on.max_channel(12, 5), 188);
+  EXPECT_LT(on.max_channel(8, 5), 100);
+  for (int x = 0; x < 40; ++x) EXPECT_EQ(hidden.max_channel(x, 5), 255) << x;
+  fs::remove_all(dir);
+}
 }  // namespace
 }  // namespace faisceau

@@ -2,7 +2,9 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +53,27 @@ std::vector<std::string> lines_of(const std::string& text) {
     start = end + 1;
   }
   return out;
+}
+
+std::string folded_strip(const std::vector<bool>& flipped) {
+  std::string polygons;
+  const auto corner = [](double x, double y, double z) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", x, y, z);
+    return std::string(buf);
+  };
+  double x = -2.9, z = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double t = (10.0 * i - 25) * M_PI / 180;
+    const double nx = x + std::cos(t), nz = z - std::sin(t);
+    std::vector<std::string> c = {corner(x, 0, z), corner(nx, 0, nz), corner(nx, 1, nz), corner(x, 1, z)};
+    if (flipped.at(std::size_t(i))) std::reverse(c.begin(), c.end());
+    polygons += std::string(i ? ", [" : "[") + c[0] + ", " + c[1] + ", " + c[2] + ", " + c[3] + "]";
+    x = nx, z = nz;
+  }
+  return R"({"camera": {"eye": [0, 0.5, 6], "look_at": [0, 0.5, 0], "fov_y_deg": 60, "width": 160, "height": 120},
+             "materials": {"m": {"color": [1, 1, 1]}},
+             "objects": [{"name": "strip", "material": "m", "polygons": [)" + polygons + "]}]}";
 }
 
 RunResult run_faisceau(const std::string& args) {

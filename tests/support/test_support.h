@@ -19,6 +19,12 @@ std::string read_file(const std::string& path);
 // The lines of a text, without their line breaks.
 std::vector<std::string> lines_of(const std::string& text);
 
+// A scene: a strip of six unit quads, each turned 10 degrees from the
+// previous one about their shared vertical edge, facing the camera (160 x
+// 120, no light); `flipped` quads list their corners the other way round (a
+// mesh not consistently oriented). Seen whole: six regions on the background.
+std::string folded_strip(const std::vector<bool>& flipped = std::vector<bool>(6, false));
+
 struct RunResult {
   int exit_code = -1;
   std::string out;  // stdout

@@ -10,6 +10,7 @@
 
 #include "gmap/scene_map.h"
 #include "support/reference_map_checks.h"
+#include "support/test_support.h"
 #include "visibility/direct_visibility.h"
 #include "visibility/visible_edges.h"
 
@@ -55,7 +56,9 @@ TEST(VisibleEdges, CreaseFromEitherPieceOfASplitPolygon) {
   e.right = 2;
   for (const int piece : {bounding, other_piece}) {
     e.left = piece;
-    EXPECT_EQ(edge_kinds(map, camera, {e}, {}).front(), EdgeKind::crease) << "left label: piece " << piece;
+    // Both faces' planes are one (normal (0, -0.2, 1)): a crease only at a crease angle of 0.
+    EXPECT_EQ(edge_kinds(map, camera, {e}, {}, 0).front(), EdgeKind::crease) << "left label: piece " << piece;
+    EXPECT_EQ(edge_kinds(map, camera, {e}, {}).front(), std::nullopt) << "left label: piece " << piece;
   }
   // Against the background the quad's outline is a boundary (no face of
   // the object shares it), from either piece too.
@@ -95,6 +98,46 @@ TEST(VisibleEdges, ClosedPolyhedronHasCreasesInsideAndSilhouettesAround) {
   EXPECT_EQ(count[EdgeKind::crease], 3);  // three faces seen, meeting at a corner
   EXPECT_EQ(count[EdgeKind::silhouette], 6);
   EXPECT_EQ(count[EdgeKind::screen], 4);
+}
+
+std::map<EdgeKind, int> kind_counts(const MapData& map) {
+  std::map<EdgeKind, int> count;
+  for (const MapEdge& e : *map.edges) ++count[e.kind];
+  return count;
+}
+
+double stat(const MapData& map, const std::string& name) {
+  for (const auto& [key, value] : map.stats)
+    if (key == name) return value;
+  ADD_FAILURE() << "no stat " << name;
+  return -1;
+}
+
+// The crease angle: the strip's five shared edges (10 degrees between the
+// normals) are creases below 10 degrees, no edges at all from 10 on (the
+// default 30 included), whichever way each quad is oriented; its outline
+// stays 14 boundary edges.
+TEST(VisibleEdges, SharedEdgesBelowTheCreaseAngleAreNoEdges) {
+  for (const auto& flipped : {std::vector<bool>(6, false), std::vector<bool>{false, true, false, false, true, true}}) {
+    const SceneMap scene_map(scene_from_json(test::folded_strip(flipped)));
+    for (const double angle : {0.0, 9.9, 10.1, kDefaultCreaseAngle, 180.0}) {
+      VisibilityOptions options;
+      options.crease_angle = angle;
+      DirectVisibility visibility = compute_direct_visibility(scene_map, 160, 120, options);
+      const MapData map = direct_map_data(scene_map, visibility, 160, 120);
+      ASSERT_TRUE(map.edges.has_value());
+      ASSERT_EQ(map.regions.size(), 7u);  // six quads and the background
+      const auto count = kind_counts(map);
+      const int creases = angle < 10 ? 5 : 0;
+      const std::string where = "crease angle " + std::to_string(angle) + (flipped[1] ? ", some quads flipped" : "");
+      EXPECT_EQ(count.count(EdgeKind::crease) ? count.at(EdgeKind::crease) : 0, creases) << where;
+      EXPECT_EQ(stat(map, "smooth_edges"), 5 - creases) << where;
+      EXPECT_EQ(count.at(EdgeKind::boundary), 14) << where;
+      EXPECT_EQ(count.at(EdgeKind::screen), 4) << where;
+      EXPECT_EQ(map.edges->size(), std::size_t(creases + 18)) << where;
+      EXPECT_EQ(map.crease_angle, angle) << where;
+    }
+  }
 }
 
 // A polygon of many corners (a 3000-gon: past the linear searches, which
