@@ -1314,7 +1314,7 @@ MapData direct_map_data(const SceneMap& scene_map, DirectVisibility& visibility,
   }
   const CameraFrame camera(scene.camera, width, height);
   std::vector<std::optional<EdgeKind>> kinds =
-      edge_kinds(scene_map, camera, labelled, map.crossings(), visibility.crease_angle);
+      edge_kinds(scene_map, camera, labelled, visibility.crease_angle);
   for (std::size_t i = 0; i < kinds.size(); ++i)
     if (decided[i]) kinds[i] = *decided[i];
   std::vector<MapEdge> edges;

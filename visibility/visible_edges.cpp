@@ -106,21 +106,37 @@ double normal_angle(const SceneMap& map, int f, std::uint32_t k, int across) {
   return std::atan2(glm::length(glm::cross(n, m)), glm::dot(n, m)) * (180 / M_PI);
 }
 
+// Does the image edge lie on the projection of the line where the planes
+// of faces f and g meet? Then at each of its points the sight line meets
+// that line, on both faces: they meet there (cross or touch). Within 1e-3
+// px: a face planar only within the loader's tolerance (1e-7 of its size)
+// is a little off its Newell plane.
+bool on_meeting_line(const Scene& scene, const CameraFrame& camera, int f, int g, const LabelledEdge& e) {
+  const Face &a = scene.faces[f], &b = scene.faces[g];
+  const glm::dvec3 u = glm::cross(a.normal, b.normal);
+  const double uu = glm::dot(u, u);
+  if (!(uu > 1e-24)) return false;  // parallel planes: no line
+  const glm::dvec3 on_line = (a.offset * glm::cross(b.normal, u) + b.offset * glm::cross(u, a.normal)) / uu;
+  // Two points of the line by face f, as far apart as its first two corners.
+  const glm::dvec3 corner = scene.corner(a, 0);
+  const glm::dvec3 p = on_line + glm::dot(corner - on_line, u) / uu * u;
+  const glm::dvec3 q = p + glm::length(scene.corner(a, 1) - corner) / std::sqrt(uu) * u;
+  glm::dvec2 pp, qq;
+  if (!camera.project_approx(p, pp.x, pp.y) || !camera.project_approx(q, qq.x, qq.y) || pp == qq)
+    return true;  // the line is seen end on or behind the eye there: keep the crossing's word
+  const glm::dvec2 d = qq - pp;
+  const auto off = [&](const glm::dvec2& x) {
+    const glm::dvec2 w = x - pp;
+    return std::abs(d.x * w.y - d.y * w.x) / glm::length(d);
+  };
+  return off(e.a) < 1e-3 && off(e.b) < 1e-3;
+}
+
 }  // namespace
 
 std::vector<std::optional<EdgeKind>> edge_kinds(const SceneMap& map, const CameraFrame& camera,
-                                                const std::vector<LabelledEdge>& edges,
-                                                const std::set<std::pair<int, int>>& crossings,
-                                                double crease_angle) {
+                                                const std::vector<LabelledEdge>& edges, double crease_angle) {
   const Scene& scene = map.scene();
-  // Crossings by source polygon: a region shows a source polygon, whichever
-  // of its pieces' labels it kept.
-  std::set<std::pair<int, int>> crossed;
-  for (const auto& [a, b] : crossings)
-    if (a >= 0 && b >= 0 && a < int(scene.faces.size()) && b < int(scene.faces.size())) {
-      const int sa = scene.faces[a].source, sb = scene.faces[b].source;
-      crossed.insert({std::min(sa, sb), std::max(sa, sb)});
-    }
   std::unordered_map<int, FaceEdges> projected;  // by scene face, made when first asked
   const auto edge_under = [&](int f, const glm::dvec2& p) {
     auto it = projected.find(f);
@@ -150,15 +166,13 @@ std::vector<std::optional<EdgeKind>> edge_kinds(const SceneMap& map, const Camer
         else if (across < 0) border = true;
       }
     }
-    const bool intersection =
-        e.left >= 0 && e.right >= 0 &&
-        crossed.count({std::min(scene.faces[e.left].source, scene.faces[e.right].source),
-                       std::max(scene.faces[e.left].source, scene.faces[e.right].source)});
     if (smooth && !crease) kinds.push_back(std::nullopt);
-    else kinds.push_back(crease         ? EdgeKind::crease
-                         : intersection ? EdgeKind::intersection
-                         : border       ? EdgeKind::boundary
-                                        : EdgeKind::silhouette);
+    else if (crease) kinds.push_back(EdgeKind::crease);
+    else if (border) kinds.push_back(EdgeKind::boundary);
+    else if (e.left >= 0 && e.right >= 0 && scene.faces[e.left].source != scene.faces[e.right].source &&
+             on_meeting_line(scene, camera, e.left, e.right, e))
+      kinds.push_back(EdgeKind::intersection);
+    else kinds.push_back(EdgeKind::silhouette);
   }
   return kinds;
 }

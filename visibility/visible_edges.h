@@ -2,8 +2,6 @@
 #pragma once
 
 #include <optional>
-#include <set>
-#include <utility>
 #include <vector>
 
 #include "beams/camera_frame.h"
@@ -26,14 +24,15 @@ struct LabelledEdge {
 //   more; where they differ by less the edge is smooth: no kind;
 // - boundary: along a 3D edge of the nearer face that no other face of its
 //   object shares (an open mesh's border, a lone polygon's outline);
-// - intersection: along the line where two faces interpenetrate;
+// - intersection: elsewhere between two faces (of different source
+//   polygons) that meet along the edge, crossing or touching: the edge on
+//   the projection of the line where their planes meet, within 1e-3 px;
 // - silhouette: anywhere else a face's outline hides what is behind it.
 // Which 3D edge an image edge lies on is decided in doubles (its midpoint
 // within 1e-6 px of the edge's projection): edge kinds are labels for
 // drawing, never used for visibility.
 std::vector<std::optional<EdgeKind>> edge_kinds(const SceneMap& scene, const CameraFrame& camera,
                                                 const std::vector<LabelledEdge>& edges,
-                                                const std::set<std::pair<int, int>>& crossings,
                                                 double crease_angle = kDefaultCreaseAngle);
 
 }  // namespace faisceau

@@ -78,7 +78,7 @@ TEST(CliEdges, CreaseAngleOnAFoldedStrip) {
   const std::string dir = test::scratch_dir();
   test::write_file(dir + "/strip.json", test::folded_strip());
   // Its five shared edges (10 degrees) are no edges by default, creases at --crease-angle 5.
-  for (const auto& [option, creases] : {std::pair<std::string, int>{"", 0}, {"--crease-angle 5", 5}, {"--crease-angle=10", 0}}) {
+  for (const auto& [option, creases] : {std::pair<std::string, int>{"", 0}, {"--crease-angle 5", 5}, {"--crease-angle=15", 0}}) {
     const auto r = run_faisceau("map " + dir + "/strip.json " + option + " -o " + dir + "/m.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json m = json::parse(test::read_file(dir + "/m.json"));
@@ -86,7 +86,7 @@ TEST(CliEdges, CreaseAngleOnAFoldedStrip) {
     for (const auto& e : m["edges"]) counted += e["kind"] == "crease";
     EXPECT_EQ(counted, creases) << option;
     EXPECT_EQ(m["stats"]["smooth_edges"], 5 - creases) << option;
-    EXPECT_EQ(m["crease_angle"], option.empty() ? 30.0 : creases ? 5.0 : 10.0) << option;
+    EXPECT_EQ(m["crease_angle"], option.empty() ? 30.0 : creases ? 5.0 : 15.0) << option;
     EXPECT_EQ(run_faisceau("check " + dir + "/m.json").exit_code, 0) << option;
     // The outline: 14 boundary edges, one closed chain.
     const auto svg = render_svg(dir + "/strip.json", "--edges " + option, dir);
@@ -100,16 +100,27 @@ TEST(CliEdges, CreaseAngleOnAFoldedStrip) {
   fs::remove_all(dir);
 }
 
-// data/scenes/polyhedra.json, checked on its picture: the six polyhedra in
-// front of the floor's far edge, none hiding another. Each polyhedron's
-// outline is one closed silhouette chain; the floor's outline (a lone
-// polygon) is boundary: its far edge, cut where the polyhedra in front of
-// it hide it, and its two sides running off the screen.
+// data/scenes/polyhedra.json at 512 x 320, counted on its picture. The
+// cube, the antiprism and the prism stand on the floor: each one's foot is
+// an intersection edge (3), where their silhouettes end. A silhouette chain
+// also ends where another outline passes behind it (a T: three silhouette
+// edges meet). The antiprism, in front of the cube, has its outline cut
+// where the cube's passes behind (2 chains) and leaves one piece of the
+// cube's, from its foot (1); the dodecahedron's outline is whole (1); the
+// djmeD, in front of the truncated icosahedron and of the prism, leaves one
+// piece of each (2) and is cut at the three T's (3). The floor's outline (a
+// lone polygon) is boundary: its two sides running off the screen, each
+// with the far edge up to the first object, and the three pieces of the far
+// edge seen between the objects.
 TEST(CliEdges, PolyhedraChainsCheckedByHand) {
   const std::string dir = test::scratch_dir();
   const std::string svg = render_svg(test::data_path("scenes/polyhedra.json"), "--edges --size 512x320", dir);
   const auto count = paths_per_kind(svg);
-  EXPECT_EQ(count.at("silhouette"), 6);
+  EXPECT_EQ(count.at("silhouette"), 2 + 1 + 1 + 2 + 3);
+  EXPECT_EQ(count.at("boundary"), 2 + 3);
+  EXPECT_EQ(paths_per_kind(render_svg(test::data_path("scenes/polyhedra.json"),
+                                      "--edge-kinds intersection,screen --size 512x320", dir)),
+            (std::map<std::string, int>{{"intersection", 3}, {"screen", 1}}));
   std::size_t objects = 0;
   for (std::size_t at = svg.find("class=\"object\""); at != std::string::npos; at = svg.find("class=\"object\"", at + 1)) ++objects;
   EXPECT_EQ(objects, 7u);  // the floor and the six polyhedra

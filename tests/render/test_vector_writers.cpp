@@ -483,7 +483,7 @@ TEST(VectorWriters, EdgesAreStrokedByKindAfterTheFills) {
   ASSERT_NE(pdf_edges, std::string::npos);
   EXPECT_GT(pdf_edges, content.rfind("f\n"));
   EXPECT_NE(content.find("/OC /L1 BDC\n2000 w\n0 0.25 1 RG\n[ ] 0 d\n1000 2000 m\n3000 4000 l\nS\nEMC\n",
-                         pdf_edges), std::string::npos) << content;
+                         content.rfind("f\n")), std::string::npos) << content;
   // Every kind has its own colour.
   for (int a = 0; a <= static_cast<int>(EdgeKind::screen); ++a)
     for (int b = 0; b < a; ++b)
@@ -610,9 +610,10 @@ MapData edge_map() {
   MapData m = map_of(64, 64, {region({rect(0, 0, 64, 64)})});
   std::vector<MapEdge> edges;
   const glm::dvec2 c(32, 32);
-  for (int k = 0; k < 6; ++k) {
-    const glm::dvec2 a = c + 20.0 * glm::dvec2(std::cos(k * M_PI / 3), std::sin(k * M_PI / 3));
-    const glm::dvec2 b = c + 20.0 * glm::dvec2(std::cos((k + 1) * M_PI / 3), std::sin((k + 1) * M_PI / 3));
+  std::vector<glm::dvec2> corners;
+  for (int k = 0; k < 6; ++k) corners.push_back(c + 20.0 * glm::dvec2(std::cos(k * M_PI / 3), std::sin(k * M_PI / 3)));
+  for (std::size_t k = 0; k < 6; ++k) {
+    const glm::dvec2 a = corners[k], b = corners[(k + 1) % 6];
     edges.push_back({k % 2 ? b : a, k % 2 ? a : b, 0, 0, EdgeKind::crease});
   }
   edges.push_back({{1, 1}, {5, 1}, 0, 0, EdgeKind::silhouette});

@@ -57,8 +57,8 @@ TEST(VisibleEdges, CreaseFromEitherPieceOfASplitPolygon) {
   for (const int piece : {bounding, other_piece}) {
     e.left = piece;
     // Both faces' planes are one (normal (0, -0.2, 1)): a crease only at a crease angle of 0.
-    EXPECT_EQ(edge_kinds(map, camera, {e}, {}, 0).front(), EdgeKind::crease) << "left label: piece " << piece;
-    EXPECT_EQ(edge_kinds(map, camera, {e}, {}).front(), std::nullopt) << "left label: piece " << piece;
+    EXPECT_EQ(edge_kinds(map, camera, {e}, 0).front(), EdgeKind::crease) << "left label: piece " << piece;
+    EXPECT_EQ(edge_kinds(map, camera, {e}).front(), std::nullopt) << "left label: piece " << piece;
   }
   // Against the background the quad's outline is a boundary (no face of
   // the object shares it), from either piece too.
@@ -69,7 +69,7 @@ TEST(VisibleEdges, CreaseFromEitherPieceOfASplitPolygon) {
   outline.right = ImageMap::kBackground;
   for (const int piece : {0, 1}) {
     outline.left = piece;
-    EXPECT_EQ(edge_kinds(map, camera, {outline}, {}).front(), EdgeKind::boundary) << "left label: piece " << piece;
+    EXPECT_EQ(edge_kinds(map, camera, {outline}).front(), EdgeKind::boundary) << "left label: piece " << piece;
   }
 }
 
@@ -138,6 +138,30 @@ TEST(VisibleEdges, SharedEdgesBelowTheCreaseAngleAreNoEdges) {
       EXPECT_EQ(map.crease_angle, angle) << where;
     }
   }
+}
+
+// Two quads crossing along x = 0: the square A in z = 0, the quad B in
+// z = x / 2, in front of A for x > 0. Where they cross, one intersection
+// edge; B's outline in front of A stays a boundary (a lone polygon's
+// outline), not an intersection because the faces cross elsewhere.
+TEST(VisibleEdges, IntersectionOnlyAlongTheLineWhereTheFacesCross) {
+  const Scene scene = scene_from_json(
+      R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y_deg": 40, "width": 96, "height": 96},
+          "materials": {"m": {"color": [1, 1, 1]}},
+          "objects": [{"name": "a", "material": "m", "polygons": [[[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]]},
+                      {"name": "b", "material": "m",
+                       "polygons": [[[-0.8, -0.5, -0.4], [0.8, -0.5, 0.4], [0.8, 0.5, 0.4], [-0.8, 0.5, -0.4]]]}]})");
+  const SceneMap scene_map{Scene(scene)};
+  DirectVisibility visibility = compute_direct_visibility(scene_map, 96, 96);
+  const MapData map = direct_map_data(scene_map, visibility, 96, 96);
+  ASSERT_TRUE(map.edges.has_value());
+  std::map<EdgeKind, int> between;  // edges between a region of A and one of B
+  for (const MapEdge& e : *map.edges) {
+    if (e.left < 0 || e.right < 0) continue;
+    const auto& l = map.regions[std::size_t(e.left)].path, &r = map.regions[std::size_t(e.right)].path;
+    if (!l.empty() && !r.empty() && l[0].object != r[0].object) ++between[e.kind];
+  }
+  EXPECT_EQ(between, (std::map<EdgeKind, int>{{EdgeKind::boundary, 3}, {EdgeKind::intersection, 1}}));
 }
 
 // A polygon of many corners (a 3000-gon: past the linear searches, which
