@@ -165,6 +165,7 @@ PictureOutput picture_output(const Options& options) {
 
 void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view) {
   if (output.extension == ".svg" || output.extension == ".pdf") {
+    if (output.edges() && !map.edges) print_warning("--edges", "the map has no edges");
     VectorStyle style;
     style.fill = region_colors(map, output.mode, print_warning);
     style.encoding = output.encoding;

@@ -28,7 +28,8 @@ for m in "${maps[@]}"; do
   map="$work/$m.map.json"
   window="0,0,$(python3 -c "import json,sys; m=json.load(open(sys.argv[1])); print(m['width'], m['height'], sep=',')" "$map")"
   for ext in svg pdf; do
-    z() { "$1" zoom "$map" --window "$window" --shading flat -q "${@:3}" -o "$work/$2.$ext"; size "$work/$2.$ext"; }
+    # (An older build warns of the map's crease_angle member it does not know.)
+    z() { "$1" zoom "$map" --window "$window" --shading flat -q "${@:3}" -o "$work/$2.$ext" 2>/dev/null; size "$work/$2.$ext"; }
     lean_opt=(); [ "$ext" = svg ] && lean_opt=(--no-data-path)
     after=$(z "$bin" after); lean=$(z "$bin" lean "${lean_opt[@]}"); edges=$(z "$bin" edges --edges "${lean_opt[@]}")
     if [ -n "$before" ]; then

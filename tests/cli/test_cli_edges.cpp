@@ -147,6 +147,19 @@ TEST(CliEdges, EdgeStyleAppliesInOrder) {
   fs::remove_all(dir);
 }
 
+TEST(CliEdges, ZoomOfAMapWithoutEdgesWarns) {
+  const std::string dir = test::scratch_dir();
+  ASSERT_EQ(run_faisceau("map " + cube_scene(dir) + " -o " + dir + "/m.json").exit_code, 0);
+  json m = json::parse(test::read_file(dir + "/m.json"));
+  m.erase("edges");
+  test::write_file(dir + "/bare.json", m.dump());
+  const auto r = run_faisceau("zoom " + dir + "/bare.json --window 0,0,96,72 --edges -o " + dir + "/z.svg");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "faisceau: warning: --edges: the map has no edges\n");
+  EXPECT_TRUE(paths_per_kind(test::read_file(dir + "/z.svg")).empty());
+  fs::remove_all(dir);
+}
+
 void expect_usage_error(const std::string& args, const std::string& where, const std::string& what,
                         const std::string& output) {
   const auto r = run_faisceau(args);

@@ -344,5 +344,24 @@ TEST(MapFile, UnknownFieldsWarn) {
   EXPECT_EQ(m.stats[0].first, "darts");
 }
 
+
+// The crease angle the edges were decided with: written after `edges`,
+// read back, refused outside [0, 180]; absent in older maps.
+TEST(MapFile, CreaseAngleMember) {
+  MapData m = sample_map();
+  m.crease_angle = 12.5;
+  const std::string text = to_text(m);
+  EXPECT_NE(text.find("\n  ],\n  \"crease_angle\": 12.5,\n"), std::string::npos) << text;
+  EXPECT_EQ(from_text(text).crease_angle, 12.5);
+  m.crease_angle.reset();
+  EXPECT_EQ(to_text(m).find("crease_angle"), std::string::npos);
+  EXPECT_FALSE(from_text(to_text(m)).crease_angle.has_value());
+  const std::string bad = with_region(kRegion).substr(0, with_region(kRegion).size() - 1);
+  expect_error(bad + R"(, "crease_angle": 181})", "m.json#/crease_angle", "expected degrees from 0 to 180");
+  expect_error(bad + R"(, "crease_angle": "30"})", "m.json#/crease_angle", "expected a number");
+  Collected c;
+  EXPECT_EQ(from_text(bad + R"(, "crease_angle": 0})", &c).crease_angle, 0.0);
+  EXPECT_TRUE(c.warnings.empty());  // a known member: no warning
+}
 }  // namespace
 }  // namespace faisceau
