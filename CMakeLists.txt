@@ -36,7 +36,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-# One library per folder; dependencies point one way (DEVELOPERS.md).
+# One library per folder; dependencies point one way: beams on gmap,
+# visibility on beams and gmap, render on gmap, the executable on all.
 # faisceau_library(name PUBLIC deps... PRIVATE deps...)
 function(faisceau_library name)
   cmake_parse_arguments(LIB "" "" "PUBLIC;PRIVATE" ${ARGN})
@@ -84,3 +85,7 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/faisceauConfigVersion.cmake
 install(EXPORT faisceauTargets NAMESPACE faisceau:: DESTINATION lib/cmake/faisceau)
 install(FILES ${CMAKE_BINARY_DIR}/faisceauConfig.cmake
   ${CMAKE_BINARY_DIR}/faisceauConfigVersion.cmake DESTINATION lib/cmake/faisceau)
+
+# The user documentation (docs/*.md: scene format, map format, command line).
+file(GLOB user_docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+install(FILES ${user_docs} DESTINATION share/doc/faisceau)

@@ -1,4 +1,4 @@
-// The scene as loaded (CONTRACT.md section 3): camera, lights, materials,
+// The scene as loaded (docs/scene-format.md): camera, lights, materials,
 // objects and their faces, every coordinate already transformed, in double
 // precision. Plain data, no CGAL: included widely.
 #pragma once
@@ -28,7 +28,7 @@ struct Camera {
   double near = 0.001;
 };
 
-// One of the scene's "cameras" (CONTRACT.md v1.1), by name.
+// One of the scene's "cameras" (docs/scene-format.md), by name.
 struct NamedCamera {
   std::string name;
   Camera camera;
@@ -59,7 +59,7 @@ struct Material {
   double reflect = 0;
   double transmit = 0;
   double ior = 1;
-  Vec3 emit{0, 0, 0};  // radiant exitance, for radiosity (CONTRACT.md v1.1)
+  Vec3 emit{0, 0, 0};  // radiant exitance, for radiosity (docs/scene-format.md)
 };
 
 enum class Backfaces { visible, culled };
@@ -77,7 +77,7 @@ struct Object {
 // non-planar one. Its corners index Scene::points, in input order (the
 // orientation `backfaces: culled` uses).
 struct Face {
-  int source = 0;  // source face index (CONTRACT.md "Source face index")
+  int source = 0;  // source face index (docs/scene-format.md)
   int object = 0;
   int material = 0;  // index into Scene::materials: its object's, or its OBJ material's (obj_materials)
   std::uint32_t first_corner = 0;

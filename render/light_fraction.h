@@ -1,9 +1,9 @@
 // The lit fraction of a point toward a light, one definition for every
-// renderer (CONTRACT.md v1.1 section 3; issue 15 item 3):
+// renderer (docs/scene-format.md, spherical lights; issue 15 item 3):
 //
 //   a point light: 1 when the open segment from the point to the light meets
 //   no face and the light is on the viewed side of the point's face, else 0
-//   (CONTRACT.md "Light");
+//   (docs/scene-format.md, "Light");
 //
 //   a spherical light (centre c, radius r) seen from a point p at distance
 //   d > r: the visible fraction of the light's disc as seen from p, i.e. of
