@@ -10,13 +10,15 @@ namespace faisceau::app {
 namespace {
 
 int run_map(const Args& args) {
-  const Options options(args, kMapOptions, {"--help", "--quiet", "--no-shadows", "--all-cameras"});
+  std::set<std::string> valued = kMapOptions;
+  valued.insert("--crease-angle");
+  const Options options(args, valued, {"--help", "--quiet", "--no-shadows", "--all-cameras"});
   if (options.flag("--help")) {
     std::printf(
         "usage: faisceau map SCENE.json -o MAP.json [--size WxH] [--max-depth N]\n"
         "                    [--no-shadows] [--kernel exact|fast] [--threads N] [--quiet]\n"
         "                    [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
-        "                    [--all-cameras]\n"
+        "                    [--all-cameras] [--crease-angle DEG]\n"
         "Computes the exact image 2-G-map of what the camera sees and writes it as\n"
         "JSON (regions with their visibility path, colour and rings; visible edges;\n"
         "the pipeline's counters in \"stats\"; what lit shading needs in \"shading\").\n"
@@ -26,8 +28,8 @@ int run_map(const Args& args) {
         "refraction (\"refract\": approximate, see the README). --no-shadows computes\n"
         "no shadow: paths then have no \"lit\". \"stats\" records the\n"
         "kernel (\"exact_kernel\": true or false). Progress goes to stderr after the\n"
-        "first second unless --quiet.\n%s%s%s",
-        kKernelHelp, kCameraHelp, kAllCamerasHelp);
+        "first second unless --quiet.\n%s%s%s%s",
+        kKernelHelp, kCameraHelp, kAllCamerasHelp, kCreaseAngleHelp);
     return 0;
   }
   write_views(options, options.output(), [&](SceneView view, std::ostream& out) {

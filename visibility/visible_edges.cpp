@@ -96,36 +96,63 @@ std::pair<int, int> pieces_of(const Scene& scene, int f) {
   return {first, last};
 }
 
+// The angle in degrees between the normals of face f and of the face
+// `across` its edge k, the latter's flipped where the two run along the
+// edge the same way (a mesh not consistently oriented).
+double normal_angle(const SceneMap& map, int f, std::uint32_t k, int across) {
+  const Scene& scene = map.scene();
+  const glm::dvec3 n = scene.faces[f].normal;
+  const glm::dvec3 m = map.orientations_agree(f, k) ? scene.faces[across].normal : -scene.faces[across].normal;
+  return std::atan2(glm::length(glm::cross(n, m)), glm::dot(n, m)) * (180 / M_PI);
+}
+
+// Does the image edge lie on the projection of the line where the planes
+// of faces f and g meet? Then at each of its points the sight line meets
+// that line, on both faces: they meet there (cross or touch). Within 1e-3
+// px: a face planar only within the loader's tolerance (1e-7 of its size)
+// is a little off its Newell plane.
+bool on_meeting_line(const Scene& scene, const CameraFrame& camera, int f, int g, const LabelledEdge& e) {
+  const Face &a = scene.faces[f], &b = scene.faces[g];
+  const glm::dvec3 u = glm::cross(a.normal, b.normal);
+  const double uu = glm::dot(u, u);
+  if (!(uu > 1e-24)) return false;  // parallel planes: no line
+  const glm::dvec3 on_line = (a.offset * glm::cross(b.normal, u) + b.offset * glm::cross(u, a.normal)) / uu;
+  // Two points of the line by face f, as far apart as its first two corners.
+  const glm::dvec3 corner = scene.corner(a, 0);
+  const glm::dvec3 p = on_line + glm::dot(corner - on_line, u) / uu * u;
+  const glm::dvec3 q = p + glm::length(scene.corner(a, 1) - corner) / std::sqrt(uu) * u;
+  glm::dvec2 pp, qq;
+  if (!camera.project_approx(p, pp.x, pp.y) || !camera.project_approx(q, qq.x, qq.y) || pp == qq)
+    return true;  // the line is seen end on or behind the eye there: keep the crossing's word
+  const glm::dvec2 d = qq - pp;
+  const auto off = [&](const glm::dvec2& x) {
+    const glm::dvec2 w = x - pp;
+    return std::abs(d.x * w.y - d.y * w.x) / glm::length(d);
+  };
+  return off(e.a) < 1e-3 && off(e.b) < 1e-3;
+}
+
 }  // namespace
 
-std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
-                                 const std::vector<LabelledEdge>& edges,
-                                 const std::set<std::pair<int, int>>& crossings) {
+std::vector<std::optional<EdgeKind>> edge_kinds(const SceneMap& map, const CameraFrame& camera,
+                                                const std::vector<LabelledEdge>& edges, double crease_angle) {
   const Scene& scene = map.scene();
-  // Crossings by source polygon: a region shows a source polygon, whichever
-  // of its pieces' labels it kept.
-  std::set<std::pair<int, int>> crossed;
-  for (const auto& [a, b] : crossings)
-    if (a >= 0 && b >= 0 && a < int(scene.faces.size()) && b < int(scene.faces.size())) {
-      const int sa = scene.faces[a].source, sb = scene.faces[b].source;
-      crossed.insert({std::min(sa, sb), std::max(sa, sb)});
-    }
   std::unordered_map<int, FaceEdges> projected;  // by scene face, made when first asked
   const auto edge_under = [&](int f, const glm::dvec2& p) {
     auto it = projected.find(f);
     if (it == projected.end()) it = projected.emplace(f, FaceEdges(scene, camera, f)).first;
     return it->second.under(p);
   };
-  std::vector<EdgeKind> kinds;
+  std::vector<std::optional<EdgeKind>> kinds;
   for (const LabelledEdge& e : edges) {
     if (e.left == ImageMap::kOutside || e.right == ImageMap::kOutside) {
       kinds.push_back(EdgeKind::screen);
       continue;
     }
-    // Along a 3D edge of either face: shared by the two faces (crease), or
-    // of no other face (boundary).
+    // Along a 3D edge of either face: shared by the two faces (crease, or
+    // smooth below the crease angle), or of no other face (boundary).
     const glm::dvec2 mid = 0.5 * (e.a + e.b);
-    bool crease = false, border = false;
+    bool crease = false, smooth = false, border = false;
     for (const int f : {e.left, e.right}) {
       if (f < 0) continue;
       const int other = f == e.left ? e.right : e.left;
@@ -134,18 +161,18 @@ std::vector<EdgeKind> edge_kinds(const SceneMap& map, const CameraFrame& camera,
         const int k = edge_under(g, mid);
         if (k < 0) continue;
         const int across = map.neighbour(g, std::uint32_t(k));
-        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source) crease = true;
+        if (across >= 0 && other >= 0 && scene.faces[across].source == scene.faces[other].source)
+          (normal_angle(map, g, std::uint32_t(k), across) < crease_angle ? smooth : crease) = true;
         else if (across < 0) border = true;
       }
     }
-    const bool intersection =
-        e.left >= 0 && e.right >= 0 &&
-        crossed.count({std::min(scene.faces[e.left].source, scene.faces[e.right].source),
-                       std::max(scene.faces[e.left].source, scene.faces[e.right].source)});
-    kinds.push_back(crease         ? EdgeKind::crease
-                    : intersection ? EdgeKind::intersection
-                    : border       ? EdgeKind::boundary
-                                   : EdgeKind::silhouette);
+    if (smooth && !crease) kinds.push_back(std::nullopt);
+    else if (crease) kinds.push_back(EdgeKind::crease);
+    else if (border) kinds.push_back(EdgeKind::boundary);
+    else if (e.left >= 0 && e.right >= 0 && scene.faces[e.left].source != scene.faces[e.right].source &&
+             on_meeting_line(scene, camera, e.left, e.right, e))
+      kinds.push_back(EdgeKind::intersection);
+    else kinds.push_back(EdgeKind::silhouette);
   }
   return kinds;
 }
