@@ -17,7 +17,9 @@ namespace {
 const char* const kHelp =
     "usage: faisceau beamtrace SCENE.json -o OUT.png|OUT.pfm [--max-sub N] [--shading flat|lit]\n"
     "                         [--size WxH] [--max-depth N] [--threads T] [--no-shadows]\n"
-    "                         [--linear] [--stats] [--quiet] [--max-pixels N]\n"
+    "                         [--light-samples N] [--linear] [--stats] [--quiet] [--max-pixels N]\n"
+    "                         [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
+    "                         [--all-cameras]\n"
     "The pyramidal beam tracer of the thesis (chapters 2-3): beams from the eye find\n"
     "where a pixel may not be uniform, and rays are spent there only. A window (a\n"
     "16x16 tile, halves of it down to a pixel, then quarters down to 1/N of a pixel)\n"
@@ -31,19 +33,48 @@ const char* const kHelp =
     "(default 8). --shading lit (default): ambient + Lambert with shadows, mirrors\n"
     "and Snell refraction up to --max-depth, through the ray tracer's caster\n"
     "(mirrors and glass judged by their corner rays, not by beams); flat: the\n"
-    "material colour of the first face hit. --no-shadows: lights unoccluded.\n"
+    "material colour of the first face hit. --no-shadows: lights unoccluded. A\n"
+    "spherical light is sampled as raytrace does (--light-samples N, default 16);\n"
+    "its penumbra is not proven uniform by beams: windows it lights go to rays.\n"
     "--threads T (default: every core): the image does not depend on it. PNG stores\n"
     "[0,1] sRGB-encoded x 255 (--linear: no gamma); PFM the linear floats. Progress\n"
     "and a summary go to stderr unless --quiet; --stats adds one line of counters\n"
     "(rays per pixel, windows, voxels swept, Rule-1 rejections per plane family,\n"
     "rays per thread). Images over --max-pixels (default 2^28) are refused.\n";
 
+// The summary line (unless quiet) and the --stats line, on stderr.
+void report(const BeamTraceSettings& settings, const BeamTraceStats& s, double seconds, bool quiet, bool stats) {
+  const std::uint64_t primary = s.corner_rays + s.centre_rays;
+  const double pixels = double(settings.width) * double(settings.height);
+  if (!quiet)
+    std::fprintf(stderr,
+                 "beamtrace: %dx%d, max-sub %d, %" PRIu64 " primary rays (%.3f per pixel), %" PRIu64 " shadow, %" PRIu64
+                 " secondary, %.3f s (BVH, grid and tracing) on %d thread%s\n",
+                 settings.width, settings.height, settings.max_sub, primary, double(primary) / pixels, s.shadow_rays,
+                 s.secondary_rays, seconds, settings.threads, settings.threads == 1 ? "" : "s");
+  if (!stats) return;
+  std::string per_thread;
+  for (const std::uint64_t n : s.rays_per_thread) per_thread += (per_thread.empty() ? "" : ",") + std::to_string(n);
+  std::fprintf(stderr,
+               "beamtrace stats: rays_per_pixel %.4f corner_rays %" PRIu64 " centre_rays %" PRIu64
+               " shadow_rays %" PRIu64 " secondary_rays %" PRIu64 " windows %" PRIu64 " uniform %" PRIu64
+               " at_limit %" PRIu64 " beams_tested %" PRIu64 " shadow_pyramids %" PRIu64 " sweeps %" PRIu64
+               " voxels_swept %" PRIu64 " culled %" PRIu64 " rule1_side %" PRIu64 " rule1_cap %" PRIu64
+               " rule1_edge %" PRIu64 " rule1_face %" PRIu64 " rays_per_thread %s\n",
+               double(primary) / pixels, s.corner_rays, s.centre_rays, s.shadow_rays, s.secondary_rays, s.windows,
+               s.uniform, s.limit, s.beam_tests, s.shadow_beams, s.sweeps, s.voxels, s.culled, s.rejections[0],
+               s.rejections[1], s.rejections[2], s.rejections[3], per_thread.c_str());
+}
+
 int run_beamtrace(const Args& args) {
   std::set<std::string> valued = kSceneOptions;
-  valued.insert({"--max-sub", "--shading", "--threads", "--max-pixels"});
-  const Options options(args, valued, {"--help", "--quiet", "--linear", "--srgb", "--no-shadows", "--stats"});
+  valued.insert({"--max-sub", "--shading", "--threads", "--max-pixels", "--light-samples"});
+  const Options options(args, valued,
+                        {"--help", "--quiet", "--linear", "--srgb", "--no-shadows", "--stats", "--all-cameras"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
+    std::fputs(kCameraHelp, stdout);
+    std::fputs(kAllCamerasHelp, stdout);
     return 0;
   }
   const RasterFile file = raster_file(options);
@@ -55,43 +86,25 @@ int run_beamtrace(const Args& args) {
   const ShadingMode mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
   settings.threads = threads_option(options);
   settings.shadows = !options.flag("--no-shadows");
+  settings.light_samples = options.int_value("--light-samples", settings.light_samples);
   const bool quiet = options.flag("--quiet");
 
-  options.expect_positional(1, "SCENE");
-  const Scene scene = load_scene_option(options, options.positional()[0], settings.width, settings.height);
-  check_raster(file, settings.width, settings.height, max_raster_pixels(options));
-  const auto start = std::chrono::steady_clock::now();
-  const BeamTracer tracer(scene, mode);
-  BeamTraceResult result;
-  {
-    Progress progress("beamtrace", "tiles", std::size_t(BeamTracer::tile_count(settings.width, settings.height)), quiet);
-    settings.progress = &progress;
-    result = tracer.render(settings);
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_raster(file, result.image);
-  const BeamTraceStats& s = result.stats;
-  const std::uint64_t primary = s.corner_rays + s.centre_rays;
-  const double pixels = double(settings.width) * double(settings.height);
-  if (!quiet)
-    std::fprintf(stderr,
-                 "beamtrace: %dx%d, max-sub %d, %" PRIu64 " primary rays (%.3f per pixel), %" PRIu64 " shadow, %" PRIu64
-                 " secondary, %.3f s (BVH, grid and tracing)\n",
-                 settings.width, settings.height, settings.max_sub, primary, double(primary) / pixels, s.shadow_rays,
-                 s.secondary_rays, seconds);
-  if (options.flag("--stats")) {
-    std::string per_thread;
-    for (const std::uint64_t n : s.rays_per_thread) per_thread += (per_thread.empty() ? "" : ",") + std::to_string(n);
-    std::fprintf(stderr,
-                 "beamtrace stats: rays_per_pixel %.4f corner_rays %" PRIu64 " centre_rays %" PRIu64
-                 " shadow_rays %" PRIu64 " secondary_rays %" PRIu64 " windows %" PRIu64 " uniform %" PRIu64
-                 " at_limit %" PRIu64 " beams_tested %" PRIu64 " shadow_pyramids %" PRIu64 " sweeps %" PRIu64
-                 " voxels_swept %" PRIu64 " culled %" PRIu64 " rule1_side %" PRIu64 " rule1_cap %" PRIu64
-                 " rule1_edge %" PRIu64 " rule1_face %" PRIu64 " rays_per_thread %s\n",
-                 double(primary) / pixels, s.corner_rays, s.centre_rays, s.shadow_rays, s.secondary_rays, s.windows,
-                 s.uniform, s.limit, s.beam_tests, s.shadow_beams, s.sweeps, s.voxels, s.culled, s.rejections[0],
-                 s.rejections[1], s.rejections[2], s.rejections[3], per_thread.c_str());
-  }
+  write_views(options, file.path, [&](SceneView view, std::ostream& out) {
+    settings.width = view.width, settings.height = view.height;
+    check_raster(file, settings.width, settings.height, max_raster_pixels(options));
+    const auto start = std::chrono::steady_clock::now();
+    const BeamTracer tracer(view.scene, mode);
+    BeamTraceResult result;
+    {
+      Progress progress("beamtrace", "tiles", std::size_t(BeamTracer::tile_count(settings.width, settings.height)),
+                        quiet);
+      settings.progress = &progress;
+      result = tracer.render(settings);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_raster(file, result.image, out);
+    report(settings, result.stats, seconds, quiet, options.flag("--stats"));
+  });
   return 0;
 }
 

@@ -10,6 +10,13 @@
 namespace faisceau::app {
 namespace {
 const std::string kHelpFlag = "--help", kQuietFlag = "--quiet";
+
+InputError unknown_option(const std::string& name, const std::set<std::string>& valued,
+                          const std::set<std::string>& flags) {
+  std::vector<std::string> known(valued.begin(), valued.end());
+  known.insert(known.end(), flags.begin(), flags.end());
+  return InputError(name, "unknown option" + did_you_mean(name, known));
+}
 }  // namespace
 
 Options::Options(const Args& args, const std::set<std::string>& valued,
@@ -22,10 +29,10 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
     if (a.size() < 2 || a.compare(0, 2, "--") != 0) {
       if (a.size() == 2 && a[0] == '-' && a[1] == 'o') {  // -o is --output
         if (i + 1 >= args.size()) throw InputError("-o", "needs a value");
-        values_["--output"] = args[++i];
+        values_["--output"].push_back(args[++i]);
         continue;
       }
-      if (a.size() > 1 && a[0] == '-') throw InputError(a, "unknown option");
+      if (a.size() > 1 && a[0] == '-') throw unknown_option(a, valued, flags);
       positional_.push_back(a);
       continue;
     }
@@ -41,11 +48,11 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
         if (i + 1 >= args.size()) throw InputError(name, "needs a value");
         val = args[++i];
       }
-      values_[name] = val;
+      values_[name].push_back(val);
     } else if (flags.count(name) && !inline_value) {
       flags_.insert(name);
     } else {
-      throw InputError(name, "unknown option");
+      throw unknown_option(name, valued, flags);
     }
   }
 }
@@ -53,7 +60,12 @@ Options::Options(const Args& args, const std::set<std::string>& valued,
 std::optional<std::string> Options::value(const std::string& name) const {
   const auto it = values_.find(name);
   if (it == values_.end()) return std::nullopt;
-  return it->second;
+  return it->second.back();
+}
+
+std::vector<std::string> Options::values(const std::string& name) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 void Options::expect_positional(std::size_t n, const std::string& what) const {

@@ -1,10 +1,11 @@
-// The image map as written to and read from a map file (CONTRACT.md
-// section 5): regions with their visibility path, colour and rings, in
-// double precision. Plain data, no CGAL: what render/, `check` and `zoom`
-// work from, so that they never need the scene.
+// The image map as written to and read from a map file (docs/map-format.md):
+// regions with their visibility path, colour and rings, in double
+// precision. Plain data, no CGAL: what render/, `check` and `zoom` work
+// from, so that they never need the scene.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,7 +18,7 @@ namespace faisceau {
 
 enum class PathEvent { eye, reflect, refract };
 
-// CONTRACT.md section 5, `path[].event`: "eye", "reflect" or "refract".
+// docs/map-format.md, `path[].event`: "eye", "reflect" or "refract".
 const char* path_event_name(PathEvent event);
 
 // One face met along a sight line, from the eye outwards.
@@ -40,9 +41,14 @@ struct Region {
 };
 
 enum class EdgeKind { silhouette, crease, boundary, intersection, shadow, reflection, refraction, screen };
+constexpr std::size_t kEdgeKindCount = static_cast<std::size_t>(EdgeKind::screen) + 1;
 
 const char* edge_kind_name(EdgeKind kind);
 std::optional<EdgeKind> edge_kind_from_name(const std::string& name);
+
+// Faces of a tessellated curved surface differ by a few degrees, the faces
+// of boxes and of the polyhedra by 36 and more (render/shading.h).
+constexpr double kDefaultCreaseAngle = 30;
 
 struct MapEdge {
   glm::dvec2 a{0, 0}, b{0, 0};
@@ -50,8 +56,8 @@ struct MapEdge {
   EdgeKind kind = EdgeKind::silhouette;
 };
 
-// What lit shading needs, carried by the map (an extension of CONTRACT.md
-// section 5, the `shading` member, written with shared tables of materials
+// What lit shading needs, carried by the map (an extension of the
+// map format, the `shading` member, written with shared tables of materials
 // and mesh vertices) so that `zoom` needs no scene. Plain doubles: shading
 // is never a visibility decision.
 struct ShadingCamera {
@@ -100,6 +106,10 @@ struct MapData {
   int lights = 0;
   std::vector<Region> regions;
   std::optional<std::vector<MapEdge>> edges;  // optional in the file
+  // The crease angle the edges were classified with (the `crease_angle`
+  // member, degrees; absent in older maps): a shared mesh edge whose faces'
+  // normals differ by less is no edge (visibility/visible_edges.h).
+  std::optional<double> crease_angle;
   // `stats`: free-form counters, written in order; "valid" and "seconds"
   // among them. Values are numbers or booleans.
   std::vector<std::pair<std::string, double>> stats;

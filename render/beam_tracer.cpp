@@ -23,7 +23,7 @@ namespace {
 constexpr int kTile = 16;    // pixels per tile side
 constexpr int kMaxSub = 16;  // the finest limit: 16 × 16 sub-pixels
 constexpr int kLevels = 12;  // windows nest at most 5 + 4 deep (16 px to 1 px, then 1/16)
-constexpr std::size_t kLitBits = 64;  // lights whose shadows beams judge (CornerRay::lit)
+constexpr std::size_t kLitBits = 64;  // lights whose shadows beams judge (ChainHit::lit)
 constexpr std::uint64_t kCentreKey = std::uint64_t(1) << 63;
 constexpr int kUnknown = -2;  // no face proven seen over a window
 // A shadow pyramid's candidates come from those of its whole face when
@@ -173,7 +173,7 @@ BeamTracer::Impl::Impl(const Scene& s, ShadingMode m) : scene(s), mode(m), trace
 }
 
 BeamTracer::Impl::Worker::Worker(const Impl& impl, Job& job)
-    : caster(impl.tracer, job.settings.shadows), store(job.lattice.tile_store()),
+    : caster(impl.tracer, job.settings.shadows, job.settings.light_samples), store(job.lattice.tile_store()),
       mailbox(impl.scene.faces.size()), shadows(job.settings.shadows) {
   for (int l = 0; l < kLevels; ++l) {
     shadow[l].resize(impl.scene.lights.size());
@@ -185,7 +185,8 @@ BeamTracer::Impl::Worker::Worker(const Impl& impl, Job& job)
 void BeamTracer::Impl::cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) const {
   const SightLine line = sight(job, X, Y);
   ray.sight = camera.orthographic ? line.origin : line.direction;
-  ray.color = w.caster.sample(job.width, job.height, {double(X) / job.sub, double(Y) / job.sub}, &w.path);
+  const std::uint64_t key = std::uint64_t(Y) * std::uint64_t(job.width * job.sub + 1) + std::uint64_t(X);
+  ray.color = w.caster.sample(job.width, job.height, {double(X) / job.sub, double(Y) / job.sub}, key, &w.path);
   const PathVertex& first = w.path.front();
   // The tracer records a reflected branch right after its mirror's hit.
   ray.chain_length = 0;
@@ -203,8 +204,7 @@ void BeamTracer::Impl::cast(Job& job, Worker& w, int X, int Y, CornerRay& ray) c
   }
   ray.signature = h;
   ++w.stats.corner_rays;
-  if (job.settings.record_rays)
-    w.cast.push_back(std::uint64_t(Y) * std::uint64_t(job.width * job.sub + 1) + std::uint64_t(X));
+  if (job.settings.record_rays) w.cast.push_back(key);
 }
 
 QuadBeam BeamTracer::Impl::beam_of(const std::array<const CornerRay*, 4>& c) const {
@@ -403,6 +403,13 @@ bool BeamTracer::Impl::lights_uniform(Job& job, Worker& w, const std::array<cons
   for (std::size_t l = 0; l < scene.lights.size(); ++l) {
     const Vec3& light = scene.lights[l].position;
     const bool lit = (lit_bits >> l) & 1;
+    if (const double radius = scene.lights[l].radius; radius > 0) {
+      // The caster's rule, the same for every point of the face: a sphere
+      // wholly behind its plane sends nothing; else a penumbra may fall here.
+      const Face& f = scene.faces[std::size_t(face)];
+      if (lit || eye_side * (glm::dot(f.normal, light) - f.offset) > -radius) return false;
+      continue;
+    }
     const int light_side = plane.side(light);
     if (light_side == 0 || light_side != eye_side) {  // behind the face: never lit
       if (lit) return false;
@@ -511,10 +518,11 @@ void BeamTracer::Impl::window(Job& job, Worker& w, const Window& win, const Wind
   if (win.x1 - win.x0 == 1 && win.y1 - win.y0 == 1) {  // the limit: four corners and the centre
     ++w.stats.limit;
     ++w.stats.centre_rays;
+    const std::uint64_t key =
+        kCentreKey + std::uint64_t(win.y0) * std::uint64_t(job.width * sub + 1) + std::uint64_t(win.x0);
     const glm::dvec3 centre =
-        w.caster.sample(job.width, job.height, {(win.x0 + 0.5) / sub, (win.y0 + 0.5) / sub}, nullptr);
-    if (job.settings.record_rays)
-      w.cast.push_back(kCentreKey + std::uint64_t(win.y0) * std::uint64_t(job.width * sub + 1) + std::uint64_t(win.x0));
+        w.caster.sample(job.width, job.height, {(win.x0 + 0.5) / sub, (win.y0 + 0.5) / sub}, key, nullptr);
+    if (job.settings.record_rays) w.cast.push_back(key);
     add(job, win, (c[0]->color + c[1]->color + c[2]->color + c[3]->color) / 8.0 + centre / 2.0);
     return;
   }

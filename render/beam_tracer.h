@@ -38,7 +38,10 @@
 //
 // Glass is judged by its corner rays only (their paths), not by the
 // thesis's refraction pseudo-beams: a small object seen only through glass
-// between four corner rays can be missed.
+// between four corner rays can be missed. Spherical lights are sampled by
+// the caster as in raytrace, but their penumbra is not bounded by beams
+// (the thesis's penumbra beams are not written): a window on a face such a
+// light reaches is never proven uniform, and goes to rays at the limit.
 //
 // Rays go through the caster of render/raytracer.h (Embree, every hit
 // checked in double); corner rays are shared between neighbouring windows
@@ -65,6 +68,7 @@ struct BeamTraceSettings {
   int max_sub = 8;               // sub-pixels per pixel side at the limit: a power of two, 1 to 16
   int threads = 0;               // 0: every core
   bool shadows = true;           // lit shading: false counts lights as unoccluded
+  int light_samples = 16;        // per spherical light and shading point, as RaytraceSettings's
   Progress* progress = nullptr;  // if given, counts the finished tiles
   bool record_rays = false;      // fill BeamTraceResult::cast (tests)
 };

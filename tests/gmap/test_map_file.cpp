@@ -1,4 +1,4 @@
-// Map files against CONTRACT.md section 5: the writer's exact text, bit-exact
+// Map files against docs/map-format.md: the writer's exact text, bit-exact
 // round trips, and the strict reader's errors (JSON pointers) and warnings.
 #include <gtest/gtest.h>
 
@@ -66,7 +66,7 @@ TEST(MapData, EdgeKindNames) {
 }
 
 TEST(MapData, RingAreaSignFollowsTheContract) {
-  // CONTRACT.md section 5: this outer ring has positive area.
+  // docs/map-format.md: this outer ring has positive area.
   EXPECT_DOUBLE_EQ(ring_area({{10.5, 20.25}, {30, 20.25}, {30, 40}}), 0.5 * 19.5 * 19.75);
   EXPECT_DOUBLE_EQ(ring_area({{0, 0}, {4, 0}, {4, 3}, {0, 3}}), 12);
   EXPECT_DOUBLE_EQ(ring_area({{0, 0}, {0, 3}, {4, 3}, {4, 0}}), -12);
@@ -299,6 +299,34 @@ TEST(MapFile, StrictReading) {
                "m.json#/edges/0/kind", "fold");
 }
 
+// Regions are read while the text is parsed (no DOM of the whole map): the
+// errors and their order stay those of a reader of the whole document.
+TEST(MapFile, StreamedRegionsReadAsAWhole) {
+  const std::string bad_third = with_region(kRegion + "," + kRegion + "," +
+                                            R"({"id": 2, "path": [], "color": [0, 0, 0], "rings": [[[0,0],[4,0],[4,true]]]})");
+  expect_error(bad_third, "m.json#/regions/2/rings/0/2/1", "expected a number");
+  // The header is checked first, wherever the regions are in the text.
+  expect_error(R"({"regions": [{"id": "x"}], "format": "faisceau-map", "version": 3})", "m.json#/version", "version 3");
+  expect_error(R"({"format": "faisceau-map", "version": 1, "width": 4, "height": 3, "background": [0, 0, 0],
+                   "lights": 0, "regions": {"id": 0}})",
+               "m.json#/regions", "expected an array");
+  // A repeated member: the last one is used, as for every other key.
+  Collected c;
+  const MapData m = from_text(R"({"format": "faisceau-map", "version": 1, "width": 4, "height": 3,
+      "background": [0, 0, 0], "lights": 0, "regions": [{"id": 7}],
+      "regions": [)" + kRegion + "," + kRegion + R"(], "stats": {"zeta": 1, "alpha": 2, "mid": true}})", &c);
+  ASSERT_EQ(m.regions.size(), 2u);
+  EXPECT_EQ(m.regions[1].rings[0][2], glm::dvec2(4, 3));
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("duplicate key \"regions\""), std::string::npos) << c.warnings[0];
+  // `stats` in the file's order.
+  ASSERT_EQ(m.stats.size(), 2u);
+  EXPECT_EQ(m.stats[0].first, "zeta");
+  EXPECT_EQ(m.stats[1].first, "alpha");
+  ASSERT_EQ(m.flags.size(), 1u);
+  EXPECT_EQ(m.flags[0].first, "mid");
+}
+
 TEST(MapFile, UnknownFieldsWarn) {
   Collected c;
   const std::string text = R"({"format": "faisceau-map", "version": 1, "width": 4, "height": 3,
@@ -316,5 +344,24 @@ TEST(MapFile, UnknownFieldsWarn) {
   EXPECT_EQ(m.stats[0].first, "darts");
 }
 
+
+// The crease angle the edges were decided with: written after `edges`,
+// read back, refused outside [0, 180]; absent in older maps.
+TEST(MapFile, CreaseAngleMember) {
+  MapData m = sample_map();
+  m.crease_angle = 12.5;
+  const std::string text = to_text(m);
+  EXPECT_NE(text.find("\n  ],\n  \"crease_angle\": 12.5,\n"), std::string::npos) << text;
+  EXPECT_EQ(from_text(text).crease_angle, 12.5);
+  m.crease_angle.reset();
+  EXPECT_EQ(to_text(m).find("crease_angle"), std::string::npos);
+  EXPECT_FALSE(from_text(to_text(m)).crease_angle.has_value());
+  const std::string bad = with_region(kRegion).substr(0, with_region(kRegion).size() - 1);
+  expect_error(bad + R"(, "crease_angle": 181})", "m.json#/crease_angle", "expected degrees from 0 to 180");
+  expect_error(bad + R"(, "crease_angle": "30"})", "m.json#/crease_angle", "expected a number");
+  Collected c;
+  EXPECT_EQ(from_text(bad + R"(, "crease_angle": 0})", &c).crease_angle, 0.0);
+  EXPECT_TRUE(c.warnings.empty());  // a known member: no warning
+}
 }  // namespace
 }  // namespace faisceau

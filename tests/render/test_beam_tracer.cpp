@@ -126,13 +126,13 @@ TEST(BeamTracer, AtMaxSubOneItIsATracerOfPixelCorners) {
   const BeamTraceResult r = beamtrace(scene, ShadingMode::flat, 1, W, H);
   // The reference: one ray per pixel corner and per pixel centre.
   const RayTracer tracer(scene, ShadingMode::flat);
-  RayTracer::Caster caster(tracer);
+  RayTracer::Caster caster(tracer, true, 16);
   std::vector<PathVertex> path;
   std::vector<glm::dvec3> corner((W + 1) * (H + 1));
   std::vector<int> face((W + 1) * (H + 1));
   for (int y = 0; y <= H; ++y)
     for (int x = 0; x <= W; ++x) {
-      corner[y * (W + 1) + x] = caster.sample(W, H, {x, y}, &path);
+      corner[y * (W + 1) + x] = caster.sample(W, H, {x, y}, 0, &path);
       face[y * (W + 1) + x] = path.front().face;
     }
   int four = 0, five = 0;
@@ -141,7 +141,7 @@ TEST(BeamTracer, AtMaxSubOneItIsATracerOfPixelCorners) {
       const int k[4] = {y * (W + 1) + x, y * (W + 1) + x + 1, (y + 1) * (W + 1) + x + 1, (y + 1) * (W + 1) + x};
       const glm::dvec3 sum = corner[k[0]] + corner[k[1]] + corner[k[2]] + corner[k[3]];
       const glm::dvec3 mean = sum / 4.0;
-      const glm::dvec3 limit = sum / 8.0 + caster.sample(W, H, {x + 0.5, y + 0.5}, nullptr) / 2.0;
+      const glm::dvec3 limit = sum / 8.0 + caster.sample(W, H, {x + 0.5, y + 0.5}, 0, nullptr) / 2.0;
       const glm::dvec3 got = r.image.at(x, y);
       const bool is_mean = glm::length(got - mean) < 1e-12, is_limit = glm::length(got - limit) < 1e-12;
       EXPECT_TRUE(is_mean || is_limit) << "pixel " << x << "," << y;
@@ -196,6 +196,28 @@ TEST(BeamTracer, TheImageDoesNotDependOnTheThreadCount) {
       EXPECT_EQ(one.stats.uniform, more.stats.uniform);
     }
   }
+}
+
+TEST(BeamTracer, SphericalLightsGoToRaysTheSameOnAnyThreadCount) {
+  // The Cornell box's lamp as a sphere of radius 30: its penumbra is
+  // sampled by the caster (16 rays a point), seeded by each ray's lattice
+  // point, so the image does not depend on which thread casts what.
+  Scene scene = load(test::data_path("scenes/cornell-box.json"));
+  ASSERT_EQ(scene.lights.size(), 1u);
+  scene.lights[0].radius = 30;
+  const BeamTraceResult one = beamtrace(scene, ShadingMode::lit, 4, 64, 64, 1);
+  const BeamTraceResult three = beamtrace(scene, ShadingMode::lit, 4, 64, 64, 3);
+  EXPECT_TRUE(one.image.pixels == three.image.pixels);
+  RaytraceSettings many;
+  many.width = many.height = 64;
+  many.spp = 256;
+  const Image reference = RayTracer(scene, ShadingMode::lit).render(many).image;
+  const ImageError e = error_of(one.image, reference);
+  EXPECT_LT(e.rmse, 0.01);
+  // Windows the sphere lights are not proven uniform: more go to the limit
+  // than with the point light.
+  scene.lights[0].radius = 0;
+  EXPECT_GT(one.stats.limit, beamtrace(scene, ShadingMode::lit, 4, 64, 64, 1).stats.limit);
 }
 
 std::string num(double x) {
@@ -279,7 +301,9 @@ TEST(BeamTracer, AConvexOccludersShadowIsProvenHidden) {
   EXPECT_LT(glm::length(r.image.at(20, 32) - shadowed), 1e-12);  // x in [-1.5, -1.375]: shadowed, not behind the square
   // Edges only are split: the limit windows are a small share of the 64 x 64 x 64 sub-pixels.
   EXPECT_LT(double(r.stats.limit), 0.03 * 64 * 64 * 64);
-  const Image reference = RayTracer(scene, ShadingMode::lit).render({64, 64, 256, 0, 2, nullptr}).image;
+  RaytraceSettings many;
+  many.spp = 256;
+  const Image reference = RayTracer(scene, ShadingMode::lit).render(many).image;
   EXPECT_LT(error_of(r.image, reference).rmse, 0.004);
 }
 
