@@ -1,5 +1,5 @@
 // faisceau beamtrace SCENE -o OUT.png|OUT.pfm [--max-sub N] [--shading flat|lit]:
-// the pyramidal beam tracer of the thesis (CONTRACT.md sections 2 and 6;
+// the pyramidal beam tracer of the thesis (docs/cli.md;
 // render/beam_tracer.h).
 #include <chrono>
 #include <cinttypes>

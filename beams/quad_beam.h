@@ -1,5 +1,5 @@
-// The four-sided beams of the pyramidal beam tracer (SEED-NOTES section 2;
-// thesis ch. 3): the sight lines through the four corners of a screen
+// The four-sided beams of the pyramidal beam tracer (the thesis, ch. 2-3):
+// the sight lines through the four corners of a screen
 // rectangle, or the lines from a light to the four corner hits of such a
 // beam on a face, closed at a face's plane; and Rule 1 — a plane with the
 // whole beam on one side and the whole face on the other shows the face

@@ -1,4 +1,4 @@
-// The pyramidal beam tracer (SEED-NOTES section 2; thesis ch. 2-3): beams
+// The pyramidal beam tracer (thesis ch. 2-3; docs/cli.md): beams
 // from the eye find where a pixel's content may not be uniform, and rays
 // are spent there only.
 //
