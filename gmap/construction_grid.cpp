@@ -1,6 +1,7 @@
 #include "gmap/construction_grid.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace faisceau {
 
@@ -22,8 +23,13 @@ ConstructionGrid::ConstructionGrid(double width, double height, std::vector<glm:
   points.erase(std::unique(points.begin(), points.end()), points.end());
   nodes_.push_back({0, 0, width, height});
   max_depth = std::clamp(max_depth, 0, 40);
-  split(0, points, 0, points.size(), std::max<std::size_t>(max_points, 1), std::clamp(min_depth, 0, max_depth),
-        max_depth);
+  min_depth_ = std::clamp(min_depth, 0, max_depth);
+  split(0, points, 0, points.size(), std::max<std::size_t>(max_points, 1), min_depth_, max_depth);
+  // A node too small to halve stops short (a screen narrower than 2^-depth px).
+  for (const Cell& c : cells_)
+    while (min_depth_ > 0 && (c.x1 - c.x0 > width / std::ldexp(1.0, min_depth_) ||
+                              c.y1 - c.y0 > height / std::ldexp(1.0, min_depth_)))
+      --min_depth_;
 }
 
 void ConstructionGrid::split(std::size_t node, std::vector<glm::dvec2>& points, std::size_t begin, std::size_t end,

@@ -38,6 +38,9 @@ class ConstructionGrid {
                    int min_depth = 5, int max_depth = 14);
 
   double width() const { return width_; }
+  // Every leaf is at least this deep: the lines at x = k·width / 2^d and
+  // y = k·height / 2^d for d up to it cross the whole screen.
+  int min_depth() const { return min_depth_; }
   double height() const { return height_; }
   const std::vector<Cell>& cells() const { return cells_; }
   // The split lines, every one from side to side of the node it splits.
@@ -59,6 +62,7 @@ class ConstructionGrid {
   void split(std::size_t node, std::vector<glm::dvec2>& points, std::size_t begin, std::size_t end,
              std::size_t max_points, int min_depth, int depth);
   double width_, height_;
+  int min_depth_ = 0;
   std::vector<Node> nodes_;
   std::vector<Cell> cells_;
   std::vector<Line> lines_;

@@ -28,6 +28,9 @@ class LineFacts {
   void add(const ExactPoint2& p, const Line_2& l) {
     if (facts_.insert({p.rep().id(), l.rep().id()}).second) kept_.emplace_back(p, l);
   }
+  void merge(const LineFacts& other) {
+    for (const auto& [p, l] : other.kept_) add(p, l);
+  }
   bool on(const ExactPoint2& p, const Line_2& l) const {
     return !facts_.empty() && facts_.count({p.rep().id(), l.rep().id()}) > 0;
   }

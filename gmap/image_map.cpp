@@ -1,6 +1,7 @@
 #include "gmap/image_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -19,6 +20,7 @@
 
 #include "gmap/construction_grid.h"
 #include "gmap/image_arrangement.h"
+#include "gmap/parallel.h"
 
 namespace faisceau {
 namespace {
@@ -129,14 +131,19 @@ class GridLocator {
 
   GridLocator(Arrangement& arr, const Bookkeeper& book) : arr_(&arr), book_(&book) {}
 
-  // The grid's corners, once its lines are in the map: every vertex then
-  // in the map is one (all at double coordinates).
-  void reset(const ConstructionGrid& grid) {
+  // The grid's corners, once its lines are in the map: the vertices at
+  // double coordinates (the grid's, and any that happen to be there).
+  // Points are looked for in the cells of the box x0..x1, y0..y1 (a tile).
+  void reset(const ConstructionGrid& grid, double x0, double y0, double x1, double y1) {
     grid_ = &grid;
+    box_ = {x0, y0, x1, y1};
     corners_.clear();
-    for (auto v = arr_->vertices_begin(); v != arr_->vertices_end(); ++v)
-      corners_.emplace(std::make_pair(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())), v);
+    for (auto v = arr_->vertices_begin(); v != arr_->vertices_end(); ++v) {
+      const auto x = CGAL::to_interval(v->point().x()), y = CGAL::to_interval(v->point().y());
+      if (x.first == x.second && y.first == y.second) corners_.emplace(std::make_pair(x.first, y.first), v);
+    }
   }
+  void reset(const ConstructionGrid& grid) { reset(grid, 0, 0, grid.width(), grid.height()); }
 
   // A vertex near the points to come (the other end of the segment being
   // inserted): the search starts around it, then around the grid corner.
@@ -198,7 +205,9 @@ class GridLocator {
  private:
   // The corner of p's grid cell nearest to p.
   Vertex_handle corner(const ExactPoint2& p) const {
-    const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y());
+    // Inside the box: a point on its right or upper side is in a cell of it.
+    const double x = std::clamp(CGAL::to_double(p.x()), box_.x0, std::nextafter(box_.x1, box_.x0));
+    const double y = std::clamp(CGAL::to_double(p.y()), box_.y0, std::nextafter(box_.y1, box_.y0));
     const ConstructionGrid::Cell& c = grid_->cells()[grid_->cell_at(x, y)];
     const double cx = x - c.x0 < c.x1 - x ? c.x0 : c.x1, cy = y - c.y0 < c.y1 - y ? c.y0 : c.y1;
     const auto it = corners_.find({cx, cy});
@@ -214,6 +223,7 @@ class GridLocator {
   Arrangement* arr_;
   const Bookkeeper* book_;
   const ConstructionGrid* grid_ = nullptr;
+  ConstructionGrid::Cell box_{0, 0, 0, 0};
   std::unordered_map<std::pair<double, double>, Vertex_handle, PairHash> corners_;
 };
 
@@ -312,6 +322,27 @@ struct ImageMap::Impl {
   using Ring = ImageMap::Ring;
   using Shape = std::vector<Ring>;  // rings with the shape on their left
   Impl(int width, int height) : grid(width, height) {}
+
+  // The rectangle of corners c (counter-clockwise) as fixed edges around
+  // background, the outside around it.
+  void frame(const std::array<ExactPoint2, 4>& c) {
+    arr.unbounded_face()->set_data(kOutside);
+    std::vector<Segment> border;
+    for (int k = 0; k < 4; ++k) border.emplace_back(c[k], c[(k + 1) % 4]);
+    CGAL::insert(arr, border.begin(), border.end());
+    for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+      if (!f->is_unbounded()) f->set_data(kBackground);
+  }
+  // Fixed lines (the construction grid's), by one sweep; their
+  // coordinates are doubles (exact).
+  void fix_lines(const std::vector<ConstructionGrid::Line>& grid_lines) {
+    std::vector<Segment> segments;
+    for (const ConstructionGrid::Line& l : grid_lines)
+      segments.emplace_back(ExactPoint2(l.x0, l.y0), ExactPoint2(l.x1, l.y1));
+    CGAL::insert(arr, segments.begin(), segments.end());
+    for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
+  }
   LineFacts facts;  // points known on lines (SegmentTraits reads them)
   SegmentTraits traits{&facts};
   Arrangement arr{&traits};
@@ -712,18 +743,7 @@ struct ImageMap::Impl {
 
 ImageMap::ImageMap(int width, int height)
     : impl_(std::make_unique<Impl>(width, height)), width_(width), height_(height) {
-  Arrangement& arr = impl_->arr;
-  arr.unbounded_face()->set_data(kOutside);
-  std::vector<Segment> border;
-  const ExactFT w(width), h(height);
-  border.emplace_back(ExactPoint2(0, 0), ExactPoint2(w, 0));
-  border.emplace_back(ExactPoint2(w, 0), ExactPoint2(w, h));
-  border.emplace_back(ExactPoint2(w, h), ExactPoint2(0, h));
-  border.emplace_back(ExactPoint2(0, h), ExactPoint2(0, 0));
-  CGAL::insert(arr, border.begin(), border.end());
-  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
-  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-    if (!f->is_unbounded()) f->set_data(kBackground);
+  impl_->frame({ExactPoint2(0, 0), ExactPoint2(width, 0), ExactPoint2(width, height), ExactPoint2(0, height)});
   impl_->locator.reset(impl_->grid);
 }
 
@@ -741,13 +761,7 @@ void ImageMap::set_grid(ConstructionGrid grid) {
   CGAL_precondition(counters_.paints == 0);
   CGAL_precondition(grid.width() == width_ && grid.height() == height_);
   impl_->grid = std::move(grid);
-  Arrangement& arr = impl_->arr;
-  // The grid lines, by one sweep; their coordinates are doubles (exact).
-  std::vector<Segment> lines;
-  for (const ConstructionGrid::Line& l : impl_->grid.lines())
-    lines.emplace_back(ExactPoint2(l.x0, l.y0), ExactPoint2(l.x1, l.y1));
-  CGAL::insert(arr, lines.begin(), lines.end());
-  for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
+  impl_->fix_lines(impl_->grid.lines());
   impl_->locator.reset(impl_->grid);
 }
 
@@ -813,6 +827,369 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compa
   }, counters_, crossings_);
 }
 
+namespace {
+// The first batch on a fresh map whose construction grid reaches depth 2
+// (the primary view's) is painted in 4 x 4 tiles: the grid's lines of
+// depth 0 and 1 cut the screen there, and no face of the map crosses them,
+// so each tile is an arrangement of its own, painted on its own thread,
+// and the tiles joined along those lines are the map one arrangement
+// would have made. The tiles do not depend on the thread count.
+constexpr int kTileDepth = 2;
+constexpr int kTileSide = 1 << kTileDepth;
+
+ExactFT coordinate(const ExactPoint2& p, int axis) { return axis == 0 ? p.x() : p.y(); }
+
+// Splits convex rings along axis-parallel lines at double coordinates. A
+// point where an edge crosses a line is made once per edge and line, so
+// that the parts on both sides, and a neighbouring polygon's parts along a
+// shared edge, share its object (no exact test finds them equal later).
+class RingSplitter {
+ public:
+  using Points = std::vector<ExactPoint2>;
+  // The parts of `ring` with coordinate `axis` at most and at least c, in
+  // its orientation; a part of fewer than 3 corners (the ring touching the
+  // line) is left empty.
+  void split(const Points& ring, int axis, double c, Points& below, Points& above) {
+    below.clear();
+    above.clear();
+    const std::size_t n = ring.size();
+    double lo = INFINITY, hi = -INFINITY;
+    for (const ExactPoint2& p : ring) {
+      const auto i = CGAL::to_interval(coordinate(p, axis));
+      lo = std::min(lo, i.first);
+      hi = std::max(hi, i.second);
+    }
+    if (hi < c || lo > c) {  // wholly on one side, as intervals show
+      (hi < c ? below : above) = ring;
+      return;
+    }
+    const ExactFT at(c);
+    side_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) side_[k] = CGAL::compare(coordinate(ring[k], axis), at);
+    for (std::size_t k = 0; k < n; ++k) {
+      const ExactPoint2 &p = ring[k], &q = ring[(k + 1) % n];
+      const CGAL::Comparison_result sp = side_[k], sq = side_[(k + 1) % n];
+      if (sp != CGAL::LARGER) below.push_back(p);
+      if (sp != CGAL::SMALLER) above.push_back(p);
+      if (sp != CGAL::EQUAL && sq != CGAL::EQUAL && sp != sq) {
+        const ExactPoint2 x = crossing(p, q, axis, c);
+        below.push_back(x);
+        above.push_back(x);
+      }
+    }
+    if (below.size() < 3) below.clear();
+    if (above.size() < 3) above.clear();
+  }
+
+ private:
+  struct Key {
+    SegmentKey edge;
+    int axis;
+    double c;
+    bool operator==(const Key& o) const { return edge == o.edge && axis == o.axis && c == o.c; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return SegmentKeyHash()(k.edge) ^ (std::hash<double>()(k.c) * 31 + std::size_t(k.axis));
+    }
+  };
+  // Where p-q crosses the line, made from the edge's lower end whichever
+  // way the ring runs (the points it joins stay alive in the rings split).
+  ExactPoint2 crossing(const ExactPoint2& p, const ExactPoint2& q, int axis, double c) {
+    const auto [it, added] = made_.try_emplace(Key{segment_key(p, q), axis, c});
+    if (added) {
+      const bool forward = CGAL::compare_xy(p, q) == CGAL::SMALLER;
+      const ExactPoint2& a = forward ? p : q;
+      const ExactPoint2& b = forward ? q : p;
+      const int other = 1 - axis;
+      const ExactFT t = (ExactFT(c) - coordinate(a, axis)) / (coordinate(b, axis) - coordinate(a, axis));
+      const ExactFT v = coordinate(a, other) + t * (coordinate(b, other) - coordinate(a, other));
+      it->second = axis == 0 ? ExactPoint2(ExactFT(c), v) : ExactPoint2(v, ExactFT(c));
+    }
+    return it->second;
+  }
+  std::vector<CGAL::Comparison_result> side_;
+  std::unordered_map<Key, ExactPoint2, KeyHash> made_;
+};
+
+// Union-find over point objects: equal points of different tiles become one.
+class PointMerger {
+ public:
+  const ExactPoint2& find(const ExactPoint2& p) const {
+    const ExactPoint2* r = &p;
+    for (auto it = to_.find(identity(*r)); it != to_.end(); it = to_.find(identity(*r))) r = &it->second;
+    return *r;
+  }
+  void unite(const ExactPoint2& keep, const ExactPoint2& drop) {
+    const ExactPoint2 &a = find(keep), &b = find(drop);
+    if (!a.rep().identical(b.rep())) to_.emplace(identity(b), a);
+  }
+  bool empty() const { return to_.empty(); }
+
+ private:
+  std::unordered_map<std::ptrdiff_t, ExactPoint2> to_;
+};
+}  // namespace
+
+// The tiled first batch (see kTileDepth): returns the joined map.
+struct ImageMap::Tiled {
+  struct Tile {
+    double x0, y0, x1, y1;
+    std::unique_ptr<Impl> map;
+    std::vector<Impl::Shape> shapes;
+    std::vector<std::size_t> index;  // the batch's polygon each shape is a part of
+    Counters counters;
+    std::set<std::pair<int, int>> crossings;
+    bool changed = false;
+  };
+
+  static bool applies(const Impl& m, std::size_t paints) {
+    if (paints > 0 || m.grid.min_depth() < kTileDepth) return false;
+    for (auto f = m.arr.faces_begin(); f != m.arr.faces_end(); ++f)
+      if (!f->is_unbounded() && f->data() != kBackground) return false;
+    return true;
+  }
+
+  // The polygons' parts in tile row j, column i (index j * side + i).
+  static void cut(const std::vector<Impl::Shape>& polygons, double width, double height, std::vector<Tile>& tiles) {
+    RingSplitter splitter;
+    RingSplitter::Points rest, part, strip, below, above;
+    for (std::size_t k = 0; k < polygons.size(); ++k) {
+      rest = polygons[k][0].points;
+      for (int i = 0; i < kTileSide && !rest.empty(); ++i) {
+        if (i + 1 < kTileSide) {
+          splitter.split(rest, 0, width * (i + 1) / kTileSide, strip, above);
+          rest.swap(above);
+        } else {
+          strip.swap(rest);
+          rest.clear();
+        }
+        for (int j = 0; j < kTileSide && !strip.empty(); ++j) {
+          if (j + 1 < kTileSide) {
+            splitter.split(strip, 1, height * (j + 1) / kTileSide, below, above);
+            strip.swap(above);
+          } else {
+            below.swap(strip);
+            strip.clear();
+          }
+          if (below.empty()) continue;
+          Tile& t = tiles[std::size_t(j * kTileSide + i)];
+          t.shapes.push_back({Ring{below, {}}});
+          t.index.push_back(k);
+        }
+      }
+    }
+  }
+
+  // Paints `polygons` (counter-clockwise) into the fresh map `m` in tiles
+  // on `threads` threads; m becomes the joined map.
+  static bool paint(std::unique_ptr<Impl>& m, const std::vector<Impl::Shape>& polygons, const BatchCompare& compare,
+                    int threads, Counters& counters, std::set<std::pair<int, int>>& crossings) {
+    const double width = m->grid.width(), height = m->grid.height();
+    // The tiles' corners, one object each, shared by the tiles around them.
+    std::vector<ExactPoint2> corner;
+    for (int j = 0; j <= kTileSide; ++j)
+      for (int i = 0; i <= kTileSide; ++i)
+        corner.emplace_back(width * i / kTileSide, height * j / kTileSide);
+    const auto corner_at = [&](int i, int j) -> const ExactPoint2& {
+      return corner[std::size_t(j * (kTileSide + 1) + i)];
+    };
+    std::vector<Tile> tiles(kTileSide * kTileSide);
+    for (int j = 0; j < kTileSide; ++j)
+      for (int i = 0; i < kTileSide; ++i) {
+        Tile& t = tiles[std::size_t(j * kTileSide + i)];
+        t.x0 = width * i / kTileSide, t.x1 = width * (i + 1) / kTileSide;
+        t.y0 = height * j / kTileSide, t.y1 = height * (j + 1) / kTileSide;
+      }
+    cut(polygons, width, height, tiles);
+    parallel_for(tiles.size(), threads, [&](std::size_t n) {
+      Tile& t = tiles[n];
+      const int i = int(n) % kTileSide, j = int(n) / kTileSide;
+      t.map = std::make_unique<Impl>(int(width), int(height));
+      Impl& tm = *t.map;
+      tm.grid = m->grid;
+      tm.frame({corner_at(i, j), corner_at(i + 1, j), corner_at(i + 1, j + 1), corner_at(i, j + 1)});
+      std::vector<ConstructionGrid::Line> inside;
+      for (const ConstructionGrid::Line& l : tm.grid.lines()) {
+        const bool vertical = l.x0 == l.x1;
+        if (vertical ? l.x0 > t.x0 && l.x0 < t.x1 && l.y0 >= t.y0 && l.y1 <= t.y1
+                     : l.y0 > t.y0 && l.y0 < t.y1 && l.x0 >= t.x0 && l.x1 <= t.x1)
+          inside.push_back(l);
+      }
+      tm.fix_lines(inside);
+      tm.locator.reset(tm.grid, t.x0, t.y0, t.x1, t.y1);
+      if (t.shapes.empty()) return;
+      t.changed = tm.paint_shapes(t.shapes, [&](std::size_t k, int existing) { return compare(t.index[k], existing); },
+                                  t.counters, t.crossings);
+    });
+    m = join(tiles, corner, std::move(m->grid));
+    bool changed = false;
+    for (const Tile& t : tiles) {
+      changed |= t.changed;
+      counters.cut_segments += t.counters.cut_segments;
+      counters.depth_splits += t.counters.depth_splits;
+      counters.faces_relabelled += t.counters.faces_relabelled;
+      counters.edges_removed += t.counters.edges_removed;
+      m->locator.points += t.map->locator.points;
+      m->locator.faces_visited += t.map->locator.faces_visited;
+      m->locator.edges_tested += t.map->locator.edges_tested;
+      crossings.insert(t.crossings.begin(), t.crossings.end());
+    }
+    return changed;
+  }
+
+  // The tiles' arrangements as one: their inner edges as they are, each
+  // tile side the points of both tiles along it, then one sweep of curves
+  // that do not cross.
+  static std::unique_ptr<Impl> join(std::vector<Tile>& tiles, const std::vector<ExactPoint2>& corner,
+                                    ConstructionGrid grid) {
+    const double width = grid.width(), height = grid.height();
+    auto whole = std::make_unique<Impl>(int(width), int(height));
+    whole->grid = std::move(grid);
+    // Each tile's border from its lower-left corner, counter-clockwise,
+    // cut at its corners: sides bottom, right, top, left.
+    const auto sides_of = [&](const Tile& t, std::size_t n) {
+      const int i = int(n) % kTileSide, j = int(n) / kTileSide;
+      const ExactPoint2* c[4] = {&corner[std::size_t(j * (kTileSide + 1) + i)],
+                                 &corner[std::size_t(j * (kTileSide + 1) + i + 1)],
+                                 &corner[std::size_t((j + 1) * (kTileSide + 1) + i + 1)],
+                                 &corner[std::size_t((j + 1) * (kTileSide + 1) + i)]};
+      std::vector<ExactPoint2> ring;  // clockwise: the outside's hole
+      auto h = *t.map->arr.unbounded_face()->inner_ccbs_begin();
+      const auto first = h;
+      do ring.push_back(h->source()->point());
+      while (++h != first);
+      std::reverse(ring.begin(), ring.end());
+      const auto start = std::find_if(ring.begin(), ring.end(), [&](const ExactPoint2& p) {
+        return p.rep().identical(c[0]->rep());
+      });
+      CGAL_assertion(start != ring.end());
+      std::rotate(ring.begin(), start, ring.end());
+      ring.push_back(ring.front());
+      std::array<std::vector<ExactPoint2>, 4> sides;
+      int s = 0;
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        sides[std::size_t(s)].push_back(ring[k]);
+        if (k > 0 && s < 3 && ring[k].rep().identical(c[s + 1]->rep())) sides[std::size_t(++s)].push_back(ring[k]);
+      }
+      return sides;
+    };
+    std::vector<std::array<std::vector<ExactPoint2>, 4>> sides(tiles.size());
+    for (std::size_t n = 0; n < tiles.size(); ++n) sides[n] = sides_of(tiles[n], n);
+
+    PointMerger merger;
+    std::vector<Segment> segments;
+    std::unordered_map<SegmentKey, bool, SegmentKeyHash> fixed;
+    // Side s of tile n lies on grid line `axis` = c; a seam's points are
+    // both tiles' (the lower or left tile's side, the other's reversed),
+    // merged in order along the line.
+    const auto lay = [&](const std::vector<ExactPoint2>& points, int axis, double c) {
+      const Exact::Line_2 line = axis == 0 ? Exact::Line_2(ExactPoint2(c, 0), ExactPoint2(c, 1))
+                                           : Exact::Line_2(ExactPoint2(0, c), ExactPoint2(1, c));
+      for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+        const ExactPoint2 &a = merger.find(points[k]), &b = merger.find(points[k + 1]);
+        segments.push_back(Impl::on(line, a, b));
+        fixed[segment_key(a, b)] = true;
+      }
+    };
+    const auto merged = [&](const std::vector<ExactPoint2>& a, std::vector<ExactPoint2> b, int along) {
+      std::reverse(b.begin(), b.end());
+      std::vector<ExactPoint2> out;
+      std::size_t i = 0, k = 0;
+      while (i < a.size() || k < b.size()) {
+        if (k == b.size() || (i < a.size() && a[i].rep().identical(b[k].rep()))) {
+          if (k < b.size()) ++k;
+          out.push_back(a[i++]);
+          continue;
+        }
+        if (i == a.size()) {
+          out.push_back(b[k++]);
+          continue;
+        }
+        const CGAL::Comparison_result r = CGAL::compare(coordinate(a[i], along), coordinate(b[k], along));
+        if (r == CGAL::EQUAL) {
+          merger.unite(a[i], b[k++]);
+          out.push_back(a[i++]);
+        } else if (r == CGAL::SMALLER) {
+          out.push_back(a[i++]);
+        } else {
+          out.push_back(b[k++]);
+        }
+      }
+      return out;
+    };
+    for (int j = 0; j < kTileSide; ++j)
+      for (int i = 0; i < kTileSide; ++i) {
+        const std::size_t n = std::size_t(j * kTileSide + i);
+        const Tile& t = tiles[n];
+        // Bottom and left: the screen's border, or laid with the tile below or to the left.
+        if (j == 0) lay(sides[n][0], 1, t.y0);
+        if (i == 0) {
+          std::vector<ExactPoint2> up(sides[n][3].rbegin(), sides[n][3].rend());
+          lay(up, 0, t.x0);
+        }
+        // Right and top: the border, or the seam with the next tile.
+        if (i + 1 < kTileSide) lay(merged(sides[n][1], sides[n + 1][3], 1), 0, t.x1);
+        else lay(sides[n][1], 0, t.x1);
+        if (j + 1 < kTileSide) {
+          std::vector<ExactPoint2> left_to_right(sides[n][2].rbegin(), sides[n][2].rend());
+          std::vector<ExactPoint2> above = sides[n + kTileSide][0];
+          std::reverse(above.begin(), above.end());
+          lay(merged(left_to_right, above, 0), 1, t.y1);
+        } else {
+          std::vector<ExactPoint2> left_to_right(sides[n][2].rbegin(), sides[n][2].rend());
+          lay(left_to_right, 1, t.y1);
+        }
+      }
+    // Inner edges, their faces' labels by directed endpoint objects.
+    std::unordered_map<SegmentKey, int, SegmentKeyHash> left_label;  // (source, target) -> the face on its left
+    std::vector<ExactPoint2> isolated;
+    for (Tile& t : tiles) {
+      Arrangement& arr = t.map->arr;
+      for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+        const Halfedge_handle h = e;
+        if (h->face()->is_unbounded() || h->twin()->face()->is_unbounded()) continue;
+        const ExactPoint2 &a = merger.find(h->source()->point()), &b = merger.find(h->target()->point());
+        segments.push_back(Impl::on(h->curve().line(), a, b));
+        fixed[segment_key(a, b)] = h->data().fixed;
+        left_label[{identity(a), identity(b)}] = h->face()->data();
+        left_label[{identity(b), identity(a)}] = h->twin()->face()->data();
+      }
+      for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v)
+        if (v->is_isolated()) isolated.push_back(merger.find(v->point()));
+      for (const auto& [key, line] : t.map->lines) whole->lines.emplace(key, line);
+      whole->anchors.insert(whole->anchors.end(), t.map->anchors.begin(), t.map->anchors.end());
+      whole->facts.merge(t.map->facts);
+    }
+    Arrangement& arr = whole->arr;
+    arr.unbounded_face()->set_data(kOutside);
+    CGAL::insert_non_intersecting_curves(arr, segments.begin(), segments.end());
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      const auto it = fixed.find(segment_key(e->source()->point(), e->target()->point()));
+      CGAL_assertion(it != fixed.end());
+      const EdgeData data{it != fixed.end() && it->second};
+      e->set_data(data);
+      e->twin()->set_data(data);
+    }
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+      if (f->is_unbounded()) continue;
+      int label = kBackground;
+      bool found = false;
+      auto c = f->outer_ccb();
+      const auto first = c;
+      do {
+        const auto it = left_label.find({identity(c->source()->point()), identity(c->target()->point())});
+        if (it != left_label.end()) label = it->second, found = true;
+      } while (!found && ++c != first);
+      CGAL_assertion(found);
+      f->set_data(label);
+    }
+    whole->locator.reset(whole->grid);
+    for (const ExactPoint2& p : isolated) CGAL::insert_point(arr, p, whole->locator);
+    return whole;
+  }
+};
+
 bool ImageMap::paint_batch(const std::vector<std::vector<ExactPoint2>>& input, const BatchCompare& compare) {
   if (input.empty()) return false;
   if (paint_recorder())
@@ -823,6 +1200,8 @@ bool ImageMap::paint_batch(const std::vector<std::vector<ExactPoint2>>& input, c
   std::vector<Impl::Shape> polygons;
   polygons.reserve(input.size());
   for (const auto& p : input) polygons.push_back({counter_clockwise(p)});
+  if (Tiled::applies(m, counters_.paints - input.size()))
+    return Tiled::paint(impl_, polygons, compare, threads_, counters_, crossings_);
   return m.paint_shapes(polygons, compare, counters_, crossings_);
 }
 

@@ -63,6 +63,9 @@ class ImageMap {
   // polygon: their edges enter the map in one plane sweep, and each face
   // is relabelled once. Returns true when some part of the map changed
   // label.
+  // The first batch into a fresh map whose construction grid is at least
+  // two levels deep is painted in 4 x 4 tiles on set_threads() threads
+  // (`compare` is then called from several at once): the same map.
   using BatchCompare = std::function<Comparison(std::size_t polygon, int existing_label)>;
   bool paint_batch(const std::vector<std::vector<ExactPoint2>>& polygons, const BatchCompare& compare);
 
@@ -134,6 +137,9 @@ class ImageMap {
   void set_grid(ConstructionGrid grid);
   const ConstructionGrid& grid() const;
 
+  // Threads for painting in tiles (paint_batch); the map does not depend on it.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+
   // Gives each face thinner than `width` on average (area below width x
   // perimeter, in doubles: a threshold, not a decision of visibility) the
   // label of the neighbour it shares the longest boundary with (never the
@@ -186,8 +192,9 @@ class ImageMap {
   struct Impl;
 
  private:
+  struct Tiled;
   std::unique_ptr<Impl> impl_;
-  int width_ = 1, height_ = 1;
+  int width_ = 1, height_ = 1, threads_ = 1;
   Counters counters_;
   std::set<std::pair<int, int>> crossings_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -312,7 +313,9 @@ class Pipeline {
   // Face f's plane, built when first compared (most pieces are hidden by
   // a beam before any comparison needs it), kept by face: a few hundred of
   // a scene's faces, not a slot for each.
+  // (Batch comparisons ask from several threads: gmap/image_map.h.)
   const FacePlane& plane(int f) {
+    const std::lock_guard<std::mutex> lock(planes_mutex_);
     auto it = planes_.find(f);
     if (it == planes_.end()) {
       const Face& face = scene_.faces[f];
@@ -678,12 +681,16 @@ class Pipeline {
     std::vector<std::vector<ExactPoint2>> polygons;
     polygons.reserve(batch_.size());
     for (const int i : batch_) polygons.push_back(pieces_[i].screen);
+    // The comparisons may run on several threads at once (tiles of the
+    // map): labels are made before, each beam once.
+    std::vector<int> label(batch_.size());
+    for (std::size_t k = 0; k < batch_.size(); ++k) label[k] = label_of(pieces_[batch_[k]].face);
     std::vector<std::unique_ptr<Beam>> beams(batch_.size());
-    std::vector<Vec3> corners;
+    std::vector<std::once_flag> beam_made(batch_.size());
     map_.paint_batch(polygons, [&](std::size_t k, int existing) {
       const int i = batch_[k];
       ImageMap::Comparison c;
-      c.label = label_of(pieces_[i].face);
+      c.label = label[k];
       if (existing == view_.target()) return c;  // nearer
       const Label& other = labels_[existing];
       if (existing < 0 || other.parent != view_.parent || other.event != view_.event) {
@@ -695,8 +702,9 @@ class Pipeline {
       // seen, one wholly beyond it farther; only a face across the plane
       // needs the line of equal depth.
       const Piece& p = pieces_[i];
-      if (!beams[k]) beams[k] = std::make_unique<Beam>(camera_, p.corners);
+      std::call_once(beam_made[k], [&] { beams[k] = std::make_unique<Beam>(camera_, p.corners); });
       const Face& of = scene_.faces[other.face];
+      thread_local std::vector<Vec3> corners;
       corners.clear();
       for (std::uint32_t n = 0; n < of.corner_count; ++n) corners.push_back(scene_.corner(of, n));
       const DepthSide side = beams[k]->depth_of(corners.data(), of.corner_count);
@@ -784,6 +792,7 @@ class Pipeline {
   LabelTable& labels_;
   VisibilityStats& stats_;
   bool quiet_;
+  std::mutex planes_mutex_;
   std::unordered_map<int, FacePlane> planes_;
   std::vector<Piece> pieces_;
   std::vector<int> order_;
@@ -1189,6 +1198,7 @@ DirectVisibility compute_direct_visibility(const SceneMap& scene, int width, int
   out.kernel = options.kernel;
   out.shadows = options.shadows;
   out.crease_angle = options.crease_angle;
+  out.map.set_threads(options.threads);
   Effects(scene, width, height, out, options.quiet, options.threads).run();
   return out;
 }
