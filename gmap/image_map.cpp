@@ -828,14 +828,14 @@ bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compa
 }
 
 namespace {
-// The first batch on a fresh map whose construction grid reaches depth 2
-// (the primary view's) is painted in 4 x 4 tiles: the grid's lines of
-// depth 0 and 1 cut the screen there, and no face of the map crosses them,
-// so each tile is an arrangement of its own, painted on its own thread,
-// and the tiles joined along those lines are the map one arrangement
-// would have made. The tiles do not depend on the thread count.
+// Tiles (ImageMap::paint_tiles): the construction grid's lines of depth 0
+// and 1 cut the screen along their sides, and no face of the map crosses
+// them, so each tile is an arrangement of its own, painted on its own
+// thread, and the tiles joined along those lines are the map one
+// arrangement would have made.
 constexpr int kTileDepth = 2;
-constexpr int kTileSide = 1 << kTileDepth;
+constexpr int kTileSide = ImageMap::kTileSide;
+static_assert(kTileSide == 1 << kTileDepth);
 
 ExactFT coordinate(const ExactPoint2& p, int axis) { return axis == 0 ? p.x() : p.y(); }
 
@@ -931,7 +931,7 @@ class PointMerger {
 };
 }  // namespace
 
-// The tiled first batch (see kTileDepth): returns the joined map.
+// Painting in tiles, and joining them.
 struct ImageMap::Tiled {
   struct Tile {
     double x0, y0, x1, y1;
@@ -950,11 +950,19 @@ struct ImageMap::Tiled {
     return true;
   }
 
-  // The polygons' parts in tile row j, column i (index j * side + i).
-  static void cut(const std::vector<Impl::Shape>& polygons, double width, double height, std::vector<Tile>& tiles) {
+  // The parts of the polygons each tile lists, in tile row j, column i
+  // (index j * side + i), in its order.
+  static void cut(const std::vector<Impl::Shape>& polygons, const std::vector<std::vector<std::size_t>>& lists,
+                  double width, double height, std::vector<Tile>& tiles) {
     RingSplitter splitter;
-    RingSplitter::Points rest, part, strip, below, above;
+    RingSplitter::Points rest, strip, below, above;
+    // Each polygon's parts, by tile.
+    std::vector<std::vector<std::pair<int, RingSplitter::Points>>> parts(polygons.size());
+    std::vector<char> listed(polygons.size(), 0);
+    for (const auto& list : lists)
+      for (const std::size_t k : list) listed[k] = 1;
     for (std::size_t k = 0; k < polygons.size(); ++k) {
+      if (!listed[k]) continue;
       rest = polygons[k][0].points;
       for (int i = 0; i < kTileSide && !rest.empty(); ++i) {
         if (i + 1 < kTileSide) {
@@ -972,19 +980,24 @@ struct ImageMap::Tiled {
             below.swap(strip);
             strip.clear();
           }
-          if (below.empty()) continue;
-          Tile& t = tiles[std::size_t(j * kTileSide + i)];
-          t.shapes.push_back({Ring{below, {}}});
-          t.index.push_back(k);
+          if (!below.empty()) parts[k].emplace_back(j * kTileSide + i, below);
         }
       }
     }
+    for (std::size_t n = 0; n < tiles.size(); ++n)
+      for (const std::size_t k : lists[n])
+        for (const auto& [tile, ring] : parts[k])
+          if (tile == int(n)) {
+            tiles[n].shapes.push_back({Ring{ring, {}}});
+            tiles[n].index.push_back(k);
+          }
   }
 
   // Paints `polygons` (counter-clockwise) into the fresh map `m` in tiles
   // on `threads` threads; m becomes the joined map.
-  static bool paint(std::unique_ptr<Impl>& m, const std::vector<Impl::Shape>& polygons, const BatchCompare& compare,
-                    int threads, Counters& counters, std::set<std::pair<int, int>>& crossings) {
+  static bool paint(std::unique_ptr<Impl>& m, const std::vector<Impl::Shape>& polygons,
+                    const std::vector<std::vector<std::size_t>>& lists, const BatchCompare& compare, int threads,
+                    Counters& counters, std::set<std::pair<int, int>>& crossings) {
     const double width = m->grid.width(), height = m->grid.height();
     // The tiles' corners, one object each, shared by the tiles around them.
     std::vector<ExactPoint2> corner;
@@ -1001,7 +1014,7 @@ struct ImageMap::Tiled {
         t.x0 = width * i / kTileSide, t.x1 = width * (i + 1) / kTileSide;
         t.y0 = height * j / kTileSide, t.y1 = height * (j + 1) / kTileSide;
       }
-    cut(polygons, width, height, tiles);
+    cut(polygons, lists, width, height, tiles);
     parallel_for(tiles.size(), threads, [&](std::size_t n) {
       Tile& t = tiles[n];
       const int i = int(n) % kTileSide, j = int(n) / kTileSide;
@@ -1200,9 +1213,29 @@ bool ImageMap::paint_batch(const std::vector<std::vector<ExactPoint2>>& input, c
   std::vector<Impl::Shape> polygons;
   polygons.reserve(input.size());
   for (const auto& p : input) polygons.push_back({counter_clockwise(p)});
-  if (Tiled::applies(m, counters_.paints - input.size()))
-    return Tiled::paint(impl_, polygons, compare, threads_, counters_, crossings_);
   return m.paint_shapes(polygons, compare, counters_, crossings_);
+}
+
+ConstructionGrid::Cell ImageMap::tile(int n) const {
+  const double w = width_, h = height_;
+  const int i = n % kTileSide, j = n / kTileSide;
+  return {w * i / kTileSide, h * j / kTileSide, w * (i + 1) / kTileSide, h * (j + 1) / kTileSide};
+}
+
+bool ImageMap::tileable() const { return Tiled::applies(*impl_, counters_.paints); }
+
+bool ImageMap::paint_tiles(const std::vector<std::vector<ExactPoint2>>& input,
+                           const std::vector<std::vector<std::size_t>>& tiles, const BatchCompare& compare) {
+  CGAL_precondition(tileable() && tiles.size() == std::size_t(kTiles));
+  if (input.empty()) return false;
+  if (paint_recorder())
+    for (std::size_t k = 0; k < input.size(); ++k) paint_recorder()(input[k], compare(k, kBackground).label);
+  ++counters_.batches;
+  counters_.paints += input.size();
+  std::vector<Impl::Shape> polygons;
+  polygons.reserve(input.size());
+  for (const auto& p : input) polygons.push_back({counter_clockwise(p)});
+  return Tiled::paint(impl_, polygons, tiles, compare, threads_, counters_, crossings_);
 }
 
 bool ImageMap::paint_shapes(const std::vector<std::vector<Ring>>& shapes, const BatchCompare& compare) {

@@ -63,11 +63,25 @@ class ImageMap {
   // polygon: their edges enter the map in one plane sweep, and each face
   // is relabelled once. Returns true when some part of the map changed
   // label.
-  // The first batch into a fresh map whose construction grid is at least
-  // two levels deep is painted in 4 x 4 tiles on set_threads() threads
-  // (`compare` is then called from several at once): the same map.
   using BatchCompare = std::function<Comparison(std::size_t polygon, int existing_label)>;
   bool paint_batch(const std::vector<std::vector<ExactPoint2>>& polygons, const BatchCompare& compare);
+
+  // Tiles: 4 x 4 quarters of quarters of the screen, tile n = 4 row +
+  // column from the lower left. A fresh map (nothing painted, all
+  // background) whose construction grid is at least two levels deep is
+  // tileable: its grid's lines cut it along the tiles' sides, so that
+  // each tile can be an arrangement of its own.
+  static constexpr int kTileSide = 4, kTiles = kTileSide * kTileSide;
+  ConstructionGrid::Cell tile(int n) const;
+  bool tileable() const;
+  // Paints a tileable map tile by tile, on set_threads() threads (`compare`
+  // is then called from several at once), then joins the tiles: tile n
+  // takes the parts inside it of the polygons tiles[n] lists, in that
+  // order, as paint_batch would. The caller's comparisons must make the
+  // result independent of the order (the nearest face wins at every
+  // point), and list in each tile every polygon that shows there.
+  bool paint_tiles(const std::vector<std::vector<ExactPoint2>>& polygons,
+                   const std::vector<std::vector<std::size_t>>& tiles, const BatchCompare& compare);
 
   // A segment's supporting line as a map keeps it. Segments built on one
   // line object are collinear with no exact test, and their ends are known
@@ -137,7 +151,7 @@ class ImageMap {
   void set_grid(ConstructionGrid grid);
   const ConstructionGrid& grid() const;
 
-  // Threads for painting in tiles (paint_batch); the map does not depend on it.
+  // Threads for painting in tiles (paint_tiles); the map does not depend on it.
   void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
 
   // Gives each face thinner than `width` on average (area below width x

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <mutex>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -40,7 +39,7 @@ struct Piece {
   double farthest = 0;               // depth of the farthest corner (coverage)
   double depth_margin = 0;           // bounds the rounding error of both depths
   bool occludes = false;             // wholly beyond the near plane: a valid occluder
-  bool pending = false;              // `screen` not computed yet (the box is from doubles)
+  bool pending = false;              // `screen` made when first needed (ensure_screen; the box is from doubles)
 };
 
 // |x| + |y| + |z|: at least the length, with no square root (for margins).
@@ -194,9 +193,10 @@ std::vector<ExactPoint2> clip_to_convex(std::vector<ExactPoint2> poly, const std
 
 class Pipeline {
  public:
-  Pipeline(const Scene& scene, ImageMap& map, LabelTable& labels, View view, VisibilityStats& stats, bool quiet)
+  Pipeline(const Scene& scene, ImageMap& map, LabelTable& labels, View view, VisibilityStats& stats, bool quiet,
+           int threads)
       : scene_(scene), view_(std::move(view)), camera_(view_.camera), map_(map), labels_(labels), stats_(stats),
-        quiet_(quiet) {}
+        quiet_(quiet), threads_(threads) {}
 
   void run() {
     auto t = Clock::now();
@@ -208,9 +208,46 @@ class Pipeline {
     t = Clock::now();
     if (view_.parent < 0 && map_.counters().paints == 0) map_.set_grid(construction_grid());
     cell_farthest_.assign(map_.grid().cells().size(), -INFINITY);
-    cell_covered_.assign(map_.grid().cells().size(), false);
-    paint_all();
-    flush();
+    cell_covered_.assign(map_.grid().cells().size(), 0);
+    // The eye's view on several threads: the loop and the painting per
+    // tile of the map (ImageMap::paint_tiles), each tile's loop on the
+    // pieces that meet it. Beams and coverage cull what is hidden anywhere,
+    // and painting keeps the nearest face at every point whatever the
+    // order, so the map is the one the whole screen's loop gives.
+    if (view_.parent < 0 && threads_ > 1 && map_.tileable()) {
+      std::vector<Loop> loops;
+      std::size_t work = 0;
+      for (int n = 0; n < ImageMap::kTiles; ++n) {
+        loops.emplace_back(map_.tile(n), pieces_.size());
+        for (const Piece& p : pieces_) work += meets(p, loops.back().box);
+      }
+      Progress progress("map", "pieces in tiles", work, quiet_);
+      parallel_for(loops.size(), threads_, [&](std::size_t n) { paint_all(loops[n], progress); });
+      std::vector<std::vector<std::size_t>> tiles;
+      std::vector<int> painted;
+      std::vector<int> index(pieces_.size(), -1);  // piece -> its place in `painted`
+      for (Loop& loop : loops) {
+        add(stats_, loop.stats);
+        tiles.emplace_back();
+        for (const int i : loop.batch) {
+          if (index[std::size_t(i)] < 0) {
+            index[std::size_t(i)] = int(painted.size());
+            painted.push_back(i);
+          }
+          tiles.back().push_back(std::size_t(index[std::size_t(i)]));
+        }
+      }
+      flush(painted, &tiles);
+    } else {
+      Loop loop({0, 0, double(camera_.width()), double(camera_.height())}, pieces_.size());
+      {
+        Progress progress(view_.parent < 0 ? "map" : "map (through a mirror or glass)", "pieces", order_.size(),
+                          quiet_);
+        paint_all(loop, progress);
+      }
+      add(stats_, loop.stats);
+      flush(loop.batch, nullptr);
+    }
     stats_.seconds_paint += since(t);
   }
 
@@ -236,6 +273,32 @@ class Pipeline {
   }
 
  private:
+  // The front-to-back loop's own state, over the whole screen or one tile
+  // of it: what it found hidden, its walk, what it painted, its counts.
+  struct Loop {
+    Loop(const ConstructionGrid::Cell& b, std::size_t pieces)
+        : box(b), alive(pieces, 1), state(pieces, 0), mailbox(pieces, -1) {}
+    ConstructionGrid::Cell box;
+    std::vector<char> alive;
+    std::vector<char> state;  // 1: on the stack, 2: fronts pushed
+    std::vector<int> mailbox;
+    int stamp = 0;
+    std::vector<int> batch;  // pieces painted, in order, not yet in the map
+    VisibilityStats stats;   // the loop's counts
+  };
+  static bool meets(const Piece& p, const ConstructionGrid::Cell& box) {
+    return p.x1 >= box.x0 && p.x0 <= box.x1 && p.y1 >= box.y0 && p.y0 <= box.y1;
+  }
+  static void add(VisibilityStats& to, const VisibilityStats& from) {
+    to.beams_built += from.beams_built;
+    to.faces_classified += from.faces_classified;
+    to.culled_by_beams += from.culled_by_beams;
+    to.culled_by_coverage += from.culled_by_coverage;
+    to.swaps += from.swaps;
+    to.cycles += from.cycles;
+    to.painted += from.painted;
+  }
+
   // Step 1: the backfaces rule, convex pieces, near cut, projection, screen cut.
   void prepare() {
     stats_.faces = scene_.faces.size();
@@ -441,30 +504,30 @@ class Pipeline {
     return true;
   }
 
-  // The exact projection of a waiting piece; false (and the piece dropped)
-  // when nothing of it is on the screen.
-  bool ensure_screen(int i) {
+  // The exact projection of a waiting piece; false (and the piece dropped
+  // from the loop) when nothing of it is on the screen. Loops on several
+  // threads share the pieces: the first to need it makes it.
+  bool ensure_screen(Loop& loop, int i) {
     Piece& p = pieces_[i];
-    if (!p.pending) return !p.screen.empty();
-    p.pending = false;
-    std::vector<ExactPoint2> screen;
-    for (const auto& c : p.corners) screen.push_back(view_.projected(c));
-    p.screen = screen_cut(std::move(screen));
-    if (p.screen.empty()) {
-      alive_[i] = false;
-      return false;
-    }
-    return true;
+    if (p.pending)
+      std::call_once(projected_[std::size_t(i)], [&] {
+        std::vector<ExactPoint2> screen;
+        for (const auto& c : p.corners) screen.push_back(view_.projected(c));
+        const std::lock_guard<std::mutex> lock(screen_mutex_);  // the screen's shared cut points
+        p.screen = screen_cut(std::move(screen));
+      });
+    if (p.screen.empty()) loop.alive[std::size_t(i)] = 0;
+    return !p.screen.empty();
   }
 
   // Step 2: depth order, and a screen-space index of the pieces.
   void order() {
     stats_.pieces = pieces_.size();
+    projected_ = std::make_unique<std::once_flag[]>(pieces_.size());
     order_.resize(pieces_.size());
     for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = int(i);
     std::stable_sort(order_.begin(), order_.end(),
                      [&](int a, int b) { return pieces_[a].nearest < pieces_[b].nearest; });
-    alive_.assign(pieces_.size(), true);
     // Bins of about sqrt(pieces) per axis, at least one pixel each.
     const int per_axis = std::max(1, std::min(256, int(std::sqrt(double(pieces_.size())) / 2)));
     bins_x_ = bins_y_ = per_axis;
@@ -477,7 +540,6 @@ class Pipeline {
       for (int by = by0; by <= by1; ++by)
         for (int bx = bx0; bx <= bx1; ++bx) bins_[std::size_t(by) * bins_x_ + bx].push_back(i);
     }
-    mailbox_.assign(pieces_.size(), -1);
   }
 
   // The image map's construction grid, from where the pieces' corners
@@ -508,20 +570,20 @@ class Pipeline {
     by1 = clamp(p.y1 / bin_h_, bins_y_);
   }
 
-  // Alive pieces whose screen boxes overlap piece i's.
-  std::vector<int> neighbours(int i) {
+  // Alive pieces whose screen boxes overlap piece i's and the loop's box.
+  std::vector<int> neighbours(Loop& loop, int i) {
     std::vector<int> out;
-    ++stamp_;
+    const int stamp = ++loop.stamp;
     int bx0, by0, bx1, by1;
     const Piece& p = pieces_[i];
     bin_range(p, bx0, by0, bx1, by1);
     for (int by = by0; by <= by1; ++by)
       for (int bx = bx0; bx <= bx1; ++bx)
         for (int j : bins_[std::size_t(by) * bins_x_ + bx]) {
-          if (j == i || !alive_[j] || mailbox_[j] == stamp_) continue;
-          mailbox_[j] = stamp_;
+          if (j == i || !loop.alive[std::size_t(j)] || loop.mailbox[std::size_t(j)] == stamp) continue;
+          loop.mailbox[std::size_t(j)] = stamp;
           const Piece& q = pieces_[j];
-          if (q.x1 < p.x0 || q.x0 > p.x1 || q.y1 < p.y0 || q.y0 > p.y1) continue;
+          if (q.x1 < p.x0 || q.x0 > p.x1 || q.y1 < p.y0 || q.y0 > p.y1 || !meets(q, loop.box)) continue;
           out.push_back(j);
         }
     return out;
@@ -531,22 +593,22 @@ class Pipeline {
 
   // Step 3: the beam through piece i. Removes the pieces it hides and
   // returns the live ones that may be in front of it.
-  std::vector<int> classify_against(int i) {
+  std::vector<int> classify_against(Loop& loop, int i) {
     const Piece& p = pieces_[i];
     const Beam beam(camera_, p.corners);
-    ++stats_.beams_built;
+    ++loop.stats.beams_built;
     std::vector<int> front;
     Polygon2 mine;  // piece i's rounded projection, once it is needed
-    for (int j : neighbours(i)) {
+    for (int j : neighbours(loop, i)) {
       const Piece& q = pieces_[j];
-      ++stats_.faces_classified;
+      ++loop.stats.faces_classified;
       if (q.face == p.face) continue;  // pieces of one face do not overlap
       const BeamClass c = beam.classify(q.corners.data(), std::uint32_t(q.corners.size()));
       if (c.beam == BeamSide::outside) continue;
       const bool tie_lost = c.depth == DepthSide::on && source(j) > source(i);
       if (p.occludes && c.beam == BeamSide::inside && (c.depth == DepthSide::back || tie_lost)) {
-        alive_[j] = false;
-        ++stats_.culled_by_beams;
+        loop.alive[std::size_t(j)] = 0;
+        ++loop.stats.culled_by_beams;
         continue;
       }
       const bool tie_won = c.depth == DepthSide::on && source(j) < source(i);
@@ -560,7 +622,7 @@ class Pipeline {
         front.push_back(j);
         continue;
       }
-      if (!ensure_screen(i) || !ensure_screen(j)) continue;
+      if (!ensure_screen(loop, i) || !ensure_screen(loop, j)) continue;
       if (mine.empty()) mine = rounded(pieces_[i].screen);
       const Polygon2 theirs = rounded(pieces_[j].screen);
       if (ahead ? overlap(theirs, mine) : in_front(pieces_[j], theirs, pieces_[i], mine)) front.push_back(j);
@@ -573,41 +635,43 @@ class Pipeline {
   // built once. A piece in front whose own beam is already being worked on
   // below closes a cycle (cyclic overlap, interpenetration): it is left for
   // later, and painting splits the two along their line of equal depth.
-  void paint_all() {
+  void paint_all(Loop& loop, Progress& progress) {
     std::vector<int> stack;
-    std::vector<char> state(pieces_.size(), 0);  // 1: on the stack, 2: fronts pushed
-    Progress progress(view_.parent < 0 ? "map" : "map (through a mirror or glass)", "pieces", order_.size(), quiet_);
+    std::vector<char>& alive = loop.alive;
+    std::vector<char>& state = loop.state;
     for (std::size_t k = 0; k < order_.size(); ++k) {
+      const int first = order_[k];
+      if (!meets(pieces_[first], loop.box)) continue;
       progress.advance();
-      if (!alive_[order_[k]]) continue;
-      stack.push_back(order_[k]);
-      state[order_[k]] = 1;
+      if (!alive[first]) continue;
+      stack.push_back(first);
+      state[first] = 1;
       while (!stack.empty()) {
         const int top = stack.back();
-        if (!alive_[top] || state[top] == 2) {
-          if (alive_[top]) paint(top);
+        if (!alive[top] || state[top] == 2) {
+          if (alive[top]) paint(loop, top);
           state[top] = 0;
           stack.pop_back();
           continue;
         }
-        if (hidden_by_coverage(top)) {
-          alive_[top] = false;
-          ++stats_.culled_by_coverage;
+        if (hidden_by_coverage(loop, top)) {
+          alive[top] = 0;
+          ++loop.stats.culled_by_coverage;
           state[top] = 0;
           stack.pop_back();
           continue;
         }
         state[top] = 2;
-        std::vector<int> front = classify_against(top);
+        std::vector<int> front = classify_against(loop, top);
         // Nearest first: push the farthest first.
         std::sort(front.begin(), front.end(),
                   [&](int a, int b) { return pieces_[a].nearest > pieces_[b].nearest; });
         for (int j : front) {
           if (state[j] == 2) {  // expanded below us: a cycle
-            ++stats_.cycles;
+            ++loop.stats.cycles;
             continue;
           }
-          ++stats_.swaps;
+          ++loop.stats.swaps;
           stack.push_back(j);
           state[j] = 1;
         }
@@ -624,18 +688,26 @@ class Pipeline {
   // pieces, not the map, which takes the painted pieces in one batch.
   // Secondary views order by the virtual camera's axis, which is only a
   // heuristic there: they rely on beams alone.
-  bool hidden_by_coverage(int i) {
+  bool hidden_by_coverage(Loop& loop, int i) {
     if (view_.parent >= 0) return false;
     const Piece& p = pieces_[i];
     const double near = p.nearest - p.depth_margin;
-    return for_cells(p, [&](std::size_t c) { return cell_covered_[c] && cell_farthest_[c] < near; });
+    return for_cells(loop, p, [&](std::size_t c) { return cell_covered_[c] && cell_farthest_[c] < near; });
   }
 
-  // Calls visit(cell) for the grid cells piece p's box meets while it
-  // returns true; false if some call did.
+  // Calls visit(cell) for the grid cells of the loop's box that piece p's
+  // box meets, while it returns true; false if some call did. (Tiles are
+  // made of whole cells: loops on several threads touch cells of their own.)
   template <class Visit>
-  bool for_cells(const Piece& p, const Visit& visit) const {
-    return map_.grid().for_cells(p.x0, p.y0, p.x1, p.y1, visit);
+  bool for_cells(const Loop& loop, const Piece& p, const Visit& visit) const {
+    const ConstructionGrid& grid = map_.grid();
+    const ConstructionGrid::Cell& b = loop.box;
+    return grid.for_cells(std::max(p.x0, b.x0), std::max(p.y0, b.y0), std::min(p.x1, b.x1), std::min(p.y1, b.y1),
+                          [&](std::size_t c) {
+                            const ConstructionGrid::Cell& cell = grid.cells()[c];
+                            if (cell.x0 < b.x0 || cell.x1 > b.x1 || cell.y0 < b.y0 || cell.y1 > b.y1) return true;
+                            return visit(c);
+                          });
   }
 
   // Does the convex polygon hold the cell (its corners, doubles)? Polygons
@@ -660,35 +732,38 @@ class Pipeline {
   // A view's pieces are painted in one batch once its loop is done
   // (ImageMap::paint_batch: one sweep for their edges): the same map as
   // painting each in turn.
-  void paint(int i) {
-    if (!ensure_screen(i)) return;
+  void paint(Loop& loop, int i) {
+    if (!ensure_screen(loop, i)) return;
     const Piece& p = pieces_[i];
-    alive_[i] = false;
-    ++stats_.painted;
+    loop.alive[std::size_t(i)] = 0;
+    ++loop.stats.painted;
     if (view_.parent < 0)
-      for_cells(p, [&](std::size_t c) {
+      for_cells(loop, p, [&](std::size_t c) {
         cell_farthest_[c] = std::max(cell_farthest_[c], p.farthest + p.depth_margin);
         const ConstructionGrid::Cell& cell = map_.grid().cells()[c];
         if (!cell_covered_[c] && p.x0 <= cell.x0 && p.y0 <= cell.y0 && p.x1 >= cell.x1 && p.y1 >= cell.y1)
           cell_covered_[c] = holds(p.screen, cell);
         return true;
       });
-    batch_.push_back(i);
+    loop.batch.push_back(i);
   }
 
-  void flush() {
-    if (batch_.empty()) return;
+  // Paints the pieces `batch` into the map, in one batch or (`tiles`: per
+  // tile, the places in `batch` of the pieces painted there, in order) in
+  // the map's tiles.
+  void flush(const std::vector<int>& batch, const std::vector<std::vector<std::size_t>>* tiles) {
+    if (batch.empty()) return;
     std::vector<std::vector<ExactPoint2>> polygons;
-    polygons.reserve(batch_.size());
-    for (const int i : batch_) polygons.push_back(pieces_[i].screen);
+    polygons.reserve(batch.size());
+    for (const int i : batch) polygons.push_back(pieces_[i].screen);
     // The comparisons may run on several threads at once (tiles of the
     // map): labels are made before, each beam once.
-    std::vector<int> label(batch_.size());
-    for (std::size_t k = 0; k < batch_.size(); ++k) label[k] = label_of(pieces_[batch_[k]].face);
-    std::vector<std::unique_ptr<Beam>> beams(batch_.size());
-    std::vector<std::once_flag> beam_made(batch_.size());
-    map_.paint_batch(polygons, [&](std::size_t k, int existing) {
-      const int i = batch_[k];
+    std::vector<int> label(batch.size());
+    for (std::size_t k = 0; k < batch.size(); ++k) label[k] = label_of(pieces_[batch[k]].face);
+    std::vector<std::unique_ptr<Beam>> beams(batch.size());
+    std::vector<std::once_flag> beam_made(batch.size());
+    const ImageMap::BatchCompare compare = [&](std::size_t k, int existing) {
+      const int i = batch[k];
       ImageMap::Comparison c;
       c.label = label[k];
       if (existing == view_.target()) return c;  // nearer
@@ -729,8 +804,9 @@ class Pipeline {
                : positive           ? ImageMap::Comparison::nearer
                                     : ImageMap::Comparison::farther;
       return c;
-    });
-    batch_.clear();
+    };
+    if (tiles) map_.paint_tiles(polygons, *tiles, compare);
+    else map_.paint_batch(polygons, compare);
   }
 
   // D(s) > 0 where face `mine` is nearer than face `other` along the sight
@@ -792,17 +868,15 @@ class Pipeline {
   LabelTable& labels_;
   VisibilityStats& stats_;
   bool quiet_;
-  std::mutex planes_mutex_;
+  int threads_;
+  std::mutex planes_mutex_, screen_mutex_;
+  std::unique_ptr<std::once_flag[]> projected_;  // per piece: its pending projection made (once, on any thread)
   std::unordered_map<int, FacePlane> planes_;
   std::vector<Piece> pieces_;
   std::vector<int> order_;
-  std::vector<bool> alive_;
   std::vector<std::vector<int>> bins_;
   int bins_x_ = 1, bins_y_ = 1;
   double bin_w_ = 1, bin_h_ = 1;
-  std::vector<int> mailbox_;
-  int stamp_ = 0;
-  std::vector<int> batch_;  // pieces painted, not yet in the map
   mutable BoxCuts screen_cuts_;  // neighbouring pieces cut by the screen share their cut points
   // Per construction-grid cell: the farthest depth painted there (plus its
   // margin), and whether one painted piece holds the whole cell.
@@ -834,7 +908,7 @@ class Effects {
   void run() {
     for (std::size_t k = 0; k < queue_.size(); ++k) {
       View view = queue_[k];
-      Pipeline pipeline(scene_, out_.map, out_.labels, view, out_.stats, quiet_);
+      Pipeline pipeline(scene_, out_.map, out_.labels, view, out_.stats, quiet_, threads_);
       pipeline.run();
       ++out_.stats.views;
       for (const auto& w : pipeline.secondary_windows()) {

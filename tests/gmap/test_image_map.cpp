@@ -144,6 +144,111 @@ TEST(ImageMap, BatchPaintsWhatPaintingInTurnPaints) {
   EXPECT_EQ(s.at(5).second, 1);
 }
 
+// A fresh map whose grid is two levels deep painted in 4 x 4 tiles (joined
+// along x = 20, 40, 60 and y = 15, 30, 45 here), each tile taking the
+// polygons in an order of its own: the map must be the one painting in
+// turn gives, whatever the threads. Polygons cross the seams, lie along
+// them, have corners on them and on a tile corner; a fan shares its
+// spokes; comparisons cross.
+TEST(ImageMap, TiledBatchIsTheMapOfOneArrangement) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0, 1);
+  struct Poly {
+    std::vector<ExactPoint2> points;
+    double a, b, c;
+  };
+  std::vector<Poly> polys;
+  auto add = [&](std::vector<ExactPoint2> p) { polys.push_back({std::move(p), u(rng) - 0.5, u(rng) - 0.5, 100 * u(rng)}); };
+  for (int k = 0; k < 80; ++k) {
+    const double cx = 12 + 56 * u(rng), cy = 12 + 36 * u(rng), r = 2 + 9 * u(rng);
+    std::vector<ExactPoint2> p;
+    const int n = 3 + int(u(rng) * 4);
+    for (int i = 0; i < n; ++i) {
+      const double t = 6.283185307179586 * (i + 0.3 * u(rng)) / n;
+      p.emplace_back(std::round((cx + r * std::cos(t)) * 64) / 64, std::round((cy + r * std::sin(t)) * 64) / 64);
+    }
+    add(p);
+  }
+  add(box(20, 5, 27, 12));   // its left edge on the seam x = 20
+  add(box(13, 15, 20, 22));  // along two seams, from the other side
+  add({ExactPoint2(40, 30), ExactPoint2(47, 33), ExactPoint2(43, 38)});  // a corner on a tile corner
+  const ExactPoint2 centre(39.5, 30.25);  // a fan over the tile corner (40, 30)
+  std::vector<ExactPoint2> rim;
+  for (int k = 0; k < 10; ++k)
+    rim.emplace_back(std::round((39.5 + 6 * std::cos(k * 0.628)) * 64) / 64, std::round((30.25 + 5 * std::sin(k * 0.628)) * 64) / 64);
+  for (int k = 0; k < 10; ++k) add({centre, rim[std::size_t(k)], rim[std::size_t(k + 1) % 10]});
+  auto compare = [&](std::size_t k, int existing) {
+    ImageMap::Comparison c;
+    c.label = int(k) + 1;
+    if (existing == ImageMap::kBackground) return c;
+    const Poly &p = polys[k], &q = polys[std::size_t(existing - 1)];
+    c.nearer_where = {ExactFT(q.a) - ExactFT(p.a), ExactFT(q.b) - ExactFT(p.b), ExactFT(q.c) - ExactFT(p.c)};
+    bool positive = false, negative = false;
+    for (const auto& v : p.points) {
+      const CGAL::Sign s = sign_at(c.nearer_where, v);
+      positive |= s == CGAL::POSITIVE;
+      negative |= s == CGAL::NEGATIVE;
+    }
+    c.kind = positive && negative ? ImageMap::Comparison::crossing
+             : positive           ? ImageMap::Comparison::nearer
+                                  : ImageMap::Comparison::farther;
+    return c;
+  };
+  std::vector<glm::dvec2> corners;
+  for (const auto& p : polys)
+    for (const auto& v : p.points) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
+  const ConstructionGrid grid(80, 60, corners, 8, 3, 10);
+  ASSERT_GE(grid.min_depth(), 2);
+  std::vector<std::vector<ExactPoint2>> all;
+  for (const auto& p : polys) all.push_back(p.points);
+  // Every polygon in every tile (those off a tile leave no part there),
+  // in turn in odd tiles and backwards in even ones.
+  std::vector<std::vector<std::size_t>> lists(ImageMap::kTiles);
+  for (std::size_t n = 0; n < lists.size(); ++n)
+    for (std::size_t k = 0; k < all.size(); ++k) lists[n].push_back(n % 2 ? k : all.size() - 1 - k);
+
+  ImageMap one(80, 60);
+  one.set_grid(grid);
+  for (std::size_t k = 0; k < polys.size(); ++k)
+    one.paint(polys[k].points, [&](int existing) { return compare(k, existing); });
+  std::vector<std::vector<ImageMap::Edge>> edges;
+  for (const int threads : {1, 3}) {
+    ImageMap tiled(80, 60);
+    tiled.set_grid(grid);
+    tiled.set_threads(threads);
+    ASSERT_TRUE(tiled.tileable());
+    EXPECT_EQ(tiled.tile(6).x0, 40);
+    EXPECT_EQ(tiled.tile(6).y1, 30);
+    EXPECT_TRUE(tiled.paint_tiles(all, lists, compare));
+    EXPECT_FALSE(tiled.tileable());
+    EXPECT_TRUE(tiled.is_valid());
+    EXPECT_GT(tiled.counters().depth_splits, 0u);
+    // Later paints go into the joined map as into any.
+    EXPECT_TRUE(tiled.paint(box(18, 13, 42, 32), [](int) { return ImageMap::Comparison{ImageMap::Comparison::nearer, {}, 999}; }));
+    EXPECT_TRUE(tiled.is_valid());
+    edges.push_back(tiled.edges());
+  }
+  one.paint(box(18, 13, 42, 32), [](int) { return ImageMap::Comparison{ImageMap::Comparison::nearer, {}, 999}; });
+  ASSERT_EQ(edges[0].size(), edges[1].size());
+  for (std::size_t k = 0; k < edges[0].size(); ++k) {  // the thread count changes nothing, in order
+    EXPECT_TRUE(edges[0][k].a == edges[1][k].a && edges[0][k].b == edges[1][k].b);
+    EXPECT_EQ(edges[0][k].left, edges[1][k].left);
+    EXPECT_EQ(edges[0][k].right, edges[1][k].right);
+  }
+  ImageMap tiled(80, 60);
+  tiled.set_grid(grid);
+  tiled.paint_tiles(all, lists, compare);
+  tiled.paint(box(18, 13, 42, 32), [](int) { return ImageMap::Comparison{ImageMap::Comparison::nearer, {}, 999}; });
+  const auto a = summary(one), b = summary(tiled);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [label, area_faces] : a) {
+    ASSERT_TRUE(b.count(label)) << label;
+    EXPECT_TRUE(area_faces.first == b.at(label).first) << label;
+    EXPECT_EQ(area_faces.second, b.at(label).second) << label;
+  }
+  EXPECT_EQ(one.vertex_count(), tiled.vertex_count());
+}
+
 // After merging, no vertex is left between two edges in line: where the
 // edge between two faces of one key goes, its ends go too.
 TEST(ImageMap, MergedMapHasNoVertexInTheMiddleOfAStraightEdge) {
