@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "gmap/csg.h"
 #include "gmap/diagnostics.h"
 
 namespace faisceau {
@@ -48,6 +49,7 @@ struct Object {
   int material = 0;
   Backfaces backfaces = Backfaces::visible;
   std::string mesh;         // path as written in the scene, empty for polygons
+  int csg = -1;             // a CSG object: its index in Scene::csg_solids (faces: csg_boundary's)
   int first_source = 0;     // source face indices [first_source, +source_count)
   int source_count = 0;
 };
@@ -79,6 +81,7 @@ struct Scene {
   std::vector<Vec3> points;            // transformed vertices, shared as the input shares them; not welded
   std::vector<std::uint32_t> corners;  // Face::first_corner indexes this
   std::vector<Face> faces;
+  std::vector<CsgSolid> csg_solids;    // Object::csg indexes this
   int source_count = 0;          // number of source face indices used
   std::vector<int> dropped;      // source indices of degenerate polygons
   std::vector<int> split;        // source indices split into planar pieces

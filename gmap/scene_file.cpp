@@ -11,6 +11,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "gmap/csg_boolean.h"
+#include "gmap/csg_file.h"
 #include "gmap/input_file.h"
 #include "gmap/json_reader.h"
 #include "gmap/mesh_io.h"
@@ -179,7 +181,7 @@ bool add_polygon(Scene& scene, int object, int source, std::vector<std::uint32_t
 void read_object(Scene& scene, const JsonNode& node, const std::map<std::string, int>& materials,
                  const std::string& base_dir, const WarningSink& warn) {
   node.expect_object();
-  node.warn_unknown({"name", "material", "polygons", "mesh", "transform", "backfaces"}, warn);
+  node.warn_unknown({"name", "material", "polygons", "mesh", "csg", "segments", "transform", "backfaces"}, warn);
   Object o;
   o.name = node["name"].string();
   for (const auto& other : scene.objects)
@@ -194,8 +196,12 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
   o.backfaces = backfaces == "culled" ? Backfaces::culled : Backfaces::visible;
   const Transform transform = node.has("transform") ? read_transform(node["transform"], warn)
                                                     : Transform();
-  if (node.has("polygons") == node.has("mesh"))
-    node.fail("an object needs exactly one of \"polygons\" and \"mesh\"");
+  if (int(node.has("polygons")) + int(node.has("mesh")) + int(node.has("csg")) != 1)
+    node.fail("an object needs exactly one of \"polygons\", \"mesh\" and \"csg\"");
+  if (node.has("segments") && !node.has("csg") && warn)
+    warn(node["segments"].where(), "\"segments\" is for CSG objects: ignored");
+  // A CSG object's faces come out of its boolean already placed.
+  const Transform placement = node.has("csg") ? Transform() : transform;
 
   // Subnormal coordinates (below 2^-1022 in magnitude) become 0: CGAL's
   // interval filters are not sound on them (an Epeck intersection of two
@@ -203,7 +209,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
   // arrangement asserts), and such a coordinate moves by less than 2^-1022.
   std::size_t flushed = 0;
   auto placed = [&](const glm::dvec3& p, const auto& fail) {
-    glm::dvec3 q = transform(p);
+    glm::dvec3 q = placement(p);
     for (int k = 0; k < 3; ++k) {
       if (!(std::fabs(q[k]) <= kMaxCoordinate)) fail(k);
       if (std::fpclassify(q[k]) == FP_SUBNORMAL) q[k] = 0, ++flushed;
@@ -238,11 +244,22 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
       if (!add_polygon(scene, index, source, corners, points)) note_dropped(polygon.where(), source);
     }
   } else {
-    o.mesh = node["mesh"].string();
-    const fs::path path = fs::path(base_dir) / o.mesh;
-    if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
-    const MeshData mesh = read_mesh(path.string(), path.string());
-    if (mesh.face_count() == 0 && warn) warn(path.string(), "mesh file with no faces: the object is empty");
+    MeshData mesh;
+    std::string display;  // names the faces in messages
+    if (node.has("mesh")) {
+      o.mesh = node["mesh"].string();
+      const fs::path path = fs::path(base_dir) / o.mesh;
+      if (!fs::exists(path)) node["mesh"].fail("mesh file not found: " + path.string());
+      display = path.string();
+      mesh = read_mesh(display, display);
+      if (mesh.face_count() == 0 && warn) warn(display, "mesh file with no faces: the object is empty");
+    } else {
+      o.csg = int(scene.csg_solids.size());
+      scene.csg_solids.push_back(read_csg_solid(node, transform, base_dir, warn));
+      display = node["csg"].where();
+      mesh = csg_boundary(scene.csg_solids.back(), warn);
+      if (mesh.face_count() == 0 && warn) warn(display, "the CSG solid is empty");
+    }
     // The mesh's vertices are the object's points, shared by its faces'
     // corners as the file shares them (welding, by value, is the 3-G-map's).
     const auto first_point = std::uint32_t(scene.points.size());
@@ -251,7 +268,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
     scene.points.reserve(scene.points.size() + mesh.vertices.size());
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
       scene.points.push_back(placed(mesh.vertices[v], [&](int) {
-        throw InputError(path.string(), "vertex " + std::to_string(v + 1) +
+        throw InputError(display, "vertex " + std::to_string(v + 1) +
                                             " beyond the coordinate limit of 1e150 (after the object's transform)");
       }));
     scene.corners.reserve(scene.corners.size() + mesh.corners.size());
@@ -262,7 +279,7 @@ void read_object(Scene& scene, const JsonNode& node, const std::map<std::string,
         corners.push_back(first_point + mesh.corners[k]);
       const int source = scene.source_count++;
       if (!add_polygon(scene, index, source, corners, points))
-        note_dropped(path.string() + ": face " + std::to_string(f), source);
+        note_dropped(display + ": face " + std::to_string(f), source);
     }
   }
   if (dropped > kMaxWarningsPerObject && warn)

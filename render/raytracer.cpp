@@ -18,6 +18,7 @@
 
 #include "gmap/polygon.h"
 #include "gmap/progress.h"
+#include "render/csg_trace.h"
 
 namespace faisceau {
 namespace {
@@ -30,10 +31,12 @@ constexpr double kTie = 1e-12;
 constexpr int kMaxSpp = 1 << 20;
 
 // A candidate hit, judged in double: the parameter on the sight line, the
-// scene face.
+// scene face, or a CSG object's true surface.
 struct Hit {
   double t = kInf;
-  int face = -1;  // index into Scene::faces
+  int face = -1;    // index into Scene::faces
+  int csg = -1;     // or a CSG object (Scene::objects), with its unit outward normal
+  glm::dvec3 normal{0};
 };
 
 // SplitMix64's output function (Steele, Lea and Flood 2014): fully
@@ -120,6 +123,10 @@ struct RayTracer::Impl {
   RTCScene rtc = nullptr;
   std::vector<int> triangle_face;  // Embree primID -> scene face
   std::vector<TraceFace> faces;
+  // CSG objects on their true surfaces (their tessellated faces are not in
+  // Embree): a CSG hit ties as its object's first source face.
+  CsgSceneTracer csg;
+  std::vector<ShadingFace> csg_material;  // per scene object (CSG ones): material, first source face
   ShadingCamera camera;
   std::vector<ShadingLight> lights;
   double near = 0;
@@ -230,8 +237,21 @@ struct RayTracer::Impl {
     return true;
   }
 
-  // The nearest admitted hit, with the tie rule among the candidates.
+  // The nearest admitted hit, with the tie rule among the candidates and
+  // the CSG objects' nearest.
   Hit nearest(Query& q, std::vector<Hit>& candidates) const {
+    Hit best = nearest_face(q, candidates);
+    if (csg.empty()) return best;
+    const CsgSceneTracer::Hit c = csg.nearest(q.origin, q.direction, q.t_lo, q.t_hi, q.sight);
+    if (c.object < 0) return best;
+    const int source = csg_material[std::size_t(c.object)].face;
+    const bool tied = best.face >= 0 && std::fabs(c.t - best.t) <= kTie * std::fabs(std::min(c.t, best.t));
+    if (best.face < 0 || (tied ? source < faces[std::size_t(best.face)].shading.face : c.t < best.t))
+      return {c.t, -1, c.object, c.normal};
+    return best;
+  }
+
+  Hit nearest_face(Query& q, std::vector<Hit>& candidates) const {
     RTCRayHit rh;
     if (!embree_ray(q, q.t_lo, q.t_hi, rh.ray)) return {};
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
@@ -253,16 +273,17 @@ struct RayTracer::Impl {
   }
 
   bool blocked(Query& q) const {
+    if (!csg.empty() && csg.blocks(q.origin, q.direction, q.t_lo, q.t_hi)) return true;
     RTCRay ray;
     if (!embree_ray(q, q.t_lo, q.t_hi, ray)) return false;
     rtcOccluded1(rtc, &q.context, &ray);
     return ray.tfar == -kInf;  // Embree's mark of an occluded ray
   }
 
-  // The contract's light rule at a point of `face` seen along `direction`.
-  bool lit_by(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, int face,
+  // The contract's light rule at a point of face `f` (scene face `face`,
+  // -1 on a CSG surface) seen along `direction`.
+  bool lit_by(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, const ShadingFace& f, int face,
               const ShadingLight& light) const {
-    const ShadingFace& f = faces[std::size_t(face)].shading;
     const double light_side = glm::dot(f.normal, light.position) - f.offset;
     const double eye_side = -glm::dot(f.normal, direction);
     if (light_side == 0 || (light_side > 0) != (eye_side > 0)) return false;
@@ -279,13 +300,20 @@ struct RayTracer::Impl {
   glm::dvec3 radiance(Worker& w, const SightLine& line, double t_lo, int skip, int depth) const {
     Query q = query(line.origin, line.direction, t_lo, kInf, skip, true);
     const Hit hit = nearest(q, w.candidates);
-    if (hit.face < 0) return background;
-    const ShadingFace& face = faces[std::size_t(hit.face)].shading;
-    if (depth == 0) w.seen[std::size_t(face.face)] = true;
-    if (mode == ShadingMode::flat) return face.color;
+    if (hit.face < 0 && hit.csg < 0) return background;
     const glm::dvec3 at = line.origin + hit.t * line.direction;
+    ShadingFace surface;  // a CSG hit's: its object's material, the plane tangent at the hit
+    if (hit.csg >= 0) {
+      surface = csg_material[std::size_t(hit.csg)];
+      surface.normal = hit.normal;
+      surface.offset = glm::dot(hit.normal, at);
+    }
+    const ShadingFace& face = hit.csg >= 0 ? surface : faces[std::size_t(hit.face)].shading;
+    // (`seen` counts faces: a CSG object's tessellated faces are never hit.)
+    if (depth == 0 && hit.face >= 0) w.seen[std::size_t(face.face)] = true;
+    if (mode == ShadingMode::flat) return face.color;
     for (std::size_t l = 0; l < lights.size(); ++l)
-      w.lit[l] = lit_by(w, at, line.direction, hit.face, lights[l]) ? 1 : 0;
+      w.lit[l] = lit_by(w, at, line.direction, face, hit.face, lights[l]) ? 1 : 0;
     glm::dvec3 color = local_color(face, at, line.direction, &w.lit, lights);
     if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth);
     if (face.transmit > 0)
@@ -322,7 +350,7 @@ struct RayTracer::Impl {
   }
 };
 
-RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shading_mode) {
+RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shading_mode), csg(scene) {
   camera = shading_camera(scene.camera);
   for (const auto& l : scene.lights) lights.push_back({l.position, l.color, l.intensity});
   near = scene.camera.near;
@@ -348,6 +376,7 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
       lo = glm::min(lo, corners.back());
       hi = glm::max(hi, corners.back());
     }
+    if (scene.objects[std::size_t(f.object)].csg >= 0) continue;  // traced on its true surface
     auto add = [&](const std::array<int, 3>& tri) {
       for (const int c : tri) triangles.push_back(scene.corners[f.first_corner + std::uint32_t(c)]);
       triangle_face.push_back(int(fi));
@@ -362,13 +391,22 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
                                         embree_error_name(rtcGetDeviceError(nullptr)));
   rtc = rtcNewScene(device);
   rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
-  if (!triangle_face.empty()) {
+  csg_material.resize(scene.objects.size());
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    if (o.csg < 0) continue;
+    const Material& m = scene.materials[std::size_t(o.material)];
+    csg_material[i] = ShadingFace{o.first_source, {0, 0, 1}, 0, m.color, m.reflect, m.transmit, m.ior, {}, {}, {}};
+  }
+  if (!scene.faces.empty()) {  // every face: CSG objects' tessellations too, near their true surfaces
     center = (lo + hi) / 2.0;
     slack = 0x1p-12 * glm::length(hi - lo);
     const glm::dvec3 magnitude = glm::max(glm::abs(lo), glm::abs(hi));
     clearance = 0x1p-32 * std::max({magnitude.x, magnitude.y, magnitude.z});
     box_lo = lo - slack;
     box_hi = hi + slack;
+  }
+  if (!triangle_face.empty()) {
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
                                                                  RTC_FORMAT_FLOAT3, 3 * sizeof(float),

@@ -19,6 +19,12 @@
 // leaving it (which also means a scene very far from the origin compared
 // with its size loses contact shadows).
 //
+// CSG objects (CONTRACT.md section 3) are traced on their true surfaces
+// (render/csg_trace.h), not on the tessellation the exact map uses: the
+// nearest of Embree's hit and theirs wins, a CSG hit tying as its object's
+// first source face; they block shadow rays, and shading uses the true
+// normal. `seen` marks no CSG face (their tessellated faces are never hit).
+//
 // Shading is render/shading.h's model at every hit (flat: the first hit's
 // material colour). Refraction follows Snell's law with the contract's
 // orientation (entering against the face's normal: 1 → ior; leaving along

@@ -83,7 +83,8 @@ void add_corner_normals(const Scene& scene, const std::unordered_map<std::size_t
   std::vector<char> smooth_object(scene.objects.size(), 0);
   for (const auto& [i, k] : wanted) {
     const Face& f = scene.faces[i];
-    if (scene.objects[f.object].mesh.empty() || std::binary_search(split.begin(), split.end(), f.source)) continue;
+    const Object& object = scene.objects[f.object];
+    if ((object.mesh.empty() && object.csg < 0) || std::binary_search(split.begin(), split.end(), f.source)) continue;
     smooth_object[f.object] = 1;
     out[k].corners.resize(f.corner_count);
     out[k].corner_normals.resize(f.corner_count);

@@ -50,8 +50,8 @@ constexpr double kCreaseAngleDeg = 30;
 ShadingFace shading_face(const Scene& scene, const Face& face);
 
 // shading_face for every scene face, in order, with corners and corner
-// normals for the faces of mesh objects (objects given by polygons, and
-// the pieces of split non-planar polygons, stay flat).
+// normals for the faces of mesh and CSG objects (objects given by
+// polygons, and the pieces of split non-planar polygons, stay flat).
 std::vector<ShadingFace> shading_faces(const Scene& scene);
 
 // The contract's camera frame (CONTRACT.md section 4).
