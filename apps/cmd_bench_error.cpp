@@ -40,7 +40,8 @@ const char* const kHelp =
     "each: the wall time and the process CPU time (medians of --runs, default 1),\n"
     "and against the exact image the RMSE over all channels, the max abs error,\n"
     "the pixels off by more than 1/255 in some channel, and the visible faces\n"
-    "(area > 0 in the exact map) that no ray sample hit, or that have no area in\n"
+    "(area > 0 in the exact map) that no ray sample hit (CSG objects' faces are\n"
+    "not counted: rays meet their true surfaces), or that have no area in\n"
     "the fast map. Scene loading is not timed. The table goes to stdout\n"
     "(Markdown), --csv writes it as CSV, --plot PREFIX draws wall time against\n"
     "RMSE, log-log, one series per scene (and a point per scene for the fast\n"
@@ -182,6 +183,11 @@ std::vector<Row> bench_scene(const Options& options, const std::string& path, co
       if (area[f] > 0 && !(fast_area[f] > 0)) ++row.faces_missed;
     rows.push_back(row);
   }
+  // The ray tracer meets CSG objects on their true surfaces, never their
+  // tessellated faces: those are not counted as missed.
+  std::vector<bool> traced_as_csg(area.size(), false);
+  for (const Object& o : loaded.objects)
+    if (o.csg >= 0) std::fill_n(traced_as_csg.begin() + o.first_source, o.source_count, true);
   for (const int spp : spps) {
     settings.spp = spp;
     RaytraceResult result;
@@ -195,7 +201,7 @@ std::vector<Row> bench_scene(const Options& options, const std::string& path, co
     });
     compare(result.image, exact, row);
     for (std::size_t f = 0; f < area.size(); ++f)
-      if (area[f] > 0 && !result.seen[f]) ++row.faces_missed;
+      if (area[f] > 0 && !result.seen[f] && !traced_as_csg[f]) ++row.faces_missed;
     rows.push_back(row);
   }
   return rows;

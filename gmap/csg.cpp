@@ -8,6 +8,28 @@
 namespace faisceau {
 namespace {
 
+// cos and sin of the angle k/n of a turn, from [0, 45°] by the circle's
+// symmetries: points that mirror each other across an axis or a diagonal
+// do so exactly (at 45° both are sqrt(1/2)), so a rim vertex that should
+// lie on a box's diagonal or side plane does, and no corefinement sliver
+// of an ulp's width appears there.
+void turn_point(int k, int n, double& c, double& s) {
+  const long eighths = 8L * n;  // the angle in units of 1/(8n) turn
+  long a = (8L * k) % eighths;
+  if (a < 0) a += eighths;
+  const long quadrant = a / (2L * n), r = a % (2L * n);  // r in [0, 90°)
+  const long folded = std::min(r, 2L * n - r);              // in [0, 45°]
+  double x = folded == n ? std::sqrt(0.5) : std::cos(M_PI / 4 * double(folded) / double(n));
+  double y = folded == n ? std::sqrt(0.5) : std::sin(M_PI / 4 * double(folded) / double(n));
+  if (folded != r) std::swap(x, y);
+  for (long q = 0; q < quadrant; ++q) {  // a quarter turn: (x, y) -> (-y, x)
+    const double t = x;
+    x = -y;
+    y = t;
+  }
+  c = x, s = y;
+}
+
 // Two unit vectors u, v completing the unit axis w to a right-handed frame,
 // chosen from the coordinate axis least aligned with w (deterministic).
 void axis_frame(const glm::dvec3& w, glm::dvec3& u, glm::dvec3& v) {
@@ -134,8 +156,9 @@ std::uint32_t add_rim(SolidMesh& mesh, const glm::dvec3& centre, const glm::dvec
   axis_frame(w, u, v);
   const auto first = std::uint32_t(mesh.vertices.size());
   for (int i = 0; i < segments; ++i) {
-    const double phi = 2 * M_PI * i / segments;
-    mesh.vertices.push_back(centre + radius * (std::cos(phi) * u + std::sin(phi) * v));
+    double c, s;
+    turn_point(i, segments, c, s);
+    mesh.vertices.push_back(centre + radius * (c * u + s * v));
   }
   return first;
 }
@@ -165,15 +188,17 @@ SolidMesh tessellate_leaf(const CsgTree& tree, const CsgNode& n, int segments) {
   SolidMesh mesh;
   switch (n.shape) {
     case CsgShape::sphere: {
-      // Poles on the y axis; parallels at the polar angles pi k / bands.
+      // Poles on the y axis; parallels at the polar angles 180° k / bands
+      // (by turn_point: the equator is at the centre's height exactly when
+      // bands is even, parallels mirror each other exactly).
       const int bands = std::max(2, segments / 2);
       const glm::dvec3 y(0, 1, 0);
       mesh.vertices.push_back(n.a + n.radius * y);
       std::uint32_t previous = 0;
       for (int k = 1; k < bands; ++k) {
-        const double theta = M_PI * k / bands;
-        const std::uint32_t rim = add_rim(mesh, n.a + n.radius * std::cos(theta) * y, y,
-                                          n.radius * std::sin(theta), segments);
+        double c, s;
+        turn_point(k, 2 * bands, c, s);
+        const std::uint32_t rim = add_rim(mesh, n.a + n.radius * c * y, y, n.radius * s, segments);
         if (k == 1)
           for (int i = 0; i < segments; ++i)
             mesh.triangles.push_back({0, rim + std::uint32_t(i), rim + std::uint32_t((i + 1) % segments)});

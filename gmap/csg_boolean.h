@@ -14,15 +14,22 @@ namespace faisceau {
 
 // The solid's surface in scene coordinates (before Scene::scale_exponent):
 // triangles turned outwards (a mirroring transform is undone), each
-// vertex the nearest double of its exact value, faces in the documented
-// order (by leaf in depth-first order, then by the leaf's tessellation
-// triangle they lie in, then by their rounded corners, each triangle
-// starting at its lexicographically least corner). Empty when the solid is.
-// Throws InputError naming the operation when its result is not a manifold
+// vertex the nearest double of its exact value, vertices welded by those
+// values. Rounding may collapse a triangle (two corners on one double: it
+// vanishes, its neighbours meet) or leave a sliver thinner than the
+// contract's degeneracy bound (left out, a crack that thin); the rest is
+// checked with CGAL's self-intersection test, and a warning (the tree
+// root's pointer) counts slivers, edges of more than two triangles and
+// crossing pairs if there are any. Faces in the documented order: by leaf
+// in depth-first order, then by the leaf's tessellation triangle they lie
+// in, then by their rounded corners, each triangle starting at its
+// lexicographically least corner. Empty when the solid is. Throws
+// InputError naming the operation when its result is not a manifold
 // surface (operands touching along an edge or at a point) or its operands
-// cross themselves. Warns (tree root's pointer) when rounding made the
-// surface cross itself.
-MeshData csg_boundary(const CsgSolid& solid, const WarningSink& warn);
+// cross themselves, and naming the tree when the booleans have not
+// finished after `seconds` (0: 30 s + 1 ms per triangle of the leaves'
+// tessellations; they run in a child process, gmap/time_limited.h).
+MeshData csg_boundary(const CsgSolid& solid, const WarningSink& warn, double seconds = 0);
 
 // A polyhedron leaf from a mesh file: faces triangulated, vertices welded
 // by value, checked closed, manifold and not self-intersecting (exact
