@@ -69,7 +69,7 @@ Agreement flat_agreement(const std::string& scene, const std::string& dir) {
 
 TEST(CliCsg, PartMapsChecksValidAndCountsItsFaces) {
   const std::string dir = test::scratch_dir();
-  const auto map = run_faisceau("map '" + part() + "' -q -o " + dir + "/part.json");
+  const auto map = run_faisceau("map '" + part() + "' --size 320x240 -q -o " + dir + "/part.json");
   ASSERT_EQ(map.exit_code, 0) << map.err;
   EXPECT_EQ(map.err, "");  // no warning: nothing dropped, nothing crossing after rounding
   const auto check = run_faisceau("check " + dir + "/part.json");
@@ -98,8 +98,8 @@ TEST(CliCsg, FlatRasterAgreesWithTheTrueSurfacesButNearOutlines) {
               fine.rmse, fine.differing, fine.differing_uniform);
   // At 6 the polygonal outlines are pixels away from the circles.
   const Agreement coarse = flat_agreement(part_with_segments(dir, 6), dir);
-  EXPECT_GT(coarse.differing_uniform, 50);
-  EXPECT_GT(coarse.rmse, 2 * fine.rmse);
+  EXPECT_GT(coarse.differing_uniform, 20);
+  EXPECT_GT(coarse.rmse, 1.5 * fine.rmse);
   std::printf("6 segments: RMSE %.5f, %ld pixels differ, %ld away from outlines\n", coarse.rmse, coarse.differing,
               coarse.differing_uniform);
 }

@@ -29,12 +29,17 @@ TEST(CsgTrace, SpansAgreeWithBruteForceMembership) {
     const CsgTree tree = random.tree(3);
     const CsgLineTracer tracer(tree);
     for (int i = 0; i < 100; ++i) {
-      const P3 p = random.point(1.3), d = random.direction() * random.uniform(0.5, 2);
+      // Half the lines through a point near a primitive's first point, where the solid often is.
+      const CsgNode& near = tree.nodes[std::size_t(random.uniform(0, double(tree.nodes.size())))];
+      const P3 p = i % 2 ? random.point(1.3) : near.a + random.point(0.3);
+      const P3 d = random.direction() * random.uniform(0.5, 2);
       const auto spans = tracer.spans(p, d);
       for (std::size_t k = 0; k < spans.size(); ++k) {
         const CsgSpan& s = spans[k];
         ASSERT_LT(s.in.t, s.out.t);
-        if (k > 0) ASSERT_LT(spans[k - 1].out.t, s.in.t);  // disjoint, touching ones merged
+        if (k > 0) {
+          ASSERT_LT(spans[k - 1].out.t, s.in.t);  // disjoint, touching ones merged
+        }
         // Both ends on the surface, the normals outward.
         EXPECT_LE(std::fabs(signed_distance_bound(tree, p + s.in.t * d)), 1e-9) << t;
         EXPECT_LE(std::fabs(signed_distance_bound(tree, p + s.out.t * d)), 1e-9) << t;
@@ -49,7 +54,7 @@ TEST(CsgTrace, SpansAgreeWithBruteForceMembership) {
     }
   }
   EXPECT_GT(inside, 2000);
-  EXPECT_GT(outside, 2000);
+  EXPECT_GT(outside, 10000);
 }
 
 // A cube [-1, 1]^3 as a polyhedron of 12 triangles (each side split along a diagonal).
@@ -127,7 +132,7 @@ TEST(CsgTrace, PlacedSphereIsHitWhereTheEllipsoidIs) {
   test::RandomCsg random(3);
   int hits = 0;
   for (int i = 0; i < 500; ++i) {
-    const P3 o = random.point(4) + P3(0, 0, 6), d = glm::normalize(P3(0, 0, -1) + 0.3 * random.point());
+    const P3 o = random.point(2.5) + P3(0.5, -0.25, 6), d = glm::normalize(P3(0, 0, -1) + 0.3 * random.point());
     const CsgSceneTracer::Hit h = tracer.nearest(o, d, 0, INFINITY, true);
     // Brute force: march the line in local coordinates.
     double first = INFINITY;
@@ -152,7 +157,7 @@ TEST(CsgTrace, PlacedSphereIsHitWhereTheEllipsoidIs) {
     EXPECT_LT(glm::dot(h.normal, d), 0);
     ++hits;
   }
-  EXPECT_GT(hits, 50);
+  EXPECT_GT(hits, 80);
   // From inside, a culled solid shows nothing; its surface still blocks.
   const P3 centre(0.5, -0.25, 1);
   EXPECT_LT(tracer.nearest(centre, P3(0, 0, 1), 0, INFINITY, true).object, 0);
@@ -174,21 +179,37 @@ TEST(CsgTrace, RaytraceShadesTheTrueSurfaceAndItsShadow) {
   const CsgTree& tree = scene.csg_solids[0].tree;
   RaytraceSettings settings;
   settings.threads = 1;
+  settings.width = settings.height = 256;  // one jittered sample per pixel of 1/32 unit
   const Image f = RayTracer(scene, ShadingMode::flat).render(settings).image;
   const Image l = RayTracer(scene, ShadingMode::lit).render(settings).image;
+  // The lit colours over a pixel's square: the sample is somewhere in it.
+  const auto expect_within = [&](double value, const auto& colour, int i, int j) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int a = 0; a <= 4; ++a)
+      for (int b = 0; b <= 4; ++b) {
+        const double c = colour(-4 + (i + a / 4.0) / 32, 4 - (j + b / 4.0) / 32);
+        lo = std::min(lo, c), hi = std::max(hi, c);
+      }
+    EXPECT_GE(value, lo - 1e-3 * (hi - lo) - 1e-12) << i << " " << j;
+    EXPECT_LE(value, hi + 1e-3 * (hi - lo) + 1e-12) << i << " " << j;
+  };
+  const auto ball_colour = [&](double x, double y) {
+    const P3 at(x, y, std::sqrt(std::max(0.0, 4 - x * x - y * y)));
+    return 0.8 * (kAmbient + std::max(0.0, glm::dot(at / 2.0, glm::normalize(light - at))));
+  };
+  const auto floor_colour = [&](double x, double y) {
+    return 0.5 * (kAmbient + glm::normalize(light - P3(x, y, -3)).z);
+  };
   int ball = 0, lit_floor = 0, shadow = 0;
-  for (int j = 0; j < 64; ++j)
-    for (int i = 0; i < 64; ++i) {
-      // The pixel centre's sight line: x = -4 + (i + 0.5) / 8, y likewise, down from z = 10.
-      const double x = -4 + (i + 0.5) / 8, y = 4 - (j + 0.5) / 8, rho2 = x * x + y * y;
+  for (int j = 0; j < 256; j += 3)
+    for (int i = 0; i < 256; i += 3) {
+      const double x = -4 + (i + 0.5) / 32, y = 4 - (j + 0.5) / 32, rho2 = x * x + y * y;
       const glm::dvec3 pf = f.at(i, j), pl = l.at(i, j);
       if (std::fabs(std::sqrt(rho2) - 2) < 0.05 || (rho2 < 4 && std::fabs(y - 1) < 0.05)) continue;  // outlines
       if (rho2 < 4 && y < 1) {
         ++ball;
         EXPECT_EQ(pf, glm::dvec3(0.8, 0.2, 0.1)) << i << " " << j;
-        const P3 at(x, y, std::sqrt(4 - rho2));
-        const double lambert = std::max(0.0, glm::dot(at / 2.0, glm::normalize(light - at)));
-        EXPECT_NEAR(pl.x, 0.8 * (kAmbient + lambert), 1e-9) << i << " " << j;
+        expect_within(pl.x, ball_colour, i, j);
         continue;
       }
       EXPECT_EQ(pf, glm::dvec3(0.5)) << i << " " << j;
@@ -198,15 +219,15 @@ TEST(CsgTrace, RaytraceShadesTheTrueSurfaceAndItsShadow) {
       for (double t = 0; t <= 1; t += 1e-3) deepest = std::min(deepest, signed_distance_bound(tree, at + t * (light - at)));
       if (deepest < -0.05) {
         ++shadow;
-        EXPECT_NEAR(pl.x, 0.5 * kAmbient, 1e-9) << i << " " << j;
+        EXPECT_NEAR(pl.x, 0.5 * kAmbient, 1e-12) << i << " " << j;
       } else if (deepest > 0.05) {
         ++lit_floor;
-        EXPECT_NEAR(pl.x, 0.5 * (kAmbient + glm::normalize(light - at).z), 1e-9) << i << " " << j;
+        expect_within(pl.x, floor_colour, i, j);
       }
     }
-  EXPECT_GT(ball, 300);
-  EXPECT_GT(lit_floor, 1500);
-  EXPECT_GT(shadow, 50);
+  EXPECT_GT(ball, 400);
+  EXPECT_GT(lit_floor, 3000);
+  EXPECT_GT(shadow, 100);
 }
 
 }  // namespace
