@@ -73,11 +73,13 @@ struct CsgSolid {
 double signed_distance_bound(const CsgTree& tree, const glm::dvec3& p);
 
 // The closed, outward tessellation of a leaf, in the tree's coordinates
-// (docs/scene-format.md, "CSG objects"): a sphere's vertices on `segments`
-// meridians and segments/2 - 1 parallels plus the poles; a cylinder's and a
-// cone's on `segments` points around each rim, each cap a fan from its
-// centre; a box's 8 corners, 2 triangles a side; a polyhedron as given.
-// Every vertex lies on the true surface.
+// (docs/scene-format.md, "CSG objects"): a sphere's vertices on
+// `segments` meridians and max(2, segments/2) - 1 parallels plus the
+// poles; a cylinder's and a cone's on `segments` points around each rim,
+// each cap a fan from its centre; a box's 8 corners, 2 triangles a side;
+// a polyhedron as given.
+// Every vertex lies on the true surface (sines and cosines by the
+// circle's symmetries from [0°, 45°]: mirrored points are exact mirrors).
 SolidMesh tessellate_leaf(const CsgTree& tree, const CsgNode& leaf, int segments);
 
 }  // namespace faisceau
