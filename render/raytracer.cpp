@@ -393,10 +393,11 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
   rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   csg_material.resize(scene.objects.size());
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const Object& o = scene.objects[i];
-    if (o.csg < 0) continue;
-    const Material& m = scene.materials[std::size_t(o.material)];
-    csg_material[i] = ShadingFace{o.first_source, {0, 0, 1}, 0, m.color, m.reflect, m.transmit, m.ior, {}, {}, {}};
+    if (scene.objects[i].csg < 0) continue;
+    Face first;  // its material and first source face; the plane is each hit's
+    first.source = scene.objects[i].first_source;
+    first.object = int(i);
+    csg_material[i] = shading_face(scene, first);
   }
   if (!scene.faces.empty()) {  // every face: CSG objects' tessellations too, near their true surfaces
     center = (lo + hi) / 2.0;
