@@ -69,7 +69,9 @@ struct CsgSolid {
 // the distance from `p` to the solid's surface (a lower bound: exact for a
 // sphere, the nearest face's distance inside a box). In the tree's own
 // coordinates. A polyhedron is judged by its winding number and the
-// distance to its nearest triangle (linear in its triangles).
+// distance to its nearest triangle (linear in its triangles). In double
+// precision: a classification for tests and sampling renderers, not an
+// exact predicate (within rounding of the surface its sign may be either).
 double signed_distance_bound(const CsgTree& tree, const glm::dvec3& p);
 
 // The closed, outward tessellation of a leaf, in the tree's coordinates
