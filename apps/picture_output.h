@@ -8,8 +8,10 @@
 
 #include "apps/options.h"
 #include "gmap/map_data.h"
+#include "render/image.h"
 #include "render/raster.h"
 #include "render/shading.h"
+#include "render/vector_picture.h"
 
 namespace faisceau::app {
 
@@ -24,15 +26,40 @@ struct PictureOutput {
   std::string path, extension;  // extension lower case with its dot
   ShadingMode mode = ShadingMode::lit;
   ColorEncoding encoding = ColorEncoding::srgb;  // .png, .svg, .pdf
-  bool edges = false, quiet = false;
+  bool quiet = false;
   long long max_pixels = kMaxRasterPixels;  // --max-pixels
+  EdgeKindSet edge_kinds{};                 // stroked: --edges, --edge-kinds
+  std::array<EdgeStroke, kEdgeKindCount> edge_strokes = default_edge_strokes();  // --edge-style
+  bool data_path = true;                    // not --no-data-path
+  bool edges() const;                       // any kind stroked
 };
 
-// -o, --shading, --edges, --linear, --quiet checked before any work is done:
-// an InputError naming the option when they do not fit together.
+// -o, --shading, --edges, --edge-kinds, --edge-style, --linear, --quiet
+// checked before any work is done: an InputError naming the option when
+// they do not fit together.
 PictureOutput picture_output(const Options& options);
 
-// Draws `view` of `map` into the output file (whole, or not at all).
+// Draws `view` of `map` in the output's format to `out`; rasters take
+// the regions' colours from `color_at` if given (vector pictures stay flat).
+void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out,
+                  const RegionColorAt* color_at = nullptr);
+
+// draw_picture into the output file (whole, or not at all).
 void write_picture(const MapData& map, const PictureOutput& output, const RasterView& view);
+
+// -o OUT.png|OUT.pfm and --linear, for the commands that trace rasters
+// (raytrace, beamtrace): an InputError naming the option when they do not fit.
+struct RasterFile {
+  std::string path, extension;  // extension lower case with its dot
+  ColorEncoding encoding = ColorEncoding::srgb;
+};
+RasterFile raster_file(const Options& options);
+
+// A columns x rows raster for `file` is refused before any work (exit 2)
+// beyond `max_pixels`, or beyond what a PNG can hold.
+void check_raster(const RasterFile& file, long long columns, long long rows, long long max_pixels);
+
+// Writes `image` in the file's format to `out`.
+void write_raster(const RasterFile& file, const Image& image, std::ostream& out);
 
 }  // namespace faisceau::app

@@ -1,4 +1,4 @@
-// A convex beam (SEED-NOTES section 3, thesis §4.2.1.4): all sight lines
+// A convex beam (thesis §4.2.1.4): all sight lines
 // from an apex (perspective) or along a direction (orthographic) through a
 // convex scene face, with one side plane per edge of the face; the face's
 // plane splits it into a front part (the apex side) and a back part.
@@ -41,6 +41,11 @@ struct BeamClass {
   // seen with an area overlaps the beam's face with an area.
   bool vertex_inside = false;
 };
+
+// The two corners b < c spanning a face's plane with corner 0, chosen in
+// doubles for conditioning (the largest triangle; beyond 16 corners, one of
+// at least half its area in linear time): the plane Beam tests against.
+void spanning_corners(const std::vector<Vec3>& corners, std::size_t& b, std::size_t& c);
 
 class Beam {
  public:

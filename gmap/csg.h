@@ -1,4 +1,4 @@
-// CSG solids (CONTRACT.md section 3, v1.1): a tree of booleans over
+// CSG solids (docs/scene-format.md, "CSG objects"): a tree of booleans over
 // spheres, capped cylinders and cones, boxes and closed polyhedra, in the
 // object's own coordinates, placed by the object's transform. Plain data
 // and double-precision geometry, no CGAL: the scene holds these, the ray

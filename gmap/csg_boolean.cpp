@@ -159,7 +159,7 @@ struct RoundingDamage {
   std::size_t slivers = 0, touches = 0, crossings = 0;
 };
 
-// A rounded triangle the contract would drop (CONTRACT.md section 3): a
+// A rounded triangle the contract would drop (docs/scene-format.md): a
 // repeated corner, or an area below 1e-12 of its box diagonal squared.
 bool degenerate(const std::array<glm::dvec3, 3>& c) {
   return c[0] == c[1] || c[1] == c[2] || c[2] == c[0] ||

@@ -1,5 +1,5 @@
-// Reading a scene object's CSG solid (CONTRACT.md section 3, v1.1;
-// docs/scene-format.md, "CSG objects"): its "csg" tree and "segments".
+// Reading a scene object's CSG solid (docs/scene-format.md, "CSG
+// objects"): its "csg" tree and "segments".
 #pragma once
 
 #include <string>

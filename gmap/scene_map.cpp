@@ -180,7 +180,7 @@ void SceneMap::Impl::build(std::uint32_t volume) {
     SceneFaceInfo info;
     info.face = int(*f);
     info.source = face.source;
-    info.material = s.objects[face.object].material;
+    info.material = face.material;
     info.normal = face.normal;
     info.offset = face.offset;
     // The face's darts are made here: their attribute is set with no orbit walk.
@@ -341,6 +341,14 @@ int SceneMap::neighbour(int face, std::uint32_t k) const {
   const SceneLcc::Dart_const_handle d = impl_->corner_dart[impl_->scene.faces[std::size_t(face)].first_corner + k];
   if (lcc.is_free<2>(d)) return -1;
   return lcc.info<2>(lcc.alpha<2>(d)).face;
+}
+
+bool SceneMap::orientations_agree(int face, std::uint32_t k) const {
+  impl_->ready();
+  const std::uint32_t c = impl_->scene.faces[std::size_t(face)].first_corner + k;
+  const std::uint32_t mate = impl_->mate[c];
+  // The mate side starts at the other end of the edge when the faces run along it oppositely.
+  return mate != kNone && impl_->welded[mate] != impl_->welded[c];
 }
 
 void SceneMap::Impl::find_solid(std::uint32_t volume) {

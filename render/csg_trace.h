@@ -1,5 +1,5 @@
-// Lines against CSG solids on their true surfaces (CONTRACT.md section 3,
-// v1.1): the standard CSG ray-interval method [ROTH 82]. Each primitive
+// Lines against CSG solids on their true surfaces (docs/scene-format.md,
+// "CSG objects"): the standard CSG ray-interval method [ROTH 82]. Each primitive
 // gives the spans of the line inside it, with the outward normal at both
 // ends; each operation combines its operands' spans by its boolean; the
 // solid's surface along the line is where its spans begin and end.

@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -16,9 +17,11 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "gmap/parallel.h"
 #include "gmap/polygon.h"
 #include "gmap/progress.h"
 #include "render/csg_trace.h"
+#include "render/light_fraction.h"
 
 namespace faisceau {
 namespace {
@@ -27,8 +30,22 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The contract's tie tolerance for checkers in floating point (relative to
 // the nearest hit's distance).
 constexpr double kTie = 1e-12;
-// The largest --spp: 1024 × 1024 strata per pixel.
+// The largest --spp and --light-samples: 1024 × 1024 strata.
 constexpr int kMaxSpp = 1 << 20;
+
+// k for k × k strata of n samples: ⌈√n⌉.
+int strata(int n) {
+  int k = 1;
+  while (k * k < n) ++k;
+  return k;
+}
+
+// The strata of --light-samples N; throws InputError outside 1 to kMaxSpp.
+int light_strata(int light_samples) {
+  if (light_samples < 1 || light_samples > kMaxSpp)
+    throw InputError("--light-samples", "must be between 1 and " + std::to_string(kMaxSpp));
+  return strata(light_samples);
+}
 
 // A candidate hit, judged in double: the parameter on the sight line, the
 // scene face, or a CSG object's true surface.
@@ -47,10 +64,13 @@ std::uint64_t mix(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// One pixel's jitter: SplitMix64 seeded from the pixel index and the seed.
+// One pixel's jitter: SplitMix64 seeded from the pixel index, the seed and
+// the stream (0: sample positions, 1: light samples, so that positions do
+// not depend on the lights).
 struct Jitter {
   std::uint64_t state;
-  Jitter(std::uint64_t seed, std::uint64_t pixel) : state(mix(seed + mix(pixel + 1))) {}
+  Jitter(std::uint64_t seed, std::uint64_t pixel, std::uint64_t stream = 0)
+      : state(mix(seed + mix(pixel + 1) + stream * 0x9e3779b97f4a7c15ULL)) {}
   double uniform() {  // in [0, 1)
     state += 0x9e3779b97f4a7c15ULL;
     return double(mix(state) >> 11) * 0x1p-53;
@@ -116,6 +136,11 @@ struct RayTracer::Impl {
     std::vector<double> lit;
     std::vector<bool> seen;
     RaytraceCounts rays;
+    Jitter jitter{0, 0};        // the current pixel's sample positions
+    Jitter light_jitter{0, 0};  // and its light samples, in order
+    int light_strata = 1;  // k of the k × k light samples
+    bool shadows = true;
+    std::vector<PathVertex>* path = nullptr;  // if set, radiance() records what it meets
   };
 
   ShadingMode mode = ShadingMode::lit;
@@ -129,6 +154,7 @@ struct RayTracer::Impl {
   std::vector<ShadingFace> csg_material;  // per scene object (CSG ones): material, first source face
   ShadingCamera camera;
   std::vector<ShadingLight> lights;
+  std::vector<double> light_radius;  // per light: 0 for a point light
   double near = 0;
   int width = 0, height = 0, source_count = 0, max_depth = 0;
   glm::dvec3 background{0};
@@ -280,19 +306,32 @@ struct RayTracer::Impl {
     return ray.tfar == -kInf;  // Embree's mark of an occluded ray
   }
 
-  // The contract's light rule at a point of face `f` (scene face `face`,
-  // -1 on a CSG surface) seen along `direction`.
-  bool lit_by(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, const ShadingFace& f, int face,
-              const ShadingLight& light) const {
-    const double light_side = glm::dot(f.normal, light.position) - f.offset;
-    const double eye_side = -glm::dot(f.normal, direction);
-    if (light_side == 0 || (light_side > 0) != (eye_side > 0)) return false;
-    const glm::dvec3 to = light.position - at;
+  // Whether the segment from `at` (on scene face `face`, -1 on a CSG
+  // surface) to at + to is occluded.
+  bool shadowed(Worker& w, const glm::dvec3& at, const glm::dvec3& to, int face) const {
     const double length = glm::length(to);
-    if (length == 0) return false;
+    if (length == 0) return true;
     ++w.rays.shadow;
     Query q = query(at, to, clearance / length, 1 - clearance / length, face, false);
-    return !blocked(q);
+    return blocked(q);
+  }
+
+  // render/light_fraction.h's lit fraction of light l at a point of
+  // surface f (scene face `face`, -1 on a CSG surface) seen along `direction`.
+  double lit_fraction(Worker& w, const glm::dvec3& at, const glm::dvec3& direction, const ShadingFace& f, int face,
+                      std::size_t l) const {
+    if (!w.shadows) return 1;
+    const double eye_side = -glm::dot(f.normal, direction);
+    const glm::dvec3& centre = lights[l].position;
+    // The centre's distance from the face's plane, positive on the viewed side.
+    const double ahead = (eye_side > 0 ? 1 : -1) * (glm::dot(f.normal, centre) - f.offset);
+    if (light_radius[l] == 0) return ahead <= 0 || shadowed(w, at, centre - at, face) ? 0 : 1;
+    if (ahead <= -light_radius[l]) return 0;  // the whole sphere behind the plane: no ray
+    return sphere_lit_fraction(at, centre, light_radius[l], w.light_strata, [&] { return w.light_jitter.uniform(); },
+                               [&](const glm::dvec3& dir, double t) {
+                                 const double side = glm::dot(f.normal, dir);  // behind its plane: the face blocks
+                                 return side == 0 || (side > 0) != (eye_side > 0) || shadowed(w, at, t * dir, face);
+                               });
   }
 
   // The colour seen along `line` from t_lo on; `depth` secondary sight
@@ -300,7 +339,10 @@ struct RayTracer::Impl {
   glm::dvec3 radiance(Worker& w, const SightLine& line, double t_lo, int skip, int depth) const {
     Query q = query(line.origin, line.direction, t_lo, kInf, skip, true);
     const Hit hit = nearest(q, w.candidates);
-    if (hit.face < 0 && hit.csg < 0) return background;
+    if (hit.face < 0 && hit.csg < 0) {
+      if (w.path) w.path->push_back({-1, depth});
+      return background;
+    }
     const glm::dvec3 at = line.origin + hit.t * line.direction;
     ShadingFace surface;  // a CSG hit's: its object's material, the plane tangent at the hit
     if (hit.csg >= 0) {
@@ -311,14 +353,36 @@ struct RayTracer::Impl {
     const ShadingFace& face = hit.csg >= 0 ? surface : faces[std::size_t(hit.face)].shading;
     // (`seen` counts faces: a CSG object's tessellated faces are never hit.)
     if (depth == 0 && hit.face >= 0) w.seen[std::size_t(face.face)] = true;
-    if (mode == ShadingMode::flat) return face.color;
-    for (std::size_t l = 0; l < lights.size(); ++l)
-      w.lit[l] = lit_by(w, at, line.direction, face, hit.face, lights[l]) ? 1 : 0;
+    // (Paths are recorded for the beam tracer, which takes no CSG scene.)
+    const int named = hit.face;
+    if (mode == ShadingMode::flat) {
+      if (w.path) w.path->push_back({named, depth, at});
+      return face.color;
+    }
+    for (std::size_t l = 0; l < lights.size(); ++l) w.lit[l] = lit_fraction(w, at, line.direction, face, hit.face, l);
+    if (w.path) record(w, named, depth, at);
     glm::dvec3 color = local_color(face, at, line.direction, &w.lit, lights);
     if (face.reflect > 0) color += face.reflect * secondary(w, reflected(line, face, at), hit.face, depth);
     if (face.transmit > 0)
       color += face.transmit * secondary(w, snell_refracted(line, face, at), hit.face, depth);
     return color;
+  }
+
+  // The path vertex of a lit hit: its lights as bits, those from 64 on
+  // and the fractions of partly lit ones hashed.
+  static void record(Worker& w, int face, int depth, const glm::dvec3& at) {
+    PathVertex v{face, depth, at};
+    for (std::size_t l = 0; l < w.lit.size(); ++l) {
+      const double lit = w.lit[l];
+      if (lit == 0) continue;
+      if (l < 64) v.lit |= std::uint64_t(1) << l;
+      if (l >= 64 || lit != 1) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &lit, sizeof bits);
+        v.lit_more = mix(v.lit_more + l + mix(bits));
+      }
+    }
+    w.path->push_back(v);
   }
 
   glm::dvec3 secondary(Worker& w, const SightLine& line, int from, int depth) const {
@@ -338,11 +402,13 @@ struct RayTracer::Impl {
 
   void render_row(Worker& w, const RaytraceSettings& s, int k, int y, Image& image) const {
     for (int x = 0; x < image.width; ++x) {
-      Jitter jitter(s.seed, std::uint64_t(y) * std::uint64_t(image.width) + std::uint64_t(x));
+      const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(image.width) + std::uint64_t(x);
+      w.jitter = Jitter(s.seed, pixel);
+      w.light_jitter = Jitter(s.seed, pixel, 1);
       glm::dvec3 sum(0);
       for (int a = 0; a < k; ++a)
         for (int b = 0; b < k; ++b) {
-          const double u = jitter.uniform(), v = jitter.uniform();
+          const double u = w.jitter.uniform(), v = w.jitter.uniform();
           sum += primary(w, image.width, image.height, {x + (b + u) / k, y + (a + v) / k});
         }
       image.at(x, y) = sum / double(k * k);
@@ -352,7 +418,10 @@ struct RayTracer::Impl {
 
 RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shading_mode), csg(scene) {
   camera = shading_camera(scene.camera);
-  for (const auto& l : scene.lights) lights.push_back({l.position, l.color, l.intensity});
+  for (const auto& l : scene.lights) {
+    lights.push_back({l.position, l.color, l.intensity});
+    light_radius.push_back(l.radius);
+  }
   near = scene.camera.near;
   width = scene.camera.width, height = scene.camera.height;
   source_count = scene.source_count;
@@ -432,18 +501,52 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
 RayTracer::RayTracer(const Scene& scene, ShadingMode mode) : impl_(std::make_unique<Impl>(scene, mode)) {}
 RayTracer::~RayTracer() = default;
 
+bool RayTracer::segment_blocked(const glm::dvec3& from, int face, const glm::dvec3& to) const {
+  Impl::Worker counts;  // the ray count is not reported here
+  return impl_->shadowed(counts, from, to - from, face);
+}
+
+struct RayTracer::Caster::State {
+  const Impl* tracer;
+  Impl::Worker worker;
+};
+
+RayTracer::Caster::Caster(const RayTracer& tracer, bool shadows, int light_samples)
+    : state_(std::make_unique<State>()) {
+  state_->tracer = tracer.impl_.get();
+  Impl::Worker& w = state_->worker;
+  w.lit.assign(tracer.impl_->lights.size(), 0);
+  w.seen.assign(std::size_t(tracer.impl_->source_count), false);
+  w.shadows = shadows;
+  w.light_strata = light_strata(light_samples);
+}
+RayTracer::Caster::~Caster() = default;
+
+glm::dvec3 RayTracer::Caster::sample(int width, int height, const glm::dvec2& s, std::uint64_t key,
+                                     std::vector<PathVertex>* path) {
+  Impl::Worker& w = state_->worker;
+  if (path) path->clear();
+  w.path = path;
+  w.light_jitter = Jitter(0, key, 1);
+  const glm::dvec3 color = state_->tracer->primary(w, width, height, s);
+  w.path = nullptr;
+  return color;
+}
+
+const RaytraceCounts& RayTracer::Caster::rays() const { return state_->worker.rays; }
+const std::vector<bool>& RayTracer::Caster::seen() const { return state_->worker.seen; }
+
 RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   if (s.spp < 1 || s.spp > kMaxSpp)
     throw InputError("--spp", "must be between 1 and " + std::to_string(kMaxSpp));
+  const int light_k = light_strata(s.light_samples);
   const int W = s.width > 0 ? s.width : impl_->width, H = s.height > 0 ? s.height : impl_->height;
-  int k = 1;
-  while (k * k < s.spp) ++k;
+  const int k = strata(s.spp);
 
   RaytraceResult result;
   result.image = Image(W, H);
   result.seen.assign(std::size_t(impl_->source_count), false);
-  const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
-  const int count = std::max(1, std::min(s.threads > 0 ? s.threads : hardware, H));
+  const int count = std::max(1, std::min(s.threads > 0 ? s.threads : available_threads(), H));
   std::vector<Impl::Worker> workers(static_cast<std::size_t>(count));
   std::atomic<int> next_row{0};
   std::mutex lock;
@@ -451,6 +554,8 @@ RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   auto work = [&](Impl::Worker& w) {
     try {
       w.lit.assign(impl_->lights.size(), 0);
+      w.light_strata = light_k;
+      w.shadows = s.shadows;
       w.seen.assign(result.seen.size(), false);
       for (int y = next_row++; y < H; y = next_row++) {
         impl_->render_row(w, s, k, y, result.image);

@@ -1,4 +1,4 @@
-// The shading model, one for every output (CONTRACT.md section 2): vector
+// The shading model, one for every output (docs/cli.md): vector
 // pictures evaluate it at one point per region, rasters per pixel, the ray
 // tracer at its hits.
 //
@@ -8,7 +8,8 @@
 //             + reflect · colour(reflected continuation)
 //             + transmit · colour(transmitted continuation)
 // with n the face's normal turned toward the incoming sight line and l the
-// unit vector to the light. A continuation the path does not hold is the
+// unit vector to the light (a spherical light's centre; its `lit` is then
+// its lit fraction, render/light_fraction.h). A continuation the path does not hold is the
 // background where the sight line left the scene, and black where the path
 // is `truncated` (the depth limit). Without `lit` every light counts as
 // unoccluded (with a warning).
@@ -39,11 +40,12 @@ constexpr double kAmbient = 0.15;
 
 // Smooth shading of meshes: a corner's normal is the area-weighted mean of
 // the normals of the faces around its vertex (same object, vertices welded
-// by exact coordinates) that make an angle below this with the corner's
-// own face. 30°: the facets of a finely tessellated curved surface (the
-// bunny, a 75k-triangle sphere) differ by a few degrees and blend; the
-// edges of boxes and the corners of the polyhedra (36° and more) stay sharp.
-constexpr double kCreaseAngleDeg = 30;
+// by exact coordinates) that make an angle below the crease angle with the
+// corner's own face (default kDefaultCreaseAngle, 30°: the facets of a
+// finely tessellated curved surface, the bunny, a 75k-triangle sphere,
+// differ by a few degrees and blend; the edges of boxes and the corners of
+// the polyhedra, 36° and more, stay sharp). The map's edges use the same
+// angle, so that a mesh edge is either an edge or shaded smooth.
 
 // A scene face's plane and material, as shading sees them (no corners:
 // flat; see shading_faces).
@@ -52,13 +54,14 @@ ShadingFace shading_face(const Scene& scene, const Face& face);
 // shading_face for every scene face, in order, with corners and corner
 // normals for the faces of mesh and CSG objects (objects given by
 // polygons, and the pieces of split non-planar polygons, stay flat).
-std::vector<ShadingFace> shading_faces(const Scene& scene);
+std::vector<ShadingFace> shading_faces(const Scene& scene, double crease_angle = kDefaultCreaseAngle);
 
-// The contract's camera frame (CONTRACT.md section 4).
+// The contract's camera frame (docs/scene-format.md).
 ShadingCamera shading_camera(const Camera& camera);
 
 // What lit shading needs about the scene: its camera, its lights, and
-// every face named in the map's paths (from shading_faces).
+// every face named in the map's paths (from shading_faces, with the map's
+// crease angle).
 MapShading shading_of(const Scene& scene, const MapData& map);
 
 // A sight line: origin + t·direction (t > 0 ahead).
@@ -108,5 +111,10 @@ ShadingMode usable_shading(const MapData& map, ShadingMode mode, const WarningSi
 // One colour per region, at its shading point. `lit` needs map.shading
 // (else flat, with a warning); warns once when the map has no `lit`.
 std::vector<glm::dvec3> region_colors(const MapData& map, ShadingMode mode, const WarningSink& warn);
+
+// Sets each region's flat `color` to `face_colors` at its first path
+// face's source index (the background's stays): the flat picture of a
+// per-face quantity, such as radiosity.
+void color_regions_by_face(MapData& map, const std::vector<glm::dvec3>& face_colors);
 
 }  // namespace faisceau

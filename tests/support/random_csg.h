@@ -1,5 +1,5 @@
 // Random CSG trees for the tests, and a brute-force membership test
-// written from the primitives' definitions (CONTRACT.md section 3), apart
+// written from the primitives' definitions (docs/scene-format.md), apart
 // from gmap/csg.cpp's distance bound and render/csg_trace.cpp's spans.
 #pragma once
 

@@ -10,6 +10,7 @@
 
 #include "gmap/scene_map.h"
 #include "support/reference_map_checks.h"
+#include "support/test_support.h"
 #include "visibility/direct_visibility.h"
 #include "visibility/visible_edges.h"
 
@@ -55,7 +56,9 @@ TEST(VisibleEdges, CreaseFromEitherPieceOfASplitPolygon) {
   e.right = 2;
   for (const int piece : {bounding, other_piece}) {
     e.left = piece;
-    EXPECT_EQ(edge_kinds(map, camera, {e}, {}).front(), EdgeKind::crease) << "left label: piece " << piece;
+    // Both faces' planes are one (normal (0, -0.2, 1)): a crease only at a crease angle of 0.
+    EXPECT_EQ(edge_kinds(map, camera, {e}, 0).front(), EdgeKind::crease) << "left label: piece " << piece;
+    EXPECT_EQ(edge_kinds(map, camera, {e}).front(), std::nullopt) << "left label: piece " << piece;
   }
   // Against the background the quad's outline is a boundary (no face of
   // the object shares it), from either piece too.
@@ -66,7 +69,7 @@ TEST(VisibleEdges, CreaseFromEitherPieceOfASplitPolygon) {
   outline.right = ImageMap::kBackground;
   for (const int piece : {0, 1}) {
     outline.left = piece;
-    EXPECT_EQ(edge_kinds(map, camera, {outline}, {}).front(), EdgeKind::boundary) << "left label: piece " << piece;
+    EXPECT_EQ(edge_kinds(map, camera, {outline}).front(), EdgeKind::boundary) << "left label: piece " << piece;
   }
 }
 
@@ -95,6 +98,70 @@ TEST(VisibleEdges, ClosedPolyhedronHasCreasesInsideAndSilhouettesAround) {
   EXPECT_EQ(count[EdgeKind::crease], 3);  // three faces seen, meeting at a corner
   EXPECT_EQ(count[EdgeKind::silhouette], 6);
   EXPECT_EQ(count[EdgeKind::screen], 4);
+}
+
+std::map<EdgeKind, int> kind_counts(const MapData& map) {
+  std::map<EdgeKind, int> count;
+  for (const MapEdge& e : *map.edges) ++count[e.kind];
+  return count;
+}
+
+double stat(const MapData& map, const std::string& name) {
+  for (const auto& [key, value] : map.stats)
+    if (key == name) return value;
+  ADD_FAILURE() << "no stat " << name;
+  return -1;
+}
+
+// The crease angle: the strip's five shared edges (10 degrees between the
+// normals) are creases below 10 degrees, no edges at all from 10 on (the
+// default 30 included), whichever way each quad is oriented; its outline
+// stays 14 boundary edges.
+TEST(VisibleEdges, SharedEdgesBelowTheCreaseAngleAreNoEdges) {
+  for (const auto& flipped : {std::vector<bool>(6, false), std::vector<bool>{false, true, false, false, true, true}}) {
+    const SceneMap scene_map(scene_from_json(test::folded_strip(flipped)));
+    for (const double angle : {0.0, 9.9, 10.1, kDefaultCreaseAngle, 180.0}) {
+      VisibilityOptions options;
+      options.crease_angle = angle;
+      DirectVisibility visibility = compute_direct_visibility(scene_map, 160, 120, options);
+      const MapData map = direct_map_data(scene_map, visibility, 160, 120);
+      ASSERT_TRUE(map.edges.has_value());
+      ASSERT_EQ(map.regions.size(), 7u);  // six quads and the background
+      const auto count = kind_counts(map);
+      const int creases = angle < 10 ? 5 : 0;
+      const std::string where = "crease angle " + std::to_string(angle) + (flipped[1] ? ", some quads flipped" : "");
+      EXPECT_EQ(count.count(EdgeKind::crease) ? count.at(EdgeKind::crease) : 0, creases) << where;
+      EXPECT_EQ(stat(map, "smooth_edges"), 5 - creases) << where;
+      EXPECT_EQ(count.at(EdgeKind::boundary), 14) << where;
+      EXPECT_EQ(count.at(EdgeKind::screen), 4) << where;
+      EXPECT_EQ(map.edges->size(), std::size_t(creases + 18)) << where;
+      EXPECT_EQ(map.crease_angle, angle) << where;
+    }
+  }
+}
+
+// Two quads crossing along x = 0: the square A in z = 0, the quad B in
+// z = x / 2, in front of A for x > 0. Where they cross, one intersection
+// edge; B's outline in front of A stays a boundary (a lone polygon's
+// outline), not an intersection because the faces cross elsewhere.
+TEST(VisibleEdges, IntersectionOnlyAlongTheLineWhereTheFacesCross) {
+  const Scene scene = scene_from_json(
+      R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov_y_deg": 40, "width": 96, "height": 96},
+          "materials": {"m": {"color": [1, 1, 1]}},
+          "objects": [{"name": "a", "material": "m", "polygons": [[[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]]},
+                      {"name": "b", "material": "m",
+                       "polygons": [[[-0.8, -0.5, -0.4], [0.8, -0.5, 0.4], [0.8, 0.5, 0.4], [-0.8, 0.5, -0.4]]]}]})");
+  const SceneMap scene_map{Scene(scene)};
+  DirectVisibility visibility = compute_direct_visibility(scene_map, 96, 96);
+  const MapData map = direct_map_data(scene_map, visibility, 96, 96);
+  ASSERT_TRUE(map.edges.has_value());
+  std::map<EdgeKind, int> between;  // edges between a region of A and one of B
+  for (const MapEdge& e : *map.edges) {
+    if (e.left < 0 || e.right < 0) continue;
+    const auto& l = map.regions[std::size_t(e.left)].path, &r = map.regions[std::size_t(e.right)].path;
+    if (!l.empty() && !r.empty() && l[0].object != r[0].object) ++between[e.kind];
+  }
+  EXPECT_EQ(between, (std::map<EdgeKind, int>{{EdgeKind::boundary, 3}, {EdgeKind::intersection, 1}}));
 }
 
 // A polygon of many corners (a 3000-gon: past the linear searches, which
