@@ -466,6 +466,7 @@ RayTracer::Impl::Impl(const Scene& scene, ShadingMode shading_mode) : mode(shadi
     Face first;  // its material and first source face; the plane is each hit's
     first.source = scene.objects[i].first_source;
     first.object = int(i);
+    first.material = scene.objects[i].material;
     csg_material[i] = shading_face(scene, first);
   }
   if (!scene.faces.empty()) {  // every face: CSG objects' tessellations too, near their true surfaces

@@ -18,6 +18,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "gmap/diagnostics.h"
 #include "gmap/scene.h"
 #include "render/beam_tracer.h"
 #include "render/raytracer.h"
@@ -81,8 +82,18 @@ TEST(BeamTracer, FlatImageIsCloseToTheExactRasterOnEveryDataScene) {
   ASSERT_GE(scenes.size(), 7u);
   std::cout << "flat, 200x150: scene, then RMSE / max error against the exact raster at max-sub 1 and 8\n";
   for (const std::string& path : scenes) {
-    const Image exact = cli_image("render", path, "--shading flat --size 200x150");
     const Scene scene = load(path);
+    if (std::any_of(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return o.csg >= 0; })) {
+      // Not beam traced yet: refused, naming the object.
+      try {
+        BeamTracer tracer(scene, ShadingMode::flat);
+        ADD_FAILURE() << path << ": a CSG scene was accepted";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("CSG"), std::string::npos) << e.what();
+      }
+      continue;
+    }
+    const Image exact = cli_image("render", path, "--shading flat --size 200x150");
     const BeamTraceResult coarse = beamtrace(scene, ShadingMode::flat, 1, 200, 150);
     const BeamTraceResult fine = beamtrace(scene, ShadingMode::flat, 8, 200, 150);
     const ImageError e1 = error_of(coarse.image, exact), e8 = error_of(fine.image, exact);
