@@ -153,6 +153,12 @@ struct BeamTracer::Impl {
 };
 
 BeamTracer::Impl::Impl(const Scene& s, ShadingMode m) : scene(s), mode(m), tracer(s, m), grid(s) {
+  // Beams are swept against planar faces; the corner rays would meet a CSG
+  // object's true surface, not its tessellation.
+  for (const Object& o : scene.objects)
+    if (o.csg >= 0)
+      throw InputError("object \"" + o.name + "\"",
+                       "CSG objects are not beam traced yet: use raytrace (true surfaces) or map (tessellated)");
   camera = shading_camera(scene.camera);
   corner_points.resize(scene.corners.size());
   for (std::size_t i = 0; i < scene.corners.size(); ++i) corner_points[i] = scene.points[scene.corners[i]];

@@ -109,6 +109,7 @@ class BeamTracer {
 
   // Builds the ray tracer (its BVH), the scene grid and the faces' planes.
   // `mode` is what render() draws; the scene's max_depth is the depth limit.
+  // Throws InputError naming the object if the scene has a CSG object.
   BeamTracer(const Scene& scene, ShadingMode mode);
   ~BeamTracer();
   BeamTracer(const BeamTracer&) = delete;
