@@ -209,12 +209,13 @@ class Pipeline {
     if (view_.parent < 0 && map_.counters().paints == 0) map_.set_grid(construction_grid());
     cell_farthest_.assign(map_.grid().cells().size(), -INFINITY);
     cell_covered_.assign(map_.grid().cells().size(), 0);
-    // The eye's view on several threads: the loop and the painting per
-    // tile of the map (ImageMap::paint_tiles), each tile's loop on the
-    // pieces that meet it. Beams and coverage cull what is hidden anywhere,
-    // and painting keeps the nearest face at every point whatever the
-    // order, so the map is the one the whole screen's loop gives.
-    if (view_.parent < 0 && threads_ > 1 && map_.tileable()) {
+    // The eye's view in tiles of the map (ImageMap::paint_tiles), on every
+    // thread: each tile's loop on the pieces that meet it, then its
+    // painting. Beams and coverage cull what is hidden anywhere, and
+    // painting keeps the nearest face at every point whatever the order.
+    // Always in tiles, whatever the threads: the construction edges (and
+    // so which slivers the output absorbs) are then the same for every N.
+    if (view_.parent < 0 && map_.tileable()) {
       std::vector<Loop> loops;
       std::size_t work = 0;
       for (int n = 0; n < ImageMap::kTiles; ++n) {

@@ -10,6 +10,7 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "gmap/map_file.h"
 #include "hard/degenerate_scenes.h"
 #include "hard/seed_check.h"
 #include "support/reference_map_checks.h"
@@ -126,6 +128,35 @@ TEST_P(StabilitySeeds, MapIsValidPartitionsTheScreenAndAgreesWithTheRayCastAndTh
 }
 
 INSTANTIATE_TEST_SUITE_P(Batch, StabilitySeeds, testing::Range(0, kBatches));
+
+// The eye's view is painted in tiles on every thread: the same written map,
+// byte for byte but for its stats, on one thread and on two, on the
+// suite's near-degenerate scenes (huge and tiny coordinates, slivers, fans,
+// coplanar faces, edges on the tiles' sides), lit or not. (Checked on 800
+// seeds when written; 80 here.)
+TEST(StabilityThreads, TheMapIsTheSameOnOneThreadAndTwo) {
+  const auto written = [](const Scene& scene, int threads) {
+    try {
+      MapData map = reference::direct_map(scene, scene.camera.width, scene.camera.height, nullptr, Kernel::exact,
+                                          threads);
+      map.stats.clear();
+      std::ostringstream out;
+      write_map_json(map, out);
+      return out.str();
+    } catch (const std::exception& e) {
+      return std::string("failed: ") + e.what();
+    }
+  };
+  std::size_t compared = 0;
+  for (std::uint64_t seed = 1; seed <= 80; ++seed) {
+    const DegenerateScene d = degenerate_scene(seed);
+    const Scene scene = reference::scene_from_json(scene_json(d.scene));
+    const std::string one = written(scene, 1);
+    EXPECT_EQ(one, written(scene, 2)) << "seed " << seed << " (" << d.name << ")";
+    compared += one.rfind("failed", 0) != 0;
+  }
+  EXPECT_GE(compared, 70u);
+}
 
 TEST(DegenerateScenes, SameSeedSameSceneOtherSeedOtherScene) {
   const DegenerateScene a = degenerate_scene(17), b = degenerate_scene(17), c = degenerate_scene(18);

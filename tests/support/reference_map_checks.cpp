@@ -33,10 +33,12 @@ struct takes_scene_map<S, std::void_t<decltype(compute_direct_visibility(std::de
     : std::true_type {};
 
 template <class S = SceneMap>
-MapData run_pipeline(const Scene& scene, int width, int height, Kernel kernel) {
+MapData run_pipeline(const Scene& scene, int width, int height, Kernel kernel, int threads) {
   if constexpr (takes_scene_map<S>::value) {
     const S scene_map(scene);
-    DirectVisibility visibility = compute_direct_visibility(scene_map, width, height, kernel);
+    VisibilityOptions options(kernel);
+    options.threads = threads;
+    DirectVisibility visibility = compute_direct_visibility(scene_map, width, height, options);
     return direct_map_data(scene_map, visibility, width, height);
   } else {
     const std::conditional_t<true, Scene, S>& s = scene;
@@ -47,9 +49,9 @@ MapData run_pipeline(const Scene& scene, int width, int height, Kernel kernel) {
 
 }  // namespace
 
-MapData direct_map(const Scene& scene, int width, int height, double* seconds, Kernel kernel) {
+MapData direct_map(const Scene& scene, int width, int height, double* seconds, Kernel kernel, int threads) {
   const auto start = std::chrono::steady_clock::now();
-  MapData map = run_pipeline(scene, width, height, kernel);
+  MapData map = run_pipeline(scene, width, height, kernel, threads);
   if (seconds)
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return map;

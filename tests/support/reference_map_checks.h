@@ -16,9 +16,10 @@
 
 namespace faisceau::reference {
 
-// The pipeline under test: the scene's direct-visibility map as written.
+// The pipeline under test: the scene's direct-visibility map as written
+// (on `threads` threads: the eye's view in tiles from 2 on).
 MapData direct_map(const Scene& scene, int width, int height, double* seconds = nullptr,
-                   Kernel kernel = Kernel::exact);
+                   Kernel kernel = Kernel::exact, int threads = 1);
 
 // Loads a scene from JSON text (mesh paths relative to data/scenes); any
 // warning is collected in `warnings` when given.
