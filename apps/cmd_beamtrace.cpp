@@ -19,7 +19,7 @@ const char* const kHelp =
     "                         [--size WxH] [--max-depth N] [--threads T] [--no-shadows]\n"
     "                         [--light-samples N] [--linear] [--stats] [--quiet] [--max-pixels N]\n"
     "                         [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
-    "                         [--all-cameras]\n"
+    "                         [--all-cameras] [-o - --format png|pfm]\n"
     "The pyramidal beam tracer of the thesis (chapters 2-3): beams from the eye find\n"
     "where a pixel may not be uniform, and rays are spent there only. A window (a\n"
     "16x16 tile, halves of it down to a pixel, then quarters down to 1/N of a pixel)\n"
@@ -68,7 +68,7 @@ void report(const BeamTraceSettings& settings, const BeamTraceStats& s, double s
 
 int run_beamtrace(const Args& args) {
   std::set<std::string> valued = kSceneOptions;
-  valued.insert({"--max-sub", "--shading", "--threads", "--max-pixels", "--light-samples"});
+  valued.insert({"--max-sub", "--shading", "--threads", "--max-pixels", "--light-samples", "--format"});
   const Options options(args, valued,
                         {"--help", "--quiet", "--linear", "--srgb", "--no-shadows", "--stats", "--all-cameras"});
   if (options.flag("--help")) {

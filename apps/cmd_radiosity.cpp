@@ -22,6 +22,7 @@ const char* const kHelp =
     "                          [--patch-size S] [--threads N] [--stats] [--edges] [--linear]\n"
     "                          [--quiet] [--size WxH] [--kernel exact|fast] [--max-pixels N]\n"
     "                          [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
+    "                          [-o - --format svg|pdf|png|pfm]\n"
     "Progressive refinement radiosity [Cohen et al. 1988, Wallace et al. 1989]: faces\n"
     "whose material has \"emit\" emit it (radiant exitance, from the side of their\n"
     "normal); every face is diffuse and opaque, reflectance its material's colour\n"
@@ -123,7 +124,7 @@ class PatchRadiosityAt {
 int run_radiosity(const Args& args) {
   std::set<std::string> valued = kMapOptions;
   valued.erase("--max-depth");  // radiosity follows no mirror: the map needs only what the eye sees
-  valued.insert({"--output", "--max-pixels", "--iterations", "--patch-size"});
+  valued.insert({"--output", "--max-pixels", "--iterations", "--patch-size", "--format"});
   const Options options(args, valued, {"--help", "--quiet", "--linear", "--srgb", "--edges", "--stats"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);
@@ -133,6 +134,8 @@ int run_radiosity(const Args& args) {
   }
   PictureOutput output = picture_output(options);
   output.mode = ShadingMode::flat;
+  if (output.path == "-" && options.flag("--stats"))
+    throw InputError("--stats", "prints on standard output, where -o - writes the picture: give -o a file");
   const int iterations = options.int_value("--iterations", 0);
   if (options.value("--iterations") && iterations < 1) throw InputError("--iterations", "must be 1 or more");
   const double patch_size = options.double_value("--patch-size", 0);

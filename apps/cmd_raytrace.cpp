@@ -18,6 +18,7 @@ const char* const kHelp =
     "                        [--size WxH] [--max-depth N] [--seed S] [--threads T] [--quiet]\n"
     "                        [--max-pixels N] [--linear] [--light-samples N] [--no-shadows]\n"
     "                        [--camera NAME] [--eye X,Y,Z] [--look-at X,Y,Z] [--up X,Y,Z] [--fov DEG]\n"
+    "                        [-o - --format png|pfm]\n"
     "                        [--all-cameras]\n"
     "Whitted ray tracing on Embree, every hit re-checked in double precision against\n"
     "the contract's rules (near plane, backfaces, ties by lowest source face index).\n"
@@ -35,7 +36,7 @@ const char* const kHelp =
 
 int run_raytrace(const Args& args) {
   std::set<std::string> valued = kSceneOptions;
-  valued.insert({"--spp", "--shading", "--seed", "--threads", "--max-pixels", "--light-samples"});
+  valued.insert({"--spp", "--shading", "--seed", "--threads", "--max-pixels", "--light-samples", "--format"});
   const Options options(args, valued, {"--help", "--quiet", "--linear", "--srgb", "--no-shadows", "--all-cameras"});
   if (options.flag("--help")) {
     std::fputs(kHelp, stdout);

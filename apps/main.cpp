@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     return finish(0);
   }
   if (name == "--version" || name == "-V") {
-    std::printf("faisceau " FAISCEAU_VERSION " (scene and map formats of CONTRACT v1.1; map version 1)\n");
+    std::printf("faisceau " FAISCEAU_VERSION " (scene format 1.1; map version 1)\n");
     return finish(0);
   }
   for (const auto& c : app::commands()) {

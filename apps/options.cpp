@@ -156,6 +156,17 @@ std::string extension_of(const std::string& path) {
   return ext;
 }
 
+std::string output_extension(const Options& options) {
+  const std::string path = options.output();
+  const std::optional<std::string> format = options.value("--format");
+  if (path != "-") {
+    if (format) throw InputError("--format", "applies to -o - (standard output) only: the file's extension gives the format");
+    return extension_of(path);
+  }
+  if (!format) throw InputError("-o", "standard output (-) needs --format to say what to write");
+  return extension_of("." + *format);
+}
+
 void print_warning(const std::string& where, const std::string& what) {
   std::fprintf(stderr, "faisceau: warning: %s: %s\n", printable(where).c_str(), printable(what).c_str());
 }

@@ -56,6 +56,9 @@ ColorEncoding color_encoding(const Options& options, const std::string& extensio
 
 // The extension of an output path, lower case, with its dot (".svg").
 std::string extension_of(const std::string& path);
+// The output's format as an extension: the -o file's, or for "-" (standard
+// output) "." + --format's value (a usage error without it, or with a file).
+std::string output_extension(const Options& options);
 
 // Standard warning printer for the CLI.
 void print_warning(const std::string& where, const std::string& what);

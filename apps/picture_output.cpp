@@ -11,7 +11,7 @@
 namespace faisceau::app {
 
 const std::set<std::string> kPictureOptions = {"--shading", "--output", "--max-pixels", "--edge-kinds",
-                                               "--edge-style"};
+                                               "--edge-style", "--format"};
 const std::set<std::string> kPictureFlags = {"--edges", "--linear", "--srgb", "--quiet", "--no-data-path"};
 
 const char* const kPictureHelp =
@@ -33,6 +33,8 @@ const char* const kPictureHelp =
     "                      encoded for viewing; .pfm is always linear); --srgb, the\n"
     "                      default, is accepted with a warning\n"
     "  --quiet             no progress on stderr\n"
+    "  --format svg|pdf|png|pfm\n"
+    "                      with -o - (standard output): what to write there\n"
     "  --max-pixels N      (.png, .pfm) the largest raster allowed (default 2^28 =\n"
     "                      268435456 pixels, 6 GiB of memory)\n"
     ".svg and .pdf are vector pictures (coordinates to better than 1e-6 px, one\n"
@@ -141,10 +143,12 @@ bool PictureOutput::edges() const {
 PictureOutput picture_output(const Options& options) {
   PictureOutput out;
   out.path = options.output();
-  out.extension = extension_of(out.path);
+  out.extension = output_extension(options);
   const bool vector = out.extension == ".svg" || out.extension == ".pdf";
   const bool raster = out.extension == ".png" || out.extension == ".pfm";
-  if (!vector && !raster) throw InputError("-o", "expected a .svg, .pdf, .png or .pfm file, got '" + out.path + "'");
+  if (!vector && !raster)
+    throw InputError("-o", "expected a .svg, .pdf, .png or .pfm file, got '" +
+                               (out.path == "-" ? "-' with --format " + *options.value("--format") : out.path + "'"));
   const std::string shading = options.value("--shading").value_or("lit");
   if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit, got '" + shading + "'");
   out.mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
@@ -196,7 +200,7 @@ void write_picture(const MapData& map, const PictureOutput& output, const Raster
 RasterFile raster_file(const Options& options) {
   RasterFile file;
   file.path = options.output();
-  file.extension = extension_of(file.path);
+  file.extension = output_extension(options);
   if (file.extension != ".png" && file.extension != ".pfm") throw InputError("-o", "expected a .png or .pfm file");
   file.encoding = color_encoding(options, file.extension);
   return file;

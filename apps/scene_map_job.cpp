@@ -130,6 +130,7 @@ void write_views(const Options& options, const std::string& output, const DrawVi
   }
   const std::vector<NamedCamera>& cameras = loaded.scene.cameras;
   if (cameras.empty()) throw InputError("--all-cameras", loaded.scene.path + " has no \"cameras\"");
+  if (output == "-") throw InputError("--all-cameras", "writes a file per camera: -o - (standard output) takes one");
   const std::string extension = extension_of(output);
   const std::string stem = output.substr(0, output.size() - extension.size());
   std::vector<OutputFile> files;

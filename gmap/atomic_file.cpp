@@ -84,6 +84,7 @@ struct Pending {
   const OutputFile* file = nullptr;
   fs::path target;
   bool special = false;     // written directly, from `buffer`
+  bool standard_output = false;  // "-"
   std::string temp;         // the temporary file, if not special
   int slot = -1;
   std::string buffer;
@@ -122,20 +123,21 @@ void write_temp(Pending& p) {
 }
 
 void write_special(Pending& p) {
-  const int fd = ::open(p.target.c_str(), O_WRONLY | O_CLOEXEC);
+  const int fd = p.standard_output ? STDOUT_FILENO : ::open(p.target.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) throw OutputError(p.file->path, "cannot write: " + error_text());
+  const char* const what = p.standard_output ? "standard output" : p.file->path.c_str();
   std::size_t done = 0;
   while (done < p.buffer.size()) {
     const ssize_t n = ::write(fd, p.buffer.data() + done, p.buffer.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const std::string why = error_text();
-      ::close(fd);
-      throw OutputError(p.file->path, "cannot write: " + why);
+      if (!p.standard_output) ::close(fd);
+      throw OutputError(what, "cannot write: " + why);
     }
     done += std::size_t(n);
   }
-  if (::close(fd) != 0) throw OutputError(p.file->path, "cannot write: " + error_text());
+  if (!p.standard_output && ::close(fd) != 0) throw OutputError(what, "cannot write: " + error_text());
 }
 
 }  // namespace
@@ -146,6 +148,12 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
   for (const OutputFile& f : files) {
     Pending p;
     p.file = &f;
+    if (f.path == "-") {
+      if (files.size() > 1) throw InputError("-", "standard output takes one output, not " + std::to_string(files.size()));
+      p.special = p.standard_output = true;
+      pending.push_back(std::move(p));
+      continue;
+    }
     p.target = resolved(f.path);
     if (is_input_file(p.target.string()))
       throw InputError(f.path, "is an input of this run: not overwritten");

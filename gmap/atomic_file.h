@@ -2,8 +2,8 @@
 // written to a new temporary file beside its target (mkstemp: created
 // exclusively, never through a planted link), then renamed over the
 // target. A symbolic link is followed and its target replaced, the link
-// kept. A special file (a device, a FIFO) is written directly, once the
-// whole output is computed. A temporary file is removed on every error and
+// kept. A special file (a device, a FIFO), and "-" (standard output), is
+// written directly, once the whole output is computed. A temporary file is removed on every error and
 // on SIGINT, SIGTERM and SIGHUP; a file-size limit (SIGXFSZ) is a write
 // error, not a kill. An input of the run is never overwritten.
 #pragma once

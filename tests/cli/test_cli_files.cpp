@@ -187,5 +187,44 @@ TEST(CliFiles, FailedWritesToStandardOutputExitOne) {
   }
 }
 
+// "-o -" writes the whole output to standard output, the same bytes as a
+// file gets, in the format --format names for pictures; no file "-" is
+// made; what cannot work is a usage error; a failed write exits 1.
+TEST(CliFiles, DashWritesToStandardOutput) {
+  const std::string dir = test::scratch_dir();
+  struct Case {
+    std::string command, file, format;
+  };
+  const std::vector<Case> cases = {
+      {"map " + kScene + " --quiet", "m.json", ""},
+      {"render " + kScene + " --quiet --size 40x30", "r.svg", "svg"},
+      {"render " + kScene + " --quiet --size 40x30", "r.png", "png"},
+      {"raytrace " + kScene + " --quiet --size 20x15 --spp 1", "t.pfm", "pfm"},
+  };
+  for (const Case& c : cases) {
+    ASSERT_EQ(run_faisceau(c.command + " -o " + dir + "/" + c.file).exit_code, 0) << c.command;
+    const auto r = run_shell("cd '" + dir + "' && $F " + c.command + " -o -" + (c.format.empty() ? "" : " --format " + c.format));
+    ASSERT_EQ(r.exit_code, 0) << c.command << r.err;
+    std::string expected = read_text(dir + "/" + c.file), got = r.out;
+    if (c.file == "m.json") {  // the stats differ (timings): compare the rest
+      const auto cut = [](std::string& text) { text = text.substr(0, text.find("\"stats\"")); };
+      cut(expected);
+      cut(got);
+    }
+    EXPECT_FALSE(got.empty()) << c.command;
+    EXPECT_EQ(got, expected) << c.command;
+    EXPECT_FALSE(fs::exists(dir + "/-")) << c.command;
+  }
+  // A picture needs its format; a file takes its format from its name.
+  expect_error(run_faisceau("render " + kScene + " --quiet -o -"), 2, "-o", "--format");
+  expect_error(run_faisceau("render " + kScene + " --quiet -o " + dir + "/x.svg --format png"), 2, "--format",
+               "standard output");
+  expect_error(run_faisceau("render " + kScene + " --quiet -o - --format gif"), 2, "-o", "expected");
+  EXPECT_FALSE(fs::exists(dir + "/x.svg"));
+  // Standard output that cannot take it.
+  expect_error(run_shell("$F map " + kScene + " --quiet -o - > /dev/full"), 1, "standard output",
+               "No space left on device");
+}
+
 }  // namespace
 }  // namespace faisceau
