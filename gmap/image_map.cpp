@@ -810,6 +810,17 @@ ImageMap::Ring counter_clockwise(ImageMap::Ring ring) {
 }
 }  // namespace
 
+ImageMap::Comparison::Kind ImageMap::kind_over(const std::vector<ExactPoint2>& polygon,
+                                               const ScreenAffine& nearer_where) {
+  bool positive = false, negative = false;
+  for (const auto& v : polygon) {
+    const CGAL::Sign s = sign_at(nearer_where, v);
+    positive |= s == CGAL::POSITIVE;
+    negative |= s == CGAL::NEGATIVE;
+  }
+  return positive && negative ? Comparison::crossing : positive ? Comparison::nearer : Comparison::farther;
+}
+
 bool ImageMap::paint(const std::vector<ExactPoint2>& input, const Compare& compare) {
   if (paint_recorder()) paint_recorder()(input, compare(kBackground).label);
   Impl& m = *impl_;
@@ -964,22 +975,21 @@ struct ImageMap::Tiled {
     for (std::size_t k = 0; k < polygons.size(); ++k) {
       if (!listed[k]) continue;
       rest = polygons[k][0].points;
-      for (int i = 0; i < kTileSide && !rest.empty(); ++i) {
-        if (i + 1 < kTileSide) {
-          splitter.split(rest, 0, width * (i + 1) / kTileSide, strip, above);
-          rest.swap(above);
+      // Band k along `axis` (of `extent`): the part of `from` below its
+      // upper line, `from` keeping the rest (the last band takes it all).
+      const auto take = [&](RingSplitter::Points& from, int axis, double extent, int k, RingSplitter::Points& band) {
+        if (k + 1 < kTileSide) {
+          splitter.split(from, axis, extent * (k + 1) / kTileSide, band, above);
+          from.swap(above);
         } else {
-          strip.swap(rest);
-          rest.clear();
+          band.swap(from);
+          from.clear();
         }
+      };
+      for (int i = 0; i < kTileSide && !rest.empty(); ++i) {
+        take(rest, 0, width, i, strip);
         for (int j = 0; j < kTileSide && !strip.empty(); ++j) {
-          if (j + 1 < kTileSide) {
-            splitter.split(strip, 1, height * (j + 1) / kTileSide, below, above);
-            strip.swap(above);
-          } else {
-            below.swap(strip);
-            strip.clear();
-          }
+          take(strip, 1, height, j, below);
           if (!below.empty()) parts[k].emplace_back(j * kTileSide + i, below);
         }
       }

@@ -47,6 +47,10 @@ class ImageMap {
     int label = kBackground;
   };
   using Compare = std::function<Comparison(int existing_label)>;
+  // The kind a convex polygon's comparison has when the new face is nearer
+  // where `nearer_where` > 0: crossing if its sign changes over the
+  // polygon's corners, else nearer where it is positive, farther.
+  static Comparison::Kind kind_over(const std::vector<ExactPoint2>& polygon, const ScreenAffine& nearer_where);
 
   // Paints the convex polygon `polygon` (screen coordinates, either
   // orientation, at least 3 vertices, inside the screen, no three

@@ -795,15 +795,7 @@ class Pipeline {
       }
       bool coplanar = false;
       c.nearer_where = nearer_where(p.face, other.face, coplanar);
-      bool positive = false, negative = false;
-      for (const auto& v : p.screen) {
-        const CGAL::Sign s = sign_at(c.nearer_where, v);
-        positive |= s == CGAL::POSITIVE;
-        negative |= s == CGAL::NEGATIVE;
-      }
-      c.kind = positive && negative ? ImageMap::Comparison::crossing
-               : positive           ? ImageMap::Comparison::nearer
-                                    : ImageMap::Comparison::farther;
+      c.kind = ImageMap::kind_over(p.screen, c.nearer_where);
       return c;
     };
     if (tiles) map_.paint_tiles(polygons, *tiles, compare);

@@ -30,6 +30,45 @@ std::map<int, std::pair<ExactFT, int>> summary(ImageMap& map) {
   return out;
 }
 
+// A polygon with a depth a x + b y + c (lower is nearer).
+struct DepthPolygon {
+  std::vector<ExactPoint2> points;
+  double a, b, c;
+};
+
+// Polygon k takes label k + 1 where its depth is below the label's.
+ImageMap::BatchCompare by_depth(const std::vector<DepthPolygon>& polys) {
+  return [&polys](std::size_t k, int existing) {
+    ImageMap::Comparison c;
+    c.label = int(k) + 1;
+    if (existing == ImageMap::kBackground) return c;
+    const DepthPolygon &p = polys[k], &q = polys[std::size_t(existing - 1)];
+    // Nearer where p's depth is below q's: (q - p) > 0.
+    c.nearer_where = {ExactFT(q.a) - ExactFT(p.a), ExactFT(q.b) - ExactFT(p.b), ExactFT(q.c) - ExactFT(p.c)};
+    c.kind = ImageMap::kind_over(p.points, c.nearer_where);
+    return c;
+  };
+}
+
+// n random convex polygons of 3 to 6 corners on a 1/64 px grid, their
+// centres in [x0, x1] x [y0, y1], radii 2 to 2 + r.
+std::vector<DepthPolygon> random_polygons(std::mt19937_64& rng, int n, double x0, double x1, double y0, double y1,
+                                          double r) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<DepthPolygon> polys;
+  for (int k = 0; k < n; ++k) {
+    const double cx = x0 + (x1 - x0) * u(rng), cy = y0 + (y1 - y0) * u(rng), radius = 2 + r * u(rng);
+    std::vector<ExactPoint2> p;
+    const int corners = 3 + int(u(rng) * 4);
+    for (int i = 0; i < corners; ++i) {
+      const double t = 6.283185307179586 * (i + 0.3 * u(rng)) / corners;
+      p.emplace_back(std::round((cx + radius * std::cos(t)) * 64) / 64, std::round((cy + radius * std::sin(t)) * 64) / 64);
+    }
+    polys.push_back({p, u(rng) - 0.5, u(rng) - 0.5, 100 * u(rng)});
+  }
+  return polys;
+}
+
 TEST(ConstructionGrid, CellsFollowThePointsAndScaleWithTheScreen) {
   // A dense cluster in one corner of a sparse screen.
   std::mt19937_64 rng(3);
@@ -75,41 +114,8 @@ TEST(ConstructionGrid, CellsFollowThePointsAndScaleWithTheScreen) {
 // one gives, label by label, to the exact area.
 TEST(ImageMap, BatchPaintsWhatPaintingInTurnPaints) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0, 1);
-  struct Poly {
-    std::vector<ExactPoint2> points;
-    double a, b, c;  // depth a x + b y + c: lower is nearer
-  };
-  std::vector<Poly> polys;
-  for (int k = 0; k < 60; ++k) {
-    const double cx = 14 + 52 * u(rng), cy = 14 + 32 * u(rng), r = 2 + 10 * u(rng);  // inside the screen
-    std::vector<ExactPoint2> p;
-    const int n = 3 + int(u(rng) * 4);
-    for (int i = 0; i < n; ++i) {
-      const double t = 6.283185307179586 * (i + 0.3 * u(rng)) / n;
-      p.emplace_back(std::round((cx + r * std::cos(t)) * 64) / 64, std::round((cy + r * std::sin(t)) * 64) / 64);
-    }
-    polys.push_back({p, u(rng) - 0.5, u(rng) - 0.5, 100 * u(rng)});
-  }
-  // Label k+1 is polygon k; the comparison of polygon k against label l.
-  auto compare = [&](std::size_t k, int existing) {
-    ImageMap::Comparison c;
-    c.label = int(k) + 1;
-    if (existing == ImageMap::kBackground) return c;
-    const Poly &p = polys[k], &q = polys[std::size_t(existing - 1)];
-    // Nearer where p's depth is below q's: (q - p) > 0.
-    c.nearer_where = {ExactFT(q.a) - ExactFT(p.a), ExactFT(q.b) - ExactFT(p.b), ExactFT(q.c) - ExactFT(p.c)};
-    bool positive = false, negative = false;
-    for (const auto& v : p.points) {
-      const CGAL::Sign s = sign_at(c.nearer_where, v);
-      positive |= s == CGAL::POSITIVE;
-      negative |= s == CGAL::NEGATIVE;
-    }
-    c.kind = positive && negative ? ImageMap::Comparison::crossing
-             : positive           ? ImageMap::Comparison::nearer
-                                  : ImageMap::Comparison::farther;
-    return c;
-  };
+  const std::vector<DepthPolygon> polys = random_polygons(rng, 60, 14, 66, 14, 46, 10);  // inside the screen
+  const ImageMap::BatchCompare compare = by_depth(polys);
   std::vector<glm::dvec2> corners;
   for (const auto& p : polys)
     for (const auto& v : p.points) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
@@ -153,22 +159,8 @@ TEST(ImageMap, BatchPaintsWhatPaintingInTurnPaints) {
 TEST(ImageMap, TiledBatchIsTheMapOfOneArrangement) {
   std::mt19937_64 rng(29);
   std::uniform_real_distribution<double> u(0, 1);
-  struct Poly {
-    std::vector<ExactPoint2> points;
-    double a, b, c;
-  };
-  std::vector<Poly> polys;
+  std::vector<DepthPolygon> polys = random_polygons(rng, 80, 12, 68, 12, 48, 9);
   auto add = [&](std::vector<ExactPoint2> p) { polys.push_back({std::move(p), u(rng) - 0.5, u(rng) - 0.5, 100 * u(rng)}); };
-  for (int k = 0; k < 80; ++k) {
-    const double cx = 12 + 56 * u(rng), cy = 12 + 36 * u(rng), r = 2 + 9 * u(rng);
-    std::vector<ExactPoint2> p;
-    const int n = 3 + int(u(rng) * 4);
-    for (int i = 0; i < n; ++i) {
-      const double t = 6.283185307179586 * (i + 0.3 * u(rng)) / n;
-      p.emplace_back(std::round((cx + r * std::cos(t)) * 64) / 64, std::round((cy + r * std::sin(t)) * 64) / 64);
-    }
-    add(p);
-  }
   add(box(20, 5, 27, 12));   // its left edge on the seam x = 20
   add(box(13, 15, 20, 22));  // along two seams, from the other side
   add({ExactPoint2(40, 30), ExactPoint2(47, 33), ExactPoint2(43, 38)});  // a corner on a tile corner
@@ -177,23 +169,7 @@ TEST(ImageMap, TiledBatchIsTheMapOfOneArrangement) {
   for (int k = 0; k < 10; ++k)
     rim.emplace_back(std::round((39.5 + 6 * std::cos(k * 0.628)) * 64) / 64, std::round((30.25 + 5 * std::sin(k * 0.628)) * 64) / 64);
   for (int k = 0; k < 10; ++k) add({centre, rim[std::size_t(k)], rim[std::size_t(k + 1) % 10]});
-  auto compare = [&](std::size_t k, int existing) {
-    ImageMap::Comparison c;
-    c.label = int(k) + 1;
-    if (existing == ImageMap::kBackground) return c;
-    const Poly &p = polys[k], &q = polys[std::size_t(existing - 1)];
-    c.nearer_where = {ExactFT(q.a) - ExactFT(p.a), ExactFT(q.b) - ExactFT(p.b), ExactFT(q.c) - ExactFT(p.c)};
-    bool positive = false, negative = false;
-    for (const auto& v : p.points) {
-      const CGAL::Sign s = sign_at(c.nearer_where, v);
-      positive |= s == CGAL::POSITIVE;
-      negative |= s == CGAL::NEGATIVE;
-    }
-    c.kind = positive && negative ? ImageMap::Comparison::crossing
-             : positive           ? ImageMap::Comparison::nearer
-                                  : ImageMap::Comparison::farther;
-    return c;
-  };
+  const ImageMap::BatchCompare compare = by_depth(polys);
   std::vector<glm::dvec2> corners;
   for (const auto& p : polys)
     for (const auto& v : p.points) corners.emplace_back(CGAL::to_double(v.x()), CGAL::to_double(v.y()));
