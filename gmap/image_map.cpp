@@ -326,9 +326,13 @@ struct ImageMap::Impl {
   // The rectangle of corners c (counter-clockwise) as fixed edges around
   // background, the outside around it.
   void frame(const std::array<ExactPoint2, 4>& c) {
+    frame(c, {Exact::Line_2(c[0], c[1]), Exact::Line_2(c[1], c[2]), Exact::Line_2(c[2], c[3]), Exact::Line_2(c[3], c[0])});
+  }
+  // The same with the sides on these line objects.
+  void frame(const std::array<ExactPoint2, 4>& c, const std::array<Exact::Line_2, 4>& sides) {
     arr.unbounded_face()->set_data(kOutside);
     std::vector<Segment> border;
-    for (int k = 0; k < 4; ++k) border.emplace_back(c[k], c[(k + 1) % 4]);
+    for (int k = 0; k < 4; ++k) border.push_back(on(sides[std::size_t(k)], c[std::size_t(k)], c[(std::size_t(k) + 1) % 4]));
     CGAL::insert(arr, border.begin(), border.end());
     for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) e->set_data({true});
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
@@ -854,13 +858,22 @@ ExactFT coordinate(const ExactPoint2& p, int axis) { return axis == 0 ? p.x() : 
 // point where an edge crosses a line is made once per edge and line, so
 // that the parts on both sides, and a neighbouring polygon's parts along a
 // shared edge, share its object (no exact test finds them equal later).
+// The parts' edges keep line objects as one arrangement's pieces would: a
+// cut edge's pieces its line, an edge along the cutting line that line's
+// (the tiles' sides are made on it): the maps walk and overlap them with no
+// exact collinearity test.
 class RingSplitter {
  public:
   using Points = std::vector<ExactPoint2>;
+  struct EdgeLine {
+    Exact::Line_2 line;
+    ExactPoint2 a, b;  // the edge (its key's objects, to keep alive)
+  };
+  using Lines = std::unordered_map<SegmentKey, EdgeLine, SegmentKeyHash>;
   // The parts of `ring` with coordinate `axis` at most and at least c, in
   // its orientation; a part of fewer than 3 corners (the ring touching the
-  // line) is left empty.
-  void split(const Points& ring, int axis, double c, Points& below, Points& above) {
+  // line) is left empty. `along` is the line {axis = c}.
+  void split(const Points& ring, int axis, double c, const Exact::Line_2& along, Points& below, Points& above) {
     below.clear();
     above.clear();
     const std::size_t n = ring.size();
@@ -877,20 +890,37 @@ class RingSplitter {
     const ExactFT at(c);
     side_.resize(n);
     for (std::size_t k = 0; k < n; ++k) side_[k] = CGAL::compare(coordinate(ring[k], axis), at);
+    below_on_.clear();
+    above_on_.clear();
     for (std::size_t k = 0; k < n; ++k) {
       const ExactPoint2 &p = ring[k], &q = ring[(k + 1) % n];
       const CGAL::Comparison_result sp = side_[k], sq = side_[(k + 1) % n];
-      if (sp != CGAL::LARGER) below.push_back(p);
-      if (sp != CGAL::SMALLER) above.push_back(p);
+      if (sp != CGAL::LARGER) below.push_back(p), below_on_.push_back(sp == CGAL::EQUAL);
+      if (sp != CGAL::SMALLER) above.push_back(p), above_on_.push_back(sp == CGAL::EQUAL);
       if (sp != CGAL::EQUAL && sq != CGAL::EQUAL && sp != sq) {
         const ExactPoint2 x = crossing(p, q, axis, c);
-        below.push_back(x);
-        above.push_back(x);
+        const Exact::Line_2 line = line_of(p, q);
+        lines_.try_emplace(segment_key(p, x), EdgeLine{line, p, x});
+        lines_.try_emplace(segment_key(x, q), EdgeLine{line, x, q});
+        below.push_back(x), below_on_.push_back(true);
+        above.push_back(x), above_on_.push_back(true);
       }
     }
-    if (below.size() < 3) below.clear();
-    if (above.size() < 3) above.clear();
+    for (auto [part, on] : {std::pair{&below, &below_on_}, std::pair{&above, &above_on_}}) {
+      if (part->size() < 3) {
+        part->clear();
+        continue;
+      }
+      for (std::size_t k = 0; k < part->size(); ++k) {
+        const std::size_t next = (k + 1) % part->size();
+        if ((*on)[k] && (*on)[next]) {
+          const ExactPoint2 &u = (*part)[k], &v = (*part)[next];
+          lines_.try_emplace(segment_key(u, v), EdgeLine{along, u, v});
+        }
+      }
+    }
   }
+  const Lines& lines() const { return lines_; }
 
  private:
   struct Key {
@@ -919,8 +949,20 @@ class RingSplitter {
     }
     return it->second;
   }
+  // The line of edge p-q: the one a split gave it, else made (and kept)
+  // from its lower end.
+  Exact::Line_2 line_of(const ExactPoint2& p, const ExactPoint2& q) {
+    const auto it = lines_.find(segment_key(p, q));
+    if (it != lines_.end()) return it->second.line;
+    const bool forward = CGAL::compare_xy(p, q) == CGAL::SMALLER;
+    const Exact::Line_2 line = forward ? Exact::Line_2(p, q) : Exact::Line_2(q, p);
+    lines_.emplace(segment_key(p, q), EdgeLine{line, p, q});
+    return line;
+  }
   std::vector<CGAL::Comparison_result> side_;
+  std::vector<char> below_on_, above_on_;  // per corner of the part: on the cutting line
   std::unordered_map<Key, ExactPoint2, KeyHash> made_;
+  Lines lines_;
 };
 
 // Union-find over point objects: equal points of different tiles become one.
@@ -961,11 +1003,25 @@ struct ImageMap::Tiled {
     return true;
   }
 
+  // The lines of the tiles' sides, one object each: x = i W / side
+  // (vertical[i]) and y = j H / side (horizontal[j]), i, j from 0 to side.
+  struct Sides {
+    std::vector<Exact::Line_2> vertical, horizontal;
+    Sides(double width, double height) {
+      for (int k = 0; k <= kTileSide; ++k) {
+        const double x = width * k / kTileSide, y = height * k / kTileSide;
+        vertical.emplace_back(ExactPoint2(x, 0), ExactPoint2(x, 1));
+        horizontal.emplace_back(ExactPoint2(0, y), ExactPoint2(1, y));
+      }
+    }
+    const Exact::Line_2& line(int axis, int k) const { return axis == 0 ? vertical[std::size_t(k)] : horizontal[std::size_t(k)]; }
+  };
+
   // The parts of the polygons each tile lists, in tile row j, column i
-  // (index j * side + i), in its order.
+  // (index j * side + i), in its order, and the lines of their edges.
   static void cut(const std::vector<Impl::Shape>& polygons, const std::vector<std::vector<std::size_t>>& lists,
-                  double width, double height, std::vector<Tile>& tiles) {
-    RingSplitter splitter;
+                  double width, double height, const Sides& sides, std::vector<Tile>& tiles,
+                  RingSplitter& splitter) {
     RingSplitter::Points rest, strip, below, above;
     // Each polygon's parts, by tile.
     std::vector<std::vector<std::pair<int, RingSplitter::Points>>> parts(polygons.size());
@@ -979,7 +1035,7 @@ struct ImageMap::Tiled {
       // upper line, `from` keeping the rest (the last band takes it all).
       const auto take = [&](RingSplitter::Points& from, int axis, double extent, int k, RingSplitter::Points& band) {
         if (k + 1 < kTileSide) {
-          splitter.split(from, axis, extent * (k + 1) / kTileSide, band, above);
+          splitter.split(from, axis, extent * (k + 1) / kTileSide, sides.line(axis, k + 1), band, above);
           from.swap(above);
         } else {
           band.swap(from);
@@ -1024,14 +1080,28 @@ struct ImageMap::Tiled {
         t.x0 = width * i / kTileSide, t.x1 = width * (i + 1) / kTileSide;
         t.y0 = height * j / kTileSide, t.y1 = height * (j + 1) / kTileSide;
       }
-    cut(polygons, lists, width, height, tiles);
+    const Sides sides(width, height);
+    RingSplitter splitter;
+    cut(polygons, lists, width, height, sides, tiles, splitter);
     parallel_for(tiles.size(), threads, [&](std::size_t n) {
       Tile& t = tiles[n];
       const int i = int(n) % kTileSide, j = int(n) / kTileSide;
       t.map = std::make_unique<Impl>(int(width), int(height));
       Impl& tm = *t.map;
       tm.grid = m->grid;
-      tm.frame({corner_at(i, j), corner_at(i + 1, j), corner_at(i + 1, j + 1), corner_at(i, j + 1)});
+      tm.frame({corner_at(i, j), corner_at(i + 1, j), corner_at(i + 1, j + 1), corner_at(i, j + 1)},
+               {sides.line(1, j), sides.line(0, i + 1), sides.line(1, j + 1), sides.line(0, i)});
+      // The parts' edges on the lines the splits gave them.
+      for (const Impl::Shape& shape : t.shapes)
+        for (const Ring& ring : shape)
+          for (std::size_t k = 0; k < ring.points.size(); ++k) {
+            const ExactPoint2 &a = ring.points[k], &b = ring.points[(k + 1) % ring.points.size()];
+            const auto it = splitter.lines().find(segment_key(a, b));
+            if (it != splitter.lines().end() && tm.lines.emplace(it->first, it->second.line).second) {
+              tm.anchors.push_back(a);
+              tm.anchors.push_back(b);
+            }
+          }
       std::vector<ConstructionGrid::Line> inside;
       for (const ConstructionGrid::Line& l : tm.grid.lines()) {
         const bool vertical = l.x0 == l.x1;
@@ -1045,7 +1115,13 @@ struct ImageMap::Tiled {
       t.changed = tm.paint_shapes(t.shapes, [&](std::size_t k, int existing) { return compare(t.index[k], existing); },
                                   t.counters, t.crossings);
     });
-    m = join(tiles, corner, std::move(m->grid));
+    m = join(tiles, corner, sides, std::move(m->grid));
+    // The cut edges' lines, for later paints along them (a shadow on a face).
+    for (const auto& [key, edge] : splitter.lines())
+      if (m->lines.emplace(key, edge.line).second) {
+        m->anchors.push_back(edge.a);
+        m->anchors.push_back(edge.b);
+      }
     bool changed = false;
     for (const Tile& t : tiles) {
       changed |= t.changed;
@@ -1065,7 +1141,7 @@ struct ImageMap::Tiled {
   // tile side the points of both tiles along it, then one sweep of curves
   // that do not cross.
   static std::unique_ptr<Impl> join(std::vector<Tile>& tiles, const std::vector<ExactPoint2>& corner,
-                                    ConstructionGrid grid) {
+                                    const Sides& lines_of_sides, ConstructionGrid grid) {
     const double width = grid.width(), height = grid.height();
     auto whole = std::make_unique<Impl>(int(width), int(height));
     whole->grid = std::move(grid);
@@ -1106,9 +1182,8 @@ struct ImageMap::Tiled {
     // Side s of tile n lies on grid line `axis` = c; a seam's points are
     // both tiles' (the lower or left tile's side, the other's reversed),
     // merged in order along the line.
-    const auto lay = [&](const std::vector<ExactPoint2>& points, int axis, double c) {
-      const Exact::Line_2 line = axis == 0 ? Exact::Line_2(ExactPoint2(c, 0), ExactPoint2(c, 1))
-                                           : Exact::Line_2(ExactPoint2(0, c), ExactPoint2(1, c));
+    const auto lay = [&](const std::vector<ExactPoint2>& points, int axis, int k) {
+      const Exact::Line_2& line = lines_of_sides.line(axis, k);
       for (std::size_t k = 0; k + 1 < points.size(); ++k) {
         const ExactPoint2 &a = merger.find(points[k]), &b = merger.find(points[k + 1]);
         segments.push_back(Impl::on(line, a, b));
@@ -1144,24 +1219,23 @@ struct ImageMap::Tiled {
     for (int j = 0; j < kTileSide; ++j)
       for (int i = 0; i < kTileSide; ++i) {
         const std::size_t n = std::size_t(j * kTileSide + i);
-        const Tile& t = tiles[n];
         // Bottom and left: the screen's border, or laid with the tile below or to the left.
-        if (j == 0) lay(sides[n][0], 1, t.y0);
+        if (j == 0) lay(sides[n][0], 1, j);
         if (i == 0) {
           std::vector<ExactPoint2> up(sides[n][3].rbegin(), sides[n][3].rend());
-          lay(up, 0, t.x0);
+          lay(up, 0, i);
         }
         // Right and top: the border, or the seam with the next tile.
-        if (i + 1 < kTileSide) lay(merged(sides[n][1], sides[n + 1][3], 1), 0, t.x1);
-        else lay(sides[n][1], 0, t.x1);
+        if (i + 1 < kTileSide) lay(merged(sides[n][1], sides[n + 1][3], 1), 0, i + 1);
+        else lay(sides[n][1], 0, i + 1);
         if (j + 1 < kTileSide) {
           std::vector<ExactPoint2> left_to_right(sides[n][2].rbegin(), sides[n][2].rend());
           std::vector<ExactPoint2> above = sides[n + kTileSide][0];
           std::reverse(above.begin(), above.end());
-          lay(merged(left_to_right, above, 0), 1, t.y1);
+          lay(merged(left_to_right, above, 0), 1, j + 1);
         } else {
           std::vector<ExactPoint2> left_to_right(sides[n][2].rbegin(), sides[n][2].rend());
-          lay(left_to_right, 1, t.y1);
+          lay(left_to_right, 1, j + 1);
         }
       }
     // Inner edges, their faces' labels by directed endpoint objects.
