@@ -41,18 +41,22 @@ int available_threads() {
 }
 
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& body) {
-  const std::size_t n = std::min<std::size_t>(count, std::size_t(std::max(1, threads)));
-  if (n <= 1) {
-    for (std::size_t i = 0; i < count; ++i) body(i);
-    return;
+  parallel_for(count, threads, [&](std::size_t i, std::size_t) { body(i); });
+}
+
+std::size_t parallel_for(std::size_t count, int threads, const std::function<void(std::size_t, std::size_t)>& body) {
+  const std::size_t n = std::max<std::size_t>(1, std::min<std::size_t>(count, std::size_t(std::max(1, threads))));
+  if (n == 1) {
+    for (std::size_t i = 0; i < count; ++i) body(i, 0);
+    return 1;
   }
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr failure;
   std::mutex failure_mutex;
-  auto work = [&] {
+  auto work = [&](std::size_t worker) {
     try {
-      for (std::size_t i = next++; i < count && !failed; i = next++) body(i);
+      for (std::size_t i = next++; i < count && !failed; i = next++) body(i, worker);
     } catch (...) {
       std::lock_guard<std::mutex> lock(failure_mutex);
       if (!failure) failure = std::current_exception();
@@ -61,13 +65,14 @@ void parallel_for(std::size_t count, int threads, const std::function<void(std::
   };
   std::vector<std::thread> pool;
   try {
-    for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work);
+    for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work, t);
   } catch (const std::system_error&) {
     // No more threads to be had: the ones there are do the work.
   }
-  work();
+  work(0);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  return pool.size() + 1;
 }
 
 }  // namespace faisceau

@@ -1,9 +1,6 @@
 #include "render/beam_tracer.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -13,6 +10,7 @@
 #include "beams/beam.h"
 #include "beams/scene_grid.h"
 #include "gmap/diagnostics.h"
+#include "gmap/parallel.h"
 #include "gmap/progress.h"
 #include "render/ray_lattice.h"
 #include "render/raytracer.h"
@@ -574,29 +572,10 @@ BeamTraceResult BeamTracer::render(const BeamTraceSettings& s) const {
   const int count = std::max(1, std::min(s.threads > 0 ? s.threads : hardware, tiles));
   std::vector<std::unique_ptr<Impl::Worker>> workers;
   for (int i = 0; i < count; ++i) workers.push_back(std::make_unique<Impl::Worker>(impl, job));
-  std::atomic<int> next{0};
-  std::mutex lock;
-  std::exception_ptr failure;
-  auto work = [&](Impl::Worker& w) {
-    try {
-      for (int t = next++; t < tiles; t = next++) {
-        impl.tile(job, w, t % tiles_x, t / tiles_x);
-        if (s.progress) {
-          const std::lock_guard<std::mutex> guard(lock);
-          s.progress->advance();
-        }
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> guard(lock);
-      if (!failure) failure = std::current_exception();
-      next = tiles;  // the others stop too
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int i = 1; i < count; ++i) threads.emplace_back(work, std::ref(*workers[std::size_t(i)]));
-  work(*workers[0]);
-  for (auto& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(std::size_t(tiles), count, [&](std::size_t t, std::size_t worker) {
+    impl.tile(job, *workers[worker], int(t) % tiles_x, int(t) / tiles_x);
+    if (s.progress) s.progress->advance();
+  });
 
   BeamTraceStats& total = result.stats;
   result.seen.assign(std::size_t(impl.scene.source_count), false);

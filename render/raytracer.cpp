@@ -4,15 +4,11 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -549,33 +545,16 @@ RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   result.seen.assign(std::size_t(impl_->source_count), false);
   const int count = std::max(1, std::min(s.threads > 0 ? s.threads : available_threads(), H));
   std::vector<Impl::Worker> workers(static_cast<std::size_t>(count));
-  std::atomic<int> next_row{0};
-  std::mutex lock;
-  std::exception_ptr failure;
-  auto work = [&](Impl::Worker& w) {
-    try {
-      w.lit.assign(impl_->lights.size(), 0);
-      w.light_strata = light_k;
-      w.shadows = s.shadows;
-      w.seen.assign(result.seen.size(), false);
-      for (int y = next_row++; y < H; y = next_row++) {
-        impl_->render_row(w, s, k, y, result.image);
-        if (s.progress) {
-          const std::lock_guard<std::mutex> guard(lock);
-          s.progress->advance();
-        }
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> guard(lock);
-      if (!failure) failure = std::current_exception();
-      next_row = H;  // the others stop too
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int i = 1; i < count; ++i) threads.emplace_back(work, std::ref(workers[std::size_t(i)]));
-  work(workers[0]);
-  for (auto& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  for (Impl::Worker& w : workers) {
+    w.lit.assign(impl_->lights.size(), 0);
+    w.light_strata = light_k;
+    w.shadows = s.shadows;
+    w.seen.assign(result.seen.size(), false);
+  }
+  parallel_for(std::size_t(H), count, [&](std::size_t y, std::size_t worker) {
+    impl_->render_row(workers[worker], s, k, int(y), result.image);
+    if (s.progress) s.progress->advance();
+  });
   for (const auto& w : workers) {
     for (std::size_t i = 0; i < w.seen.size(); ++i)
       if (w.seen[i]) result.seen[i] = true;

@@ -55,6 +55,14 @@ double inscribed_radius(const SolidMesh& m, const P3& centre) {
   return r;
 }
 
+// The tessellation of a sphere of `radius` at the origin in `segments`.
+SolidMesh sphere_polytope(double radius, int segments) {
+  CsgTree tree;
+  tree.nodes.resize(1);
+  tree.nodes[0].radius = radius;
+  return tessellate_leaf(tree, tree.nodes[0], segments);
+}
+
 // Every undirected edge has exactly two triangles, using it in opposite
 // directions: closed and consistently oriented.
 bool closed_and_oriented(const std::vector<std::array<std::uint32_t, 3>>& triangles) {
@@ -220,10 +228,7 @@ TEST(Csg, SphereMinusHalfSpaceIsHalfItsPolytopeWithinTheSphereBound) {
   EXPECT_TRUE(c.warnings.empty());
   const Soup s = soup_of(scene);
   expect_valid_solid(s);
-  CsgTree tree;
-  tree.nodes.resize(1);
-  tree.nodes[0].radius = 1;
-  const SolidMesh polytope = tessellate_leaf(tree, tree.nodes[0], kCsgDefaultSegments);
+  const SolidMesh polytope = sphere_polytope(1, kCsgDefaultSegments);
   const double v = volume(s.points, s.triangles), r_in = inscribed_radius(polytope, P3(0));
   EXPECT_NEAR(v, volume(polytope.vertices, polytope.triangles) / 2, 1e-12);
   EXPECT_LT(v, 2 / 3.0 * M_PI);
@@ -240,10 +245,7 @@ TEST(Csg, LensOfTwoSpheresIsWithinTheTessellationBound) {
                                     sphere({-0.5, 0, 0}, 1) + ", " + sphere({0.5, 0, 0}, 1) + "]}");
     const Soup s = soup_of(scene);
     expect_valid_solid(s);
-    CsgTree tree;
-    tree.nodes.resize(1);
-    tree.nodes[0].radius = 1;
-    const double r_in = inscribed_radius(tessellate_leaf(tree, tree.nodes[0], n), P3(0));
+    const double r_in = inscribed_radius(sphere_polytope(1, n), P3(0));
     const double v = volume(s.points, s.triangles);
     EXPECT_LT(v, lens(1, 1)) << n;
     EXPECT_GT(v, lens(r_in, 1)) << n;
@@ -263,10 +265,7 @@ TEST(Csg, DataPartIsAValidSolidOfTheExpectedVolume) {
   expect_valid_solid(s);
   // The box, less the holes' inscribed prisms and the slot, plus the upper
   // half of the sphere's polytope (its lower half is inside the box).
-  CsgTree tree;
-  tree.nodes.resize(1);
-  tree.nodes[0].radius = 0.45;
-  const SolidMesh ball = tessellate_leaf(tree, tree.nodes[0], kCsgDefaultSegments);
+  const SolidMesh ball = sphere_polytope(0.45, kCsgDefaultSegments);
   const double n = kCsgDefaultSegments;
   const double expected =
       6 - ngon_area(int(n), 0.35) - 2 * ngon_area(int(n), 0.25) - 0.32 + volume(ball.vertices, ball.triangles) / 2;
