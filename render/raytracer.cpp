@@ -127,7 +127,8 @@ struct RayTracer::Impl {
   };
 
   // What each thread keeps apart.
-  struct Worker {
+  // One per thread, each on cache lines of its own (it is written at every ray).
+  struct alignas(64) Worker {
     std::vector<Hit> candidates;
     std::vector<double> lit;
     std::vector<bool> seen;
@@ -137,6 +138,7 @@ struct RayTracer::Impl {
     int light_strata = 1;  // k of the k × k light samples
     bool shadows = true;
     std::vector<PathVertex>* path = nullptr;  // if set, radiance() records what it meets
+    bool ready = false;                       // set up by its thread (RayTracer::render)
   };
 
   ShadingMode mode = ShadingMode::lit;
@@ -545,14 +547,16 @@ RaytraceResult RayTracer::render(const RaytraceSettings& s) const {
   result.seen.assign(std::size_t(impl_->source_count), false);
   const int count = std::max(1, std::min(s.threads > 0 ? s.threads : available_threads(), H));
   std::vector<Impl::Worker> workers(static_cast<std::size_t>(count));
-  for (Impl::Worker& w : workers) {
-    w.lit.assign(impl_->lights.size(), 0);
-    w.light_strata = light_k;
-    w.shadows = s.shadows;
-    w.seen.assign(result.seen.size(), false);
-  }
   parallel_for(std::size_t(H), count, [&](std::size_t y, std::size_t worker) {
-    impl_->render_row(workers[worker], s, k, int(y), result.image);
+    Impl::Worker& w = workers[worker];
+    if (!w.ready) {  // at its first row: made by its own thread, its memory apart
+      w.ready = true;
+      w.lit.assign(impl_->lights.size(), 0);
+      w.light_strata = light_k;
+      w.shadows = s.shadows;
+      w.seen.assign(result.seen.size(), false);
+    }
+    impl_->render_row(w, s, k, int(y), result.image);
     if (s.progress) s.progress->advance();
   });
   for (const auto& w : workers) {
