@@ -986,7 +986,8 @@ class PointMerger {
 
 // Painting in tiles, and joining them.
 struct ImageMap::Tiled {
-  struct Tile {
+  // (On cache lines of its own: the threads count into theirs all the time.)
+  struct alignas(64) Tile {
     double x0, y0, x1, y1;
     std::unique_ptr<Impl> map;
     std::vector<Impl::Shape> shapes;

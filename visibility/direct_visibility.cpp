@@ -275,8 +275,10 @@ class Pipeline {
 
  private:
   // The front-to-back loop's own state, over the whole screen or one tile
-  // of it: what it found hidden, its walk, what it painted, its counts.
-  struct Loop {
+  // of it: what it found hidden, its walk, what it painted, its counts
+  // (each on cache lines of its own: loops on several threads write theirs
+  // all the time).
+  struct alignas(64) Loop {
     Loop(const ConstructionGrid::Cell& b, std::size_t pieces)
         : box(b), alive(pieces, 1), state(pieces, 0), mailbox(pieces, -1) {}
     ConstructionGrid::Cell box;
@@ -640,10 +642,11 @@ class Pipeline {
     std::vector<int> stack;
     std::vector<char>& alive = loop.alive;
     std::vector<char>& state = loop.state;
+    std::size_t done = 0;  // told to the progress in steps (it takes a lock)
     for (std::size_t k = 0; k < order_.size(); ++k) {
       const int first = order_[k];
       if (!meets(pieces_[first], loop.box)) continue;
-      progress.advance();
+      if (++done == 256) progress.advance(done), done = 0;
       if (!alive[first]) continue;
       stack.push_back(first);
       state[first] = 1;
@@ -678,6 +681,7 @@ class Pipeline {
         }
       }
     }
+    progress.advance(done);
   }
 
   // Coverage culling (the eye's view): a piece is hidden when every
