@@ -81,29 +81,25 @@ int run_beamtrace(const Args& args) {
   BeamTraceSettings settings;
   settings.max_sub = options.int_value("--max-sub", 8);
   check_max_sub(settings.max_sub);
-  const std::string shading = options.value("--shading").value_or("lit");
-  if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit, got '" + shading + "'");
-  const ShadingMode mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+  const ShadingMode mode = shading_option(options);
   settings.threads = threads_option(options);
   settings.shadows = !options.flag("--no-shadows");
   settings.light_samples = options.int_value("--light-samples", settings.light_samples);
   const bool quiet = options.flag("--quiet");
 
-  write_views(options, file.path, [&](SceneView view, std::ostream& out) {
-    settings.width = view.width, settings.height = view.height;
-    check_raster(file, settings.width, settings.height, max_raster_pixels(options));
+  write_traced_views(options, file, [&](const SceneView& view, int width, int height) {
+    settings.width = width, settings.height = height;
     const auto start = std::chrono::steady_clock::now();
     const BeamTracer tracer(view.scene, mode);
     BeamTraceResult result;
     {
-      Progress progress("beamtrace", "tiles", std::size_t(BeamTracer::tile_count(settings.width, settings.height)),
-                        quiet);
+      Progress progress("beamtrace", "tiles", std::size_t(BeamTracer::tile_count(width, height)), quiet);
       settings.progress = &progress;
       result = tracer.render(settings);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_raster(file, result.image, out);
     report(settings, result.stats, seconds, quiet, options.flag("--stats"));
+    return std::move(result.image);
   });
   return 0;
 }

@@ -5,6 +5,7 @@
 
 #include "apps/command.h"
 #include "apps/options.h"
+#include "apps/picture_output.h"
 #include "gmap/atomic_file.h"
 #include "gmap/map_file.h"
 #include "render/inspector.h"
@@ -33,12 +34,10 @@ int run_inspect(const Args& args) {
   }
   options.expect_positional(1, "MAP");
   const std::string output = options.output();
-  const std::string shading = options.value("--shading").value_or("lit");
-  if (shading != "flat" && shading != "lit") throw InputError("--shading", "expected flat or lit");
   const std::string path = options.positional()[0];
   const MapData map = read_map_file(path, print_warning);
   InspectorOptions inspector;
-  inspector.fill = region_colors(map, shading == "lit" ? ShadingMode::lit : ShadingMode::flat, print_warning);
+  inspector.fill = region_colors(map, shading_option(options), print_warning);
   inspector.edges = options.flag("--edges");
   inspector.encoding = color_encoding(options, ".html");
   if (inspector.edges && !map.edges) print_warning("--edges", "the map has no edges");

@@ -48,9 +48,7 @@ int run_raytrace(const Args& args) {
   if (!options.value("--spp")) throw InputError("--spp", "the number of samples per pixel is required");
   RaytraceSettings settings;
   settings.spp = options.int_value("--spp", 1);
-  const std::string shading = options.value("--shading").value_or("lit");
-  if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit");
-  const ShadingMode mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+  const ShadingMode mode = shading_option(options);
   const int seed = options.int_value("--seed", 0);
   if (seed < 0) throw InputError("--seed", "must be 0 or more");
   settings.seed = std::uint64_t(seed);
@@ -59,25 +57,24 @@ int run_raytrace(const Args& args) {
   settings.shadows = !options.flag("--no-shadows");
   const bool quiet = options.flag("--quiet");
 
-  write_views(options, file.path, [&](SceneView view, std::ostream& out) {
-    settings.width = view.width, settings.height = view.height;
-    check_raster(file, settings.width, settings.height, max_raster_pixels(options));
+  write_traced_views(options, file, [&](const SceneView& view, int width, int height) {
+    settings.width = width, settings.height = height;
     const auto start = std::chrono::steady_clock::now();
     const RayTracer tracer(view.scene, mode);
     RaytraceResult result;
     {
-      Progress progress("raytrace", "rows", std::size_t(settings.height), quiet);
+      Progress progress("raytrace", "rows", std::size_t(height), quiet);
       settings.progress = &progress;
       result = tracer.render(settings);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_raster(file, result.image, out);
     if (!quiet)
       std::fprintf(stderr,
                    "raytrace: %dx%d, %" PRIu64 " primary, %" PRIu64 " shadow, %" PRIu64
                    " secondary rays, %.3f s (BVH and tracing) on %d thread%s\n",
                    settings.width, settings.height, result.rays.primary, result.rays.shadow, result.rays.secondary,
                    seconds, settings.threads, settings.threads == 1 ? "" : "s");
+    return std::move(result.image);
   });
   return 0;
 }

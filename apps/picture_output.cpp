@@ -140,6 +140,12 @@ bool PictureOutput::edges() const {
   return false;
 }
 
+ShadingMode shading_option(const Options& options) {
+  const std::string shading = options.value("--shading").value_or("lit");
+  if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit, got '" + shading + "'");
+  return shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+}
+
 PictureOutput picture_output(const Options& options) {
   PictureOutput out;
   out.path = options.output();
@@ -149,9 +155,7 @@ PictureOutput picture_output(const Options& options) {
   if (!vector && !raster)
     throw InputError("-o", "expected a .svg, .pdf, .png or .pfm file, got '" +
                                (out.path == "-" ? "-' with --format " + *options.value("--format") : out.path + "'"));
-  const std::string shading = options.value("--shading").value_or("lit");
-  if (shading != "lit" && shading != "flat") throw InputError("--shading", "expected flat or lit, got '" + shading + "'");
-  out.mode = shading == "lit" ? ShadingMode::lit : ShadingMode::flat;
+  out.mode = shading_option(options);
   out.edge_kinds = edge_kinds_option(options);
   for (const std::string& style : options.values("--edge-style")) apply_edge_style(style, out.edge_strokes);
   out.data_path = !options.flag("--no-data-path");
@@ -216,6 +220,13 @@ void check_raster(const RasterFile& file, long long columns, long long rows, lon
 void write_raster(const RasterFile& file, const Image& image, std::ostream& out) {
   if (file.extension == ".png") write_png(image, out, file.encoding);
   else write_pfm(image, out);
+}
+
+void write_traced_views(const Options& options, const RasterFile& file, const TraceView& trace) {
+  write_views(options, file.path, [&](SceneView view, std::ostream& out) {
+    check_raster(file, view.width, view.height, max_raster_pixels(options));
+    write_raster(file, trace(view, view.width, view.height), out);
+  });
 }
 
 }  // namespace faisceau::app

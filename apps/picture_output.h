@@ -3,10 +3,12 @@
 // raster, render/raster.h).
 #pragma once
 
+#include <functional>
 #include <set>
 #include <string>
 
 #include "apps/options.h"
+#include "apps/scene_map_job.h"
 #include "gmap/map_data.h"
 #include "render/image.h"
 #include "render/raster.h"
@@ -39,6 +41,9 @@ struct PictureOutput {
 // they do not fit together.
 PictureOutput picture_output(const Options& options);
 
+// --shading lit|flat (default lit); an InputError naming it otherwise.
+ShadingMode shading_option(const Options& options);
+
 // Draws `view` of `map` in the output's format to `out`; rasters take
 // the regions' colours from `color_at` if given (vector pictures stay flat).
 void draw_picture(const MapData& map, const PictureOutput& output, const RasterView& view, std::ostream& out,
@@ -61,5 +66,11 @@ void check_raster(const RasterFile& file, long long columns, long long rows, lon
 
 // Writes `image` in the file's format to `out`.
 void write_raster(const RasterFile& file, const Image& image, std::ostream& out);
+
+// A traced raster of each view the options ask for (write_views: one, or
+// one per camera), into `file`, refused before any work if too large:
+// trace(view, width, height) gives the image (and reports what it did).
+using TraceView = std::function<Image(const SceneView& view, int width, int height)>;
+void write_traced_views(const Options& options, const RasterFile& file, const TraceView& trace);
 
 }  // namespace faisceau::app
