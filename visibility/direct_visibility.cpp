@@ -987,17 +987,20 @@ class Effects {
     const SceneGrid grid(scene_);
     std::vector<EdgeCuts> edge_cuts(lights_);
     std::vector<FaceShadow> shadow(jobs.size());
-    std::vector<ShadowStats> stats(jobs.size());
+    struct alignas(64) WorkerStats {  // per thread, on cache lines of its own: counted into all the time
+      ShadowStats counts;
+    };
+    std::vector<WorkerStats> stats(std::size_t(std::max(1, threads_)));
     {
       Progress occluders("shadows: occluders", "faces and lights", jobs.size(), quiet_);
-      parallel_for(jobs.size(), threads_, [&](std::size_t j) {
+      parallel_for(jobs.size(), threads_, [&](std::size_t j, std::size_t worker) {
         const auto [f, i] = jobs[j];
-        shadow[j] = shadow_of(grid, f, scene_.lights[i].position, stats[j],
+        shadow[j] = shadow_of(grid, f, scene_.lights[i].position, stats[worker].counts,
                               [&, i = i](int g) { return turned[i][std::size_t(g)] != 0; }, edge_cuts[i]);
         occluders.advance();
       });
     }
-    for (const ShadowStats& s : stats) out_.shadow += s;
+    for (const WorkerStats& s : stats) out_.shadow += s.counts;
     for (const auto& [b, i] : lit_from) {
       const FaceShadow& s = shadow[job_of.at({labels[b].face, i})];
       if (s.covered) behind[b].push_back(i);

@@ -4,6 +4,7 @@
 // plane does not clip light (docs/scene-format.md, "Light").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -51,9 +52,10 @@ class EdgeCuts {
   template <class Make>
   const ExactPoint3& get(const Vec3& r0, const Vec3& r1, const Vec3& o0, const Vec3& o1, const Make& make) {
     Key key{ordered(r0, r1), ordered(o0, o1)};
-    const std::lock_guard<std::mutex> lock(mutex_);
-    auto it = points_.find(key);
-    if (it == points_.end()) it = points_.emplace(key, make()).first;
+    Shard& shard = shards_[KeyHash()(key) % kShards];
+    const std::lock_guard<std::mutex> lock(shard.mutex);
+    auto it = shard.points.find(key);
+    if (it == shard.points.end()) it = shard.points.emplace(key, make()).first;
     return it->second;
   }
 
@@ -74,8 +76,14 @@ class EdgeCuts {
              (h(PointKey(k.occluder.first)) * 5) ^ (h(PointKey(k.occluder.second)) * 7);
     }
   };
-  std::mutex mutex_;
-  std::unordered_map<Key, ExactPoint3, KeyHash> points_;
+  // Shards with a lock each, on cache lines of their own: threads working
+  // on faces lit by one light seldom wait for each other.
+  static constexpr std::size_t kShards = 64;
+  struct alignas(64) Shard {
+    std::mutex mutex;
+    std::unordered_map<Key, ExactPoint3, KeyHash> points;
+  };
+  std::array<Shard, kShards> shards_;
 };
 
 // A shadow polygon: the central projection from the light onto the plane
