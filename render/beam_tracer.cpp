@@ -153,9 +153,9 @@ struct BeamTracer::Impl {
 BeamTracer::Impl::Impl(const Scene& s, ShadingMode m) : scene(s), mode(m), tracer(s, m), grid(s) {
   // Beams are swept against planar faces; the corner rays would meet a CSG
   // object's true surface, not its tessellation.
-  for (const Object& o : scene.objects)
-    if (o.csg >= 0)
-      throw InputError("object \"" + o.name + "\"",
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (scene.objects[i].csg >= 0)
+      throw InputError(scene.path + "#/objects/" + std::to_string(i) + "/csg",
                        "CSG objects are not beam traced yet: use raytrace (true surfaces) or map (tessellated)");
   camera = shading_camera(scene.camera);
   corner_points.resize(scene.corners.size());

@@ -109,7 +109,8 @@ class BeamTracer {
 
   // Builds the ray tracer (its BVH), the scene grid and the faces' planes.
   // `mode` is what render() draws; the scene's max_depth is the depth limit.
-  // Throws InputError naming the object if the scene has a CSG object.
+  // Throws InputError at the JSON pointer of a CSG object's tree if the
+  // scene has one.
   BeamTracer(const Scene& scene, ShadingMode mode);
   ~BeamTracer();
   BeamTracer(const BeamTracer&) = delete;
